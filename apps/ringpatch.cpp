@@ -1,0 +1,83 @@
+// apps/ringpatch.cpp — the `ringpatch` command line (DESIGN.md contract). Parses arguments with
+// CLI11 and hands over to ringpatch::run; maps errors to the documented exit codes.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "ringpatch/core/error.hpp"
+#include "ringpatch/parallel/communicator.hpp"
+#include "ringpatch/run/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace ringpatch;
+  parallel::MpiSession mpi(argc, argv);
+  const parallel::Communicator comm = parallel::Communicator::world();
+
+  CLI::App app{"ringpatch: local (sliding patch) N-body simulations of dense planetary rings"};
+  app.require_subcommand(1);
+  run::RunRequest request;
+  std::string restart, output;
+
+  auto* run_cmd = app.add_subcommand("run", "Run a simulation");
+  run_cmd->add_option("params", request.params_path, "Parameter file (TOML)")->required();
+  run_cmd->add_option("--set", request.overrides, "Override a parameter: section.key=value");
+  run_cmd->add_option("--output", output, "Output directory (overrides output.dir)");
+  run_cmd->add_option("--restart", restart, "Continue from a checkpoint file, or 'auto' for the newest");
+  run_cmd->add_flag("--dry-run", request.dry_run, "Resolve parameters and report the plan only");
+
+  std::string validate_path;
+  std::vector<std::string> validate_overrides;
+  auto* validate_cmd = app.add_subcommand("validate", "Check a parameter file, print the resolved set");
+  validate_cmd->add_option("params", validate_path, "Parameter file (TOML)")->required();
+  validate_cmd->add_option("--set", validate_overrides, "Override a parameter: section.key=value");
+
+  bool markdown = false;
+  auto* params_cmd = app.add_subcommand("params", "List every parameter key");
+  params_cmd->add_flag("--markdown", markdown, "Markdown reference (docs/parameters.md)");
+
+  std::string info_path;
+  auto* info_cmd = app.add_subcommand("info", "Summarise a snapshot file");
+  info_cmd->add_option("snapshot", info_path, "Snapshot (HDF5)")->required();
+
+  std::vector<std::string> analyze_inputs;
+  auto* analyze_cmd = app.add_subcommand("analyze", "Population statistics of snapshots (issue 6)");
+  analyze_cmd->add_option("snapshots", analyze_inputs, "Snapshots (HDF5)");
+  analyze_cmd->allow_extras();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    if (comm.is_root()) app.exit(e);
+    return 0;
+  } catch (const CLI::CallForAllHelp& e) {
+    if (comm.is_root()) app.exit(e);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    if (comm.is_root()) std::cerr << "ringpatch: usage error: " << e.what() << "\n" << "run 'ringpatch --help'\n";
+    return static_cast<int>(ExitCode::usage);
+  }
+
+  try {
+    if (*run_cmd) {
+      if (!output.empty()) request.output_dir = output;
+      if (!restart.empty()) request.restart = restart;
+      return run::run(comm, request);
+    }
+    if (*validate_cmd) return run::validate(comm, validate_path, validate_overrides);
+    if (*params_cmd) return run::list_params(comm, markdown);
+    if (*info_cmd) return run::info(comm, info_path);
+    if (*analyze_cmd) {
+      if (comm.is_root())
+        std::cerr << "ringpatch: analyze is not available in this version yet (issue 6)\n";
+      return static_cast<int>(ExitCode::usage);
+    }
+  } catch (const Error& e) {
+    if (comm.is_root()) std::cerr << "ringpatch: error: " << e.what() << "\n";
+    return static_cast<int>(e.code());
+  } catch (const std::exception& e) {
+    std::cerr << "ringpatch: internal error on rank " << comm.rank() << ": " << e.what() << "\n";
+    if (comm.size() > 1) comm.abort(static_cast<int>(ExitCode::internal));
+    return static_cast<int>(ExitCode::internal);
+  }
+  return 0;
+}

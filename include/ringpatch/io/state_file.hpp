@@ -1,0 +1,57 @@
+// ringpatch/io/state_file.hpp — snapshot, checkpoint and initial-condition files (DESIGN.md
+// contract: GADGET-compatible HDF5 with ring extensions, SI units). All ranks write one file
+// collectively with parallel HDF5, rows ordered by particle id, to a temporary name that is
+// renamed only when complete. A checkpoint is a snapshot plus /Checkpoint (what a restart needs to
+// continue bit for bit).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/parallel/communicator.hpp"
+
+namespace ringpatch::io {
+
+inline constexpr std::int64_t format_version = 1;
+
+struct StateHeader {
+  double time = 0;
+  std::int64_t step = 0;
+  std::uint64_t particle_count = 0;
+  double omega = 0;
+  double lx = 0, ly = 0;
+};
+
+// Where a run stands in its output schedule; stored in checkpoints.
+struct RunProgress {
+  double start_time = 0;  // time of the initial state; run time t = start_time + step * dt
+  std::int64_t next_snapshot_index = 0;
+  double next_snapshot_time = 0;
+  std::int64_t next_checkpoint_index = 0;
+  double next_checkpoint_time = 0;
+};
+
+struct StateFile {
+  StateHeader header;
+  ParticleStore particles;  // this rank's id block
+  bool has_momentum_y = false;
+  std::optional<RunProgress> progress;  // only in checkpoints
+  std::string parameter_text;
+};
+
+// Collective. Throws Error(io) naming the file; never leaves a partial file at `path`.
+void write_state_file(const parallel::Communicator& comm, const std::string& path,
+                      const StateHeader& header, const ParticleStore& local,
+                      const config::Params& params, const RunProgress* checkpoint = nullptr);
+
+// Collective. Only Coordinates, Velocities, Masses and Radii are required; particle ids are the
+// row index. Throws Error(no_input) naming the file and what is missing.
+StateFile read_state_file(const parallel::Communicator& comm, const std::string& path);
+
+// Serial (one rank): time, step and particle count from /Header, for listings.
+StateHeader read_header(const std::string& path);
+
+}  // namespace ringpatch::io

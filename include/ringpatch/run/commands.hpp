@@ -1,0 +1,33 @@
+// ringpatch/run/commands.hpp — the subcommands of the `ringpatch` program (DESIGN.md contract:
+// run, validate, params, info; analyze arrives with issue 6). Each returns the process exit code;
+// apps/ringpatch.cpp only parses the command line.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/parallel/communicator.hpp"
+
+namespace ringpatch::run {
+
+struct RunRequest {
+  std::string params_path;
+  std::vector<std::string> overrides;
+  std::optional<std::string> output_dir;
+  std::optional<std::string> restart;  // a checkpoint path, or "auto"
+  bool dry_run = false;
+};
+
+// Reads the parameter file on rank 0, shares its text, and parses it on every rank.
+config::Params load_params(const parallel::Communicator& comm, const std::string& path,
+                           const std::vector<std::string>& overrides);
+
+int run(const parallel::Communicator& comm, const RunRequest& request);
+int validate(const parallel::Communicator& comm, const std::string& path,
+             const std::vector<std::string>& overrides);
+int list_params(const parallel::Communicator& comm, bool markdown);
+int info(const parallel::Communicator& comm, const std::string& snapshot);
+
+}  // namespace ringpatch::run

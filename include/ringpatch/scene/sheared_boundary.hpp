@@ -1,0 +1,31 @@
+// ringpatch/scene/sheared_boundary.hpp — the sheared periodic boundaries of the sliding patch
+// (Perrine 2011 §1.3, Fig. 1.1; Wisdom & Tremaine 1988) and the plain periodic box. Owns the
+// shear offset s(t) of the radial neighbour boxes and the wrap of particles back into the patch.
+#pragma once
+
+#include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/scene/scene.hpp"
+
+namespace ringpatch {
+
+class ShearedBoundary {
+ public:
+  explicit ShearedBoundary(const Scene& scene);
+
+  // Azimuthal offset of the radial neighbour box at time t: s(t) = (3/2) Omega lx t mod ly.
+  double shear_offset(double time) const;
+  // Shift of the azimuthal velocity of the image in the radial neighbour i: -(3/2) i Omega lx.
+  double shear_speed() const { return shear_speed_; }
+
+  // Puts every particle back inside [-lx/2, lx/2) x [-ly/2, ly/2): a particle leaving through
+  // x = +lx/2 re-enters at x - lx, y + s(t), with v_y += (3/2) Omega lx and P_y -= Omega lx / 2
+  // (P_y = v_y + 2 Omega x stays consistent); azimuthal exits only shift y by ly.
+  // Returns the number of wraps.
+  std::size_t wrap(ParticleStore& particles, double time) const;
+
+ private:
+  bool sheared_;  // false for the periodic box without Hill terms
+  double omega_, lx_, ly_, shear_speed_;
+};
+
+}  // namespace ringpatch

@@ -1,0 +1,75 @@
+"""Command line for shell scripts: `python -m ringpatch face-on|summary ...`.
+
+Owns argument parsing and exit codes only; the work is done by the library.
+Exit codes follow the ringpatch executable (DESIGN.md, sysexits): 0 done,
+64 usage, 66 missing or unreadable input, 74 output could not be written.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import List, Optional
+
+import numpy as np
+
+from .plot import plot_face_on
+from .series import snapshot_paths
+from .snapshot import GADGET_TYPE, load, orbits, read_header
+
+EX_USAGE, EX_NOINPUT, EX_IOERR = 64, 66, 74
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse would exit 2
+        self.print_usage(sys.stderr)
+        self.exit(EX_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _face_on(args: argparse.Namespace) -> int:
+    try:
+        snapshot = load(args.snapshot)
+    except (OSError, ValueError) as error:
+        print(f"ringpatch face-on: {error}", file=sys.stderr)
+        return EX_NOINPUT
+    try:
+        plot_face_on(snapshot, args.png, dpi=args.dpi)
+    except OSError as error:
+        print(f"ringpatch face-on: cannot write {args.png}: {error}", file=sys.stderr)
+        return EX_IOERR
+    return 0
+
+
+def _summary(args: argparse.Namespace) -> int:
+    # Headers only: a summary of a long run must not read every particle.
+    try:
+        paths = snapshot_paths(args.run_dir)
+        if not paths:
+            raise FileNotFoundError(f"no snapshot_NNNNN.h5 files in {args.run_dir}")
+        rows = [(index, read_header(path)) for index, path in paths]
+    except (OSError, ValueError) as error:
+        print(f"ringpatch summary: {error}", file=sys.stderr)
+        return EX_NOINPUT
+    for index, header in rows:
+        n = int(np.atleast_1d(header["NumPart_ThisFile"])[GADGET_TYPE])
+        print(f"{index:5d} {orbits(header['Time'], header['OrbitalFrequency']):12.6f} {n:10d}")
+    return 0
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = _Parser(prog="python -m ringpatch", description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    face_on = commands.add_parser("face-on", help="write a face-on PNG of one snapshot")
+    face_on.add_argument("snapshot", help="snapshot_NNNNN.h5")
+    face_on.add_argument("png", help="output PNG (written atomically)")
+    face_on.add_argument("--dpi", type=int, default=150)
+    face_on.set_defaults(run=_face_on)
+    summary = commands.add_parser(
+        "summary", help="one line per snapshot of a run: index, time in orbits, N")
+    summary.add_argument("run_dir")
+    summary.set_defaults(run=_summary)
+    args = parser.parse_args(argv)
+    return args.run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,131 @@
+"""End to end with the real executable: an initial-condition file comes back unchanged.
+
+`ringpatch run` with `run.orbits = 0` only writes the initial state, so
+snapshot_00000.h5 must hold the initial conditions bit for bit, in the layout
+the reader expects (DESIGN.md, "Contract: snapshot and initial-condition files").
+"""
+import h5py
+import numpy as np
+import pytest
+
+import ringpatch
+from ringpatch.snapshot import PARTICLE_DATASETS
+
+N, LX, LY, RADIUS, MASS = 50, 100.0, 200.0, 1.0, 1000.0
+CELL = 20.0  # 5 x 10 cells of 20 m: one particle each
+IC_DATASETS = {"Coordinates": "coordinates", "Velocities": "velocities", "Masses": "masses",
+               "Radii": "radii"}
+PARAMS = """\
+[scene]
+frame = "patch"
+[patch]
+lx = 100.0
+ly = 200.0
+[initial]
+source = "file"
+file = "{ic}"
+[run]
+dt = 10.0
+orbits = 0
+"""
+
+
+def initial_conditions(seed: int = 11) -> dict:
+    """N discs of radius 1 m, one jittered in each 20 m cell so that none overlap."""
+    rng = np.random.default_rng(seed)
+    ix, iy = np.meshgrid(np.arange(LX / CELL), np.arange(LY / CELL), indexing="ij")
+    centres = np.column_stack([(ix.ravel() + 0.5) * CELL - LX / 2, (iy.ravel() + 0.5) * CELL - LY / 2])
+    # |jitter| < CELL/2 - 1.5 R leaves at least 3 R between discs of neighbouring cells.
+    jitter = rng.uniform(-(CELL / 2 - 1.5 * RADIUS), CELL / 2 - 1.5 * RADIUS, (N, 2))
+    return {
+        "Coordinates": np.column_stack([centres + jitter, rng.uniform(-2.0, 2.0, N)]),
+        "Velocities": rng.normal(0.0, 0.02, (N, 3)),
+        "Masses": np.full(N, MASS),
+        "Radii": np.full(N, RADIUS),
+    }
+
+
+class InitialRun(tuple):
+    """(initial conditions written, run directory); short repr for failure reports."""
+    def __repr__(self):
+        return f"InitialRun(out={str(self[1])!r})"
+
+
+@pytest.fixture(scope="module")
+def initial_run(tmp_path_factory, run_ringpatch):
+    """One `ringpatch run` with orbits = 0 on a file written here."""
+    work = tmp_path_factory.mktemp("roundtrip")
+    ic = initial_conditions()
+    with h5py.File(work / "ic.h5", "w") as f:
+        for name, data in ic.items():
+            f.create_dataset(f"PartType1/{name}", data=data)
+    (work / "params.toml").write_text(PARAMS.format(ic=work / "ic.h5"))
+    run_ringpatch(["run", work / "params.toml", "--output", work / "out"], cwd=work)
+    return InitialRun((ic, work / "out"))
+
+
+def test_orbits_zero_writes_only_the_initial_snapshot(initial_run):
+    _, out = initial_run
+    assert [index for index, _ in ringpatch.snapshot_paths(out)] == [0]
+
+
+def test_initial_snapshot_holds_the_initial_conditions_bitwise(initial_run):
+    ic, out = initial_run
+    snap = ringpatch.load(out / "snapshot_00000.h5").by_id()
+    # Particle ids are the row indices of the initial-condition file.
+    np.testing.assert_array_equal(snap.ids, np.arange(N, dtype=np.uint64))
+    for name, field in IC_DATASETS.items():
+        got = getattr(snap, field)
+        assert got.dtype == np.float64 and got.shape == ic[name].shape, name
+        differ = np.flatnonzero((got != ic[name]).reshape(N, -1).any(axis=1))
+        assert differ.size == 0, f"{name} differs in rows {differ[:10].tolist()}"
+
+
+def test_initial_snapshot_is_free_particles_at_time_zero(initial_run):
+    _, out = initial_run
+    snap = ringpatch.load(out / "snapshot_00000.h5")
+    np.testing.assert_array_equal(snap.aggregate_ids, np.full(N, -1))
+    assert snap.time == 0.0
+    assert snap.step == 0
+    assert snap.aggregates["AggregateIDs"].shape == (0,)
+
+
+def test_snapshot_metadata_follows_the_contract(initial_run):
+    _, out = initial_run
+    snap = ringpatch.load(out / "snapshot_00000.h5")
+    header = snap.header
+    assert header["Code"] == "ringpatch"
+    assert header["Dimension"] == 3
+    assert isinstance(header["FormatVersion"], int)
+    np.testing.assert_array_equal(header["MassTable"], np.zeros(6))
+    expected_counts = np.array([0, N, 0, 0, 0, 0])
+    np.testing.assert_array_equal(header["NumPart_Total"], expected_counts)
+    np.testing.assert_array_equal(header["NumPart_ThisFile"], expected_counts)
+    np.testing.assert_array_equal(snap.patch_size, [LX, LY, 0.0])
+    assert np.isscalar(header["BoxSize"]) and header["BoxSize"] > 0
+    assert snap.omega > 0
+    assert snap.units == {"UnitLength_in_cm": 100.0, "UnitMass_in_g": 1000.0,
+                          "UnitTime_in_s": 1.0, "UnitVelocity_in_cm_per_s": 100.0}
+    assert set(snap.aggregates) == {"AggregateIDs", "Mass", "CentreOfMass", "Velocity",
+                                    "Orientation", "AngularVelocity", "PrincipalMoments",
+                                    "NumMembers"}
+    assert snap.code, "/Code has no attributes"
+
+
+def test_resolved_parameters_are_stored(initial_run):
+    _, out = initial_run
+    parameters = ringpatch.load(out / "snapshot_00000.h5").parameters
+    assert parameters["patch.lx"] == LX
+    assert parameters["patch.ly"] == LY
+    assert parameters["initial.source"] == "file"
+    assert parameters["run.dt"] == 10.0
+    assert "ly = 200.0" in parameters["parameter_file"]
+
+
+def test_particle_datasets_have_the_contract_types(initial_run):
+    _, out = initial_run
+    with h5py.File(out / "snapshot_00000.h5", "r") as f:
+        kinds = {name: f["PartType1"][name].dtype for name in PARTICLE_DATASETS}
+    assert kinds.pop("ParticleIDs") == np.uint64
+    assert kinds.pop("AggregateIDs") == np.int64
+    assert all(dtype == np.float64 for dtype in kinds.values()), kinds

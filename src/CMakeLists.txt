@@ -1,0 +1,32 @@
+# The ringpatch library: one folder per concept of DESIGN.md's architecture.
+add_library(ringpatch
+  core/particle_store.cpp
+  core/progress.cpp
+  core/random.cpp
+  ${CMAKE_BINARY_DIR}/generated/build_info.cpp
+  config/params.cpp
+  config/schema.cpp
+  scene/random_ring.cpp
+  scene/scene.cpp
+  scene/sheared_boundary.cpp
+  integrate/leapfrog.cpp
+  integrate/simulation.cpp
+  parallel/communicator.cpp
+  parallel/hdf5_access.cpp
+  parallel/migration.cpp
+  parallel/orb_decomposition.cpp
+  io/hdf5_handle.cpp
+  io/run_directory.cpp
+  io/state_file.cpp
+  run/commands.cpp
+  run/initial_state.cpp
+  run/stop_monitor.cpp
+)
+add_library(ringpatch::ringpatch ALIAS ringpatch)
+target_include_directories(ringpatch PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(ringpatch SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+# mpi.h from C++ would pull in the deprecated C++ bindings; we use the C API only.
+target_compile_definitions(ringpatch PUBLIC ${HDF5_DEFINITIONS} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+target_link_libraries(ringpatch
+  PUBLIC Eigen3::Eigen MPI::MPI_C ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
+  PRIVATE ringpatch_options GSL::gsl PkgConfig::FFTW3)

@@ -1,0 +1,69 @@
+// src/core/particle_store.cpp — column management of the particle store.
+#include "ringpatch/core/particle_store.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace ringpatch {
+
+void ParticleStore::resize(std::size_t n) {
+  for_each_column([n](auto& c) { c.resize(n); });
+}
+
+void ParticleStore::reserve(std::size_t n) {
+  for_each_column([n](auto& c) { c.reserve(n); });
+}
+
+void ParticleStore::append(const ParticleRecord& r) {
+  resize(size() + 1);
+  set(size() - 1, r);
+}
+
+ParticleRecord ParticleStore::record(std::size_t i) const {
+  ParticleRecord r{};
+  r.id = id[i];
+  r.aggregate_id = aggregate_id[i];
+  r.mass = mass[i];
+  r.radius = radius[i];
+  for (int k = 0; k < 3; ++k) {
+    r.position[k] = position[k][i];
+    r.velocity[k] = velocity[k][i];
+    r.spin[k] = spin[k][i];
+  }
+  r.momentum_y = momentum_y[i];
+  return r;
+}
+
+void ParticleStore::set(std::size_t i, const ParticleRecord& r) {
+  id[i] = r.id;
+  aggregate_id[i] = r.aggregate_id;
+  mass[i] = r.mass;
+  radius[i] = r.radius;
+  for (int k = 0; k < 3; ++k) {
+    position[k][i] = r.position[k];
+    velocity[k][i] = r.velocity[k];
+    spin[k][i] = r.spin[k];
+  }
+  momentum_y[i] = r.momentum_y;
+}
+
+void ParticleStore::compact(const std::vector<bool>& keep) {
+  for_each_column([&keep](auto& c) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (keep[i]) c[out++] = c[i];
+    c.resize(out);
+  });
+}
+
+void ParticleStore::sort_by_id() {
+  std::vector<std::size_t> order(size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  for_each_column([&order](auto& c) {
+    auto copy = c;
+    for (std::size_t i = 0; i < order.size(); ++i) c[i] = copy[order[i]];
+  });
+}
+
+}  // namespace ringpatch

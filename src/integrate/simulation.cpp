@@ -1,0 +1,75 @@
+// src/integrate/simulation.cpp — the step pipeline.
+#include "ringpatch/integrate/simulation.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "ringpatch/integrate/leapfrog.hpp"
+#include "ringpatch/parallel/migration.hpp"
+
+namespace ringpatch {
+
+Simulation::Simulation(const Scene& scene, const parallel::Communicator& comm, ParticleStore particles,
+                       std::uint64_t particle_count, double start_time, std::int64_t step)
+    : scene_(scene),
+      comm_(comm),
+      particles_(std::move(particles)),
+      particle_count_(particle_count),
+      start_time_(start_time),
+      step_(step),
+      boundary_(scene) {}
+
+void Simulation::add_force(std::unique_ptr<ForceModule> module) {
+  forces_.push_back(std::move(module));
+  forces_current_ = false;
+}
+
+void Simulation::rebalance() {
+  parallel::Box2 box{};
+  if (scene_.has_boundaries()) {
+    box = {{-0.5 * scene_.lx, -0.5 * scene_.ly}, {0.5 * scene_.lx, 0.5 * scene_.ly}};
+  } else {
+    // Inertial frame: the bounding box of all particles, a little enlarged so none sits on hi.
+    double lo[2], hi[2];
+    for (int k = 0; k < 2; ++k) {
+      double l = std::numeric_limits<double>::max(), h = std::numeric_limits<double>::lowest();
+      for (double v : particles_.position[k]) {
+        l = std::min(l, v);
+        h = std::max(h, v);
+      }
+      lo[k] = comm_.min(l);
+      hi[k] = comm_.max(h);
+      if (!(lo[k] <= hi[k])) lo[k] = hi[k] = 0;  // no particles anywhere
+      const double pad = 1e-9 * (hi[k] - lo[k]) + 1e-300;
+      lo[k] -= pad;
+      hi[k] += pad;
+    }
+    box = {{lo[0], lo[1]}, {hi[0], hi[1]}};
+  }
+  domains_.build(comm_, particles_, box);
+  parallel::migrate(comm_, domains_, particles_);
+  forces_current_ = false;
+}
+
+void Simulation::compute_forces() {
+  if (forces_.empty()) return;  // no acceleration array at all: a force-free scene pays nothing
+  accelerations_.zero(particles_.size());
+  for (auto& f : forces_) f->add_accelerations(particles_, time(), accelerations_);
+  forces_current_ = true;
+}
+
+StepStats Simulation::advance() {
+  StepStats stats;
+  if (!forces_current_) compute_forces();
+  opening_kick(particles_, scene_, accelerations_);
+  drift(particles_, scene_.dt);
+  ++step_;
+  if (scene_.has_boundaries()) stats.wraps = boundary_.wrap(particles_, time());
+  stats.migrated = parallel::migrate(comm_, domains_, particles_);
+  forces_current_ = false;
+  compute_forces();
+  closing_kick(particles_, scene_, accelerations_);
+  return stats;
+}
+
+}  // namespace ringpatch

@@ -1,0 +1,184 @@
+// src/io/hdf5_handle.cpp — HDF5 attribute and row-block helpers. Errors throw std::runtime_error
+// naming the object; callers add the file name and turn them into ringpatch::Error.
+#include "ringpatch/io/hdf5_handle.hpp"
+
+#include <stdexcept>
+
+namespace ringpatch::io {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::runtime_error(what);
+}
+
+Hdf5Handle open_attribute(hid_t location, const std::string& name) {
+  require(H5Aexists(location, name.c_str()) > 0, "missing attribute '" + name + "'");
+  Hdf5Handle a(H5Aopen(location, name.c_str(), H5P_DEFAULT), H5Aclose);
+  require(a.valid(), "cannot open attribute '" + name + "'");
+  return a;
+}
+
+template <class T>
+void write_array_attribute(hid_t location, const std::string& name, hid_t type, const T* data,
+                           hsize_t n, bool scalar) {
+  Hdf5Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (H5Aexists(location, name.c_str()) > 0) H5Adelete(location, name.c_str());
+  Hdf5Handle a(H5Acreate2(location, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  require(a.valid() && H5Awrite(a.get(), type, data) >= 0, "cannot write attribute '" + name + "'");
+}
+
+}  // namespace
+
+void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+bool has_link(hid_t location, const std::string& path) {
+  // Checks every component, as H5Lexists requires.
+  std::size_t start = path[0] == '/' ? 1 : 0;
+  while (true) {
+    const auto slash = path.find('/', start);
+    const std::string prefix = path.substr(0, slash);
+    if (H5Lexists(location, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) return true;
+    start = slash + 1;
+  }
+}
+
+void write_attribute(hid_t loc, const std::string& name, double v) {
+  write_array_attribute(loc, name, H5T_NATIVE_DOUBLE, &v, 1, true);
+}
+void write_attribute(hid_t loc, const std::string& name, std::int64_t v) {
+  write_array_attribute(loc, name, H5T_NATIVE_INT64, &v, 1, true);
+}
+void write_attribute(hid_t loc, const std::string& name, const std::vector<double>& v) {
+  write_array_attribute(loc, name, H5T_NATIVE_DOUBLE, v.data(), v.size(), false);
+}
+void write_attribute(hid_t loc, const std::string& name, const std::vector<std::uint64_t>& v) {
+  write_array_attribute(loc, name, H5T_NATIVE_UINT64, v.data(), v.size(), false);
+}
+void write_attribute(hid_t loc, const std::string& name, const std::string& v) {
+  Hdf5Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), v.empty() ? 1 : v.size());
+  H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  const std::string padded = v.empty() ? std::string(1, '\0') : v;
+  write_array_attribute(loc, name, type.get(), padded.data(), 1, true);
+}
+
+double read_attribute_double(hid_t loc, const std::string& name) {
+  auto a = open_attribute(loc, name);
+  double v = 0;
+  require(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) >= 0, "cannot read attribute '" + name + "'");
+  return v;
+}
+std::int64_t read_attribute_int(hid_t loc, const std::string& name) {
+  auto a = open_attribute(loc, name);
+  std::int64_t v = 0;
+  require(H5Aread(a.get(), H5T_NATIVE_INT64, &v) >= 0, "cannot read attribute '" + name + "'");
+  return v;
+}
+std::vector<double> read_attribute_doubles(hid_t loc, const std::string& name) {
+  auto a = open_attribute(loc, name);
+  Hdf5Handle space(H5Aget_space(a.get()), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  std::vector<double> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
+  require(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()) >= 0, "cannot read attribute '" + name + "'");
+  return v;
+}
+std::string read_attribute_string(hid_t loc, const std::string& name) {
+  auto a = open_attribute(loc, name);
+  Hdf5Handle type(H5Aget_type(a.get()), H5Tclose);
+  require(H5Tget_class(type.get()) == H5T_STRING, "attribute '" + name + "' is not a string");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* s = nullptr;
+    Hdf5Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    require(H5Aread(a.get(), mem.get(), &s) >= 0, "cannot read attribute '" + name + "'");
+    std::string out = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  std::string out(H5Tget_size(type.get()), '\0');
+  require(H5Aread(a.get(), type.get(), out.data()) >= 0, "cannot read attribute '" + name + "'");
+  out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
+  return out;
+}
+
+template <class T>
+void write_rows(hid_t group, const std::string& name, std::uint64_t total_rows, int width,
+                std::uint64_t first_row, const std::vector<T>& data, hid_t transfer) {
+  const int rank = width == 1 ? 1 : 2;
+  const hsize_t dims[2] = {total_rows, static_cast<hsize_t>(width)};
+  Hdf5Handle file_space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  Hdf5Handle set(H5Dcreate2(group, name.c_str(), native_type<T>(), file_space.get(), H5P_DEFAULT,
+                            H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose);
+  require(set.valid(), "cannot create dataset '" + name + "'");
+  if (total_rows == 0) return;  // nothing to write (HDF5 rejects the empty transfer)
+  const hsize_t rows = data.size() / static_cast<std::size_t>(width);
+  const hsize_t start[2] = {first_row, 0}, count[2] = {rows, static_cast<hsize_t>(width)};
+  Hdf5Handle memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (rows) H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  else {
+    H5Sselect_none(file_space.get());
+    H5Sselect_none(memory.get());
+  }
+  const T dummy{};  // a rank with no rows must still pass a non-null buffer
+  require(H5Dwrite(set.get(), native_type<T>(), memory.get(), file_space.get(), transfer,
+                   rows ? data.data() : &dummy) >= 0,
+          "cannot write dataset '" + name + "'");
+}
+
+std::uint64_t dataset_rows(hid_t group, const std::string& name) {
+  require(has_link(group, name), "missing dataset '" + name + "'");
+  Hdf5Handle set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
+  require(set.valid(), "cannot open dataset '" + name + "'");
+  Hdf5Handle space(H5Dget_space(set.get()), H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  require(H5Sget_simple_extent_dims(space.get(), dims, nullptr) >= 1, "dataset '" + name + "' is empty");
+  return dims[0];
+}
+
+template <class T>
+std::vector<T> read_rows(hid_t group, const std::string& name, int width, std::uint64_t first_row,
+                         std::uint64_t rows, hid_t transfer) {
+  require(has_link(group, name), "missing dataset '" + name + "'");
+  Hdf5Handle set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
+  require(set.valid(), "cannot open dataset '" + name + "'");
+  Hdf5Handle file_space(H5Dget_space(set.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(file_space.get());
+  hsize_t dims[2] = {0, 1};
+  H5Sget_simple_extent_dims(file_space.get(), dims, nullptr);
+  const bool shape_ok = (width == 1 && (rank == 1 || (rank == 2 && dims[1] == 1))) ||
+                        (width > 1 && rank == 2 && dims[1] == static_cast<hsize_t>(width));
+  require(shape_ok, "dataset '" + name + "' has the wrong shape (expected N x " +
+                        std::to_string(width) + ")");
+  require(first_row + rows <= dims[0], "dataset '" + name + "' has fewer rows than expected");
+  std::vector<T> out(rows * static_cast<std::size_t>(width));
+  T dummy{};
+  const hsize_t start[2] = {first_row, 0}, count[2] = {rows, rank == 2 ? dims[1] : 1};
+  Hdf5Handle memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (rows) H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  else {
+    H5Sselect_none(file_space.get());
+    H5Sselect_none(memory.get());
+  }
+  require(H5Dread(set.get(), native_type<T>(), memory.get(), file_space.get(), transfer,
+                  rows ? out.data() : &dummy) >= 0,
+          "cannot read dataset '" + name + "' (truncated or corrupt file?)");
+  return out;
+}
+
+template void write_rows<double>(hid_t, const std::string&, std::uint64_t, int, std::uint64_t,
+                                 const std::vector<double>&, hid_t);
+template void write_rows<std::uint64_t>(hid_t, const std::string&, std::uint64_t, int, std::uint64_t,
+                                        const std::vector<std::uint64_t>&, hid_t);
+template void write_rows<std::int64_t>(hid_t, const std::string&, std::uint64_t, int, std::uint64_t,
+                                       const std::vector<std::int64_t>&, hid_t);
+template std::vector<double> read_rows<double>(hid_t, const std::string&, int, std::uint64_t,
+                                               std::uint64_t, hid_t);
+template std::vector<std::uint64_t> read_rows<std::uint64_t>(hid_t, const std::string&, int,
+                                                             std::uint64_t, std::uint64_t, hid_t);
+template std::vector<std::int64_t> read_rows<std::int64_t>(hid_t, const std::string&, int,
+                                                           std::uint64_t, std::uint64_t, hid_t);
+
+}  // namespace ringpatch::io

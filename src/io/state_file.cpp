@@ -1,0 +1,275 @@
+// src/io/state_file.cpp — collective HDF5 writing and reading of particle states.
+#include "ringpatch/io/state_file.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+
+#include "ringpatch/core/build_info.hpp"
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/error.hpp"
+#include "ringpatch/io/hdf5_handle.hpp"
+#include "ringpatch/parallel/hdf5_access.hpp"
+#include "ringpatch/parallel/migration.hpp"
+
+namespace ringpatch::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class T>
+std::vector<T> interleave(const std::array<std::vector<T>, 3>& c) {
+  std::vector<T> out(3 * c[0].size());
+  for (std::size_t i = 0; i < c[0].size(); ++i)
+    for (int k = 0; k < 3; ++k) out[3 * i + k] = c[k][i];
+  return out;
+}
+
+void deinterleave(const std::vector<double>& in, std::array<std::vector<double>, 3>& c) {
+  const std::size_t n = in.size() / 3;
+  for (int k = 0; k < 3; ++k) {
+    c[k].resize(n);
+    for (std::size_t i = 0; i < n; ++i) c[k][i] = in[3 * i + k];
+  }
+}
+
+Hdf5Handle make_group(hid_t file, const char* name) {
+  Hdf5Handle g(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) throw std::runtime_error(std::string("cannot create group ") + name);
+  return g;
+}
+
+void write_header(hid_t file, const StateHeader& h) {
+  auto g = make_group(file, "/Header");
+  const std::vector<std::uint64_t> counts{0, h.particle_count, 0, 0, 0, 0}, zeros(6, 0);
+  write_attribute(g.get(), "Time", h.time);
+  write_attribute(g.get(), "NumPart_Total", counts);
+  write_attribute(g.get(), "NumPart_ThisFile", counts);
+  write_attribute(g.get(), "NumPart_Total_HighWord", zeros);
+  write_attribute(g.get(), "MassTable", std::vector<double>(6, 0.0));
+  write_attribute(g.get(), "BoxSize", std::max(h.lx, h.ly));
+  write_attribute(g.get(), "Dimension", std::int64_t{3});
+  write_attribute(g.get(), "Code", std::string("ringpatch"));
+  write_attribute(g.get(), "FormatVersion", format_version);
+  write_attribute(g.get(), "PatchSize", std::vector<double>{h.lx, h.ly, 0.0});
+  write_attribute(g.get(), "OrbitalFrequency", h.omega);
+  write_attribute(g.get(), "Step", h.step);
+  // Keys GADGET readers (yt, pynbody) look for; a ring patch has no cosmology.
+  write_attribute(g.get(), "NumFilesPerSnapshot", std::int64_t{1});
+  write_attribute(g.get(), "Redshift", 0.0);
+  write_attribute(g.get(), "Omega0", 0.0);
+  write_attribute(g.get(), "OmegaLambda", 0.0);
+  write_attribute(g.get(), "HubbleParam", 1.0);
+  for (const char* flag : {"Flag_Sfr", "Flag_Cooling", "Flag_Feedback", "Flag_StellarAge", "Flag_Metals"})
+    write_attribute(g.get(), flag, std::int64_t{0});
+}
+
+void write_units(hid_t file) {
+  auto g = make_group(file, "/Units");
+  write_attribute(g.get(), "UnitLength_in_cm", constants::unit_length_in_cm);
+  write_attribute(g.get(), "UnitMass_in_g", constants::unit_mass_in_g);
+  write_attribute(g.get(), "UnitTime_in_s", constants::unit_time_in_s);
+  write_attribute(g.get(), "UnitVelocity_in_cm_per_s", constants::unit_velocity_in_cm_per_s);
+}
+
+void write_particles(hid_t file, const ParticleStore& b, std::uint64_t n, std::uint64_t first,
+                     hid_t xfer) {
+  auto g = make_group(file, "/PartType1");
+  write_rows(g.get(), "Coordinates", n, 3, first, interleave(b.position), xfer);
+  write_rows(g.get(), "Velocities", n, 3, first, interleave(b.velocity), xfer);
+  write_rows(g.get(), "Masses", n, 1, first, b.mass, xfer);
+  write_rows(g.get(), "Radii", n, 1, first, b.radius, xfer);
+  write_rows(g.get(), "ParticleIDs", n, 1, first, b.id, xfer);
+  write_rows(g.get(), "Spins", n, 3, first, interleave(b.spin), xfer);
+  write_rows(g.get(), "AggregateIDs", n, 1, first, b.aggregate_id, xfer);
+  write_rows(g.get(), "CanonicalMomentumY", n, 1, first, b.momentum_y, xfer);
+}
+
+// Aggregates arrive with issue 5; the group exists with zero rows so readers can rely on it.
+void write_aggregates(hid_t file, hid_t xfer) {
+  auto g = make_group(file, "/Aggregates");
+  const std::vector<double> none;
+  write_rows(g.get(), "AggregateIDs", 0, 1, 0, std::vector<std::int64_t>{}, xfer);
+  write_rows(g.get(), "Mass", 0, 1, 0, none, xfer);
+  write_rows(g.get(), "CentreOfMass", 0, 3, 0, none, xfer);
+  write_rows(g.get(), "Velocity", 0, 3, 0, none, xfer);
+  write_rows(g.get(), "Orientation", 0, 9, 0, none, xfer);
+  write_rows(g.get(), "AngularVelocity", 0, 3, 0, none, xfer);
+  write_rows(g.get(), "PrincipalMoments", 0, 3, 0, none, xfer);
+  write_rows(g.get(), "NumMembers", 0, 1, 0, std::vector<std::int64_t>{}, xfer);
+}
+
+void write_parameters(hid_t file, const config::Params& params) {
+  auto g = make_group(file, "/RunParameters");
+  for (const auto& [name, value] : params.values()) {
+    std::visit([&, &n = name](const auto& v) {
+      using V = std::decay_t<decltype(v)>;
+      if constexpr (std::is_same_v<V, bool>) write_attribute(g.get(), n, std::int64_t{v ? 1 : 0});
+      else write_attribute(g.get(), n, v);
+    }, value);
+  }
+  write_attribute(g.get(), "parameter_file", params.source_text());
+  write_attribute(g.get(), "parameter_source", params.source_name());
+}
+
+void write_code(hid_t file, int ranks) {
+  auto g = make_group(file, "/Code");
+  write_attribute(g.get(), "version", build_info::version());
+  write_attribute(g.get(), "git_revision", build_info::git_revision());
+  write_attribute(g.get(), "compiler", build_info::compiler());
+  write_attribute(g.get(), "libraries", build_info::library_versions());
+  write_attribute(g.get(), "ranks", std::int64_t{ranks});
+}
+
+void write_progress(hid_t file, const RunProgress& r) {
+  auto g = make_group(file, "/Checkpoint");
+  write_attribute(g.get(), "start_time", r.start_time);
+  write_attribute(g.get(), "next_snapshot_index", r.next_snapshot_index);
+  write_attribute(g.get(), "next_snapshot_time", r.next_snapshot_time);
+  write_attribute(g.get(), "next_checkpoint_index", r.next_checkpoint_index);
+  write_attribute(g.get(), "next_checkpoint_time", r.next_checkpoint_time);
+}
+
+}  // namespace
+
+void write_state_file(const parallel::Communicator& comm, const std::string& path,
+                      const StateHeader& header, const ParticleStore& local,
+                      const config::Params& params, const RunProgress* checkpoint) {
+  silence_hdf5_errors();
+  const ParticleStore block = parallel::gather_id_block(comm, local, header.particle_count);
+  const auto first = parallel::id_block(header.particle_count, comm.rank(), comm.size()).first;
+  const std::string temporary = path + ".tmp";
+  parallel::collective(comm, [&] {
+    try {
+      Hdf5Handle fapl(parallel::collective_file_access(comm), H5Pclose);
+      Hdf5Handle xfer(parallel::collective_transfer(), H5Pclose);
+      Hdf5Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+      if (!file.valid()) throw std::runtime_error("cannot create the file");
+      write_header(file.get(), header);
+      write_units(file.get());
+      write_particles(file.get(), block, header.particle_count, first, xfer.get());
+      write_aggregates(file.get(), xfer.get());
+      write_parameters(file.get(), params);
+      write_code(file.get(), comm.size());
+      if (checkpoint) write_progress(file.get(), *checkpoint);
+      // Closing flushes the data: its failure (disk full) is a failed write.
+      if (H5Fclose(file.release()) < 0) throw std::runtime_error("cannot close the file");
+    } catch (const std::runtime_error& e) {
+      if (comm.is_root()) {
+        std::error_code ignored;
+        fs::remove(temporary, ignored);
+      }
+      throw io_error("cannot write '" + path + "': " + e.what());
+    }
+  });
+  comm.barrier();
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    std::error_code ec;
+    fs::rename(temporary, path, ec);
+    if (ec) {
+      fs::remove(temporary, ec);
+      throw io_error("cannot rename '" + temporary + "' to '" + path + "': " + ec.message());
+    }
+  });
+}
+
+StateFile read_state_file(const parallel::Communicator& comm, const std::string& path) {
+  silence_hdf5_errors();
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    if (!fs::exists(path)) throw input_error("'" + path + "' does not exist");
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+      throw input_error("'" + path + "' is not a readable HDF5 file (truncated or not HDF5?)");
+  });
+  StateFile out;
+  parallel::collective(comm, [&] {
+    try {
+      Hdf5Handle fapl(parallel::collective_file_access(comm), H5Pclose);
+      Hdf5Handle xfer(parallel::collective_transfer(), H5Pclose);
+      Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
+      if (!file.valid()) throw std::runtime_error("cannot open it as HDF5 (truncated?)");
+      if (!has_link(file.get(), "/PartType1")) throw std::runtime_error("missing group '/PartType1'");
+      Hdf5Handle g(H5Gopen2(file.get(), "/PartType1", H5P_DEFAULT), H5Gclose);
+      const std::uint64_t n = dataset_rows(g.get(), "Coordinates");
+      const auto [first, last] = parallel::id_block(n, comm.rank(), comm.size());
+      const std::uint64_t rows = last - first;
+      ParticleStore& p = out.particles;
+      p.resize(rows);
+      deinterleave(read_rows<double>(g.get(), "Coordinates", 3, first, rows, xfer.get()), p.position);
+      deinterleave(read_rows<double>(g.get(), "Velocities", 3, first, rows, xfer.get()), p.velocity);
+      p.mass = read_rows<double>(g.get(), "Masses", 1, first, rows, xfer.get());
+      p.radius = read_rows<double>(g.get(), "Radii", 1, first, rows, xfer.get());
+      for (const char* name : {"Velocities", "Masses", "Radii"})
+        if (dataset_rows(g.get(), name) != n)
+          throw std::runtime_error(std::string("dataset '") + name + "' has " +
+                                   std::to_string(dataset_rows(g.get(), name)) + " rows but "
+                                   "Coordinates has " + std::to_string(n));
+      if (has_link(g.get(), "Spins"))
+        deinterleave(read_rows<double>(g.get(), "Spins", 3, first, rows, xfer.get()), p.spin);
+      if (has_link(g.get(), "AggregateIDs"))
+        p.aggregate_id = read_rows<std::int64_t>(g.get(), "AggregateIDs", 1, first, rows, xfer.get());
+      else
+        std::fill(p.aggregate_id.begin(), p.aggregate_id.end(), -1);
+      out.has_momentum_y = has_link(g.get(), "CanonicalMomentumY");
+      if (out.has_momentum_y)
+        p.momentum_y = read_rows<double>(g.get(), "CanonicalMomentumY", 1, first, rows, xfer.get());
+      for (std::uint64_t i = 0; i < rows; ++i) p.id[i] = first + i;
+      for (std::uint64_t i = 0; i < rows; ++i)
+        if (!(p.mass[i] > 0) || !(p.radius[i] > 0))
+          throw std::runtime_error("particle " + std::to_string(first + i) +
+                                   " has a non-positive mass or radius");
+
+      out.header.particle_count = n;
+      if (has_link(file.get(), "/Header")) {
+        Hdf5Handle h(H5Gopen2(file.get(), "/Header", H5P_DEFAULT), H5Gclose);
+        if (H5Aexists(h.get(), "Time") > 0) out.header.time = read_attribute_double(h.get(), "Time");
+        if (H5Aexists(h.get(), "Step") > 0) out.header.step = read_attribute_int(h.get(), "Step");
+      }
+      if (has_link(file.get(), "/Checkpoint")) {
+        Hdf5Handle c(H5Gopen2(file.get(), "/Checkpoint", H5P_DEFAULT), H5Gclose);
+        RunProgress r;
+        r.start_time = read_attribute_double(c.get(), "start_time");
+        r.next_snapshot_index = read_attribute_int(c.get(), "next_snapshot_index");
+        r.next_snapshot_time = read_attribute_double(c.get(), "next_snapshot_time");
+        r.next_checkpoint_index = read_attribute_int(c.get(), "next_checkpoint_index");
+        r.next_checkpoint_time = read_attribute_double(c.get(), "next_checkpoint_time");
+        out.progress = r;
+      }
+      if (has_link(file.get(), "/RunParameters")) {
+        Hdf5Handle rp(H5Gopen2(file.get(), "/RunParameters", H5P_DEFAULT), H5Gclose);
+        if (H5Aexists(rp.get(), "parameter_file") > 0)
+          out.parameter_text = read_attribute_string(rp.get(), "parameter_file");
+      }
+    } catch (const std::runtime_error& e) {
+      throw input_error("'" + path + "': " + e.what());
+    }
+  });
+  return out;
+}
+
+StateHeader read_header(const std::string& path) {
+  silence_hdf5_errors();
+  StateHeader h;
+  try {
+    Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) throw std::runtime_error("not a readable HDF5 file");
+    Hdf5Handle g(H5Gopen2(file.get(), "/Header", H5P_DEFAULT), H5Gclose);
+    if (!g.valid()) throw std::runtime_error("missing group '/Header'");
+    h.time = read_attribute_double(g.get(), "Time");
+    h.step = read_attribute_int(g.get(), "Step");
+    h.omega = read_attribute_double(g.get(), "OrbitalFrequency");
+    const auto size = read_attribute_doubles(g.get(), "PatchSize");
+    if (size.size() >= 2) {
+      h.lx = size[0];
+      h.ly = size[1];
+    }
+    Hdf5Handle p(H5Gopen2(file.get(), "/PartType1", H5P_DEFAULT), H5Gclose);
+    h.particle_count = p.valid() ? dataset_rows(p.get(), "Coordinates") : 0;
+  } catch (const std::runtime_error& e) {
+    throw input_error("'" + path + "': " + e.what());
+  }
+  return h;
+}
+
+}  // namespace ringpatch::io

@@ -1,0 +1,76 @@
+// src/parallel/migration.cpp — particle exchange through Communicator::exchange of ParticleRecords.
+#include "ringpatch/parallel/migration.hpp"
+
+#include <vector>
+
+#include "ringpatch/core/error.hpp"
+
+namespace ringpatch::parallel {
+namespace {
+
+// Packs particles for their destination ranks; returns which stay.
+template <class Destination>
+std::vector<bool> pack(const ParticleStore& p, int self, int ranks, Destination destination,
+                       std::vector<std::vector<ParticleRecord>>& outgoing) {
+  outgoing.assign(static_cast<std::size_t>(ranks), {});
+  std::vector<bool> stays(p.size(), true);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int to = destination(i);
+    if (to != self) {
+      outgoing[static_cast<std::size_t>(to)].push_back(p.record(i));
+      stays[i] = false;
+    }
+  }
+  return stays;
+}
+
+}  // namespace
+
+std::size_t migrate(const Communicator& comm, const OrbDecomposition& domains, ParticleStore& p) {
+  if (comm.size() == 1) return 0;
+  std::vector<std::vector<ParticleRecord>> outgoing;
+  const auto stays = pack(p, comm.rank(), comm.size(),
+                          [&](std::size_t i) { return domains.owner(p.position[0][i], p.position[1][i]); },
+                          outgoing);
+  std::size_t sent = 0;
+  for (const auto& o : outgoing) sent += o.size();
+  const auto received = comm.exchange(outgoing);
+  p.compact(stays);
+  p.reserve(p.size() + received.size());
+  for (const auto& r : received) p.append(r);
+  return sent;
+}
+
+std::pair<std::uint64_t, std::uint64_t> id_block(std::uint64_t n_total, int rank, int ranks) {
+  const auto r = static_cast<std::uint64_t>(rank), P = static_cast<std::uint64_t>(ranks);
+  return {n_total * r / P, n_total * (r + 1) / P};
+}
+
+ParticleStore gather_id_block(const Communicator& comm, const ParticleStore& p, std::uint64_t n_total) {
+  auto rank_of_id = [&](std::uint64_t id) {
+    // Inverse of id_block: the largest r with n_total * r / P <= id.
+    const auto P = static_cast<std::uint64_t>(comm.size());
+    auto r = static_cast<int>((id * P + P - 1) / n_total);
+    while (r > 0 && id_block(n_total, r, comm.size()).first > id) --r;
+    while (r + 1 < comm.size() && id_block(n_total, r + 1, comm.size()).first <= id) ++r;
+    return r;
+  };
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] >= n_total) throw internal_error("particle id " + std::to_string(p.id[i]) + " >= N");
+  std::vector<std::vector<ParticleRecord>> outgoing(static_cast<std::size_t>(comm.size()));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    outgoing[static_cast<std::size_t>(rank_of_id(p.id[i]))].push_back(p.record(i));
+  const auto received = comm.exchange(outgoing);
+  ParticleStore block;
+  block.reserve(received.size());
+  for (const auto& r : received) block.append(r);
+  block.sort_by_id();
+  const auto [first, last] = id_block(n_total, comm.rank(), comm.size());
+  if (block.size() != last - first)
+    throw internal_error("output block of rank " + std::to_string(comm.rank()) + " holds " +
+                         std::to_string(block.size()) + " particles, expected " +
+                         std::to_string(last - first) + " (particle ids must be 0..N-1)");
+  return block;
+}
+
+}  // namespace ringpatch::parallel

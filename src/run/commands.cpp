@@ -1,0 +1,248 @@
+// src/run/commands.cpp — `ringpatch run | validate | params | info`: the time loop with its
+// output schedule (snapshots, checkpoints, XDMF), progress lines and clean stops.
+#include "ringpatch/run/commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "ringpatch/core/error.hpp"
+#include "ringpatch/core/progress.hpp"
+#include "ringpatch/integrate/simulation.hpp"
+#include "ringpatch/io/run_directory.hpp"
+#include "ringpatch/io/state_file.hpp"
+#include "ringpatch/run/initial_state.hpp"
+#include "ringpatch/run/stop_monitor.hpp"
+#include "ringpatch/scene/random_ring.hpp"
+
+namespace ringpatch::run {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double never = std::numeric_limits<double>::infinity();
+
+void say(const parallel::Communicator& comm, const std::string& line) {
+  if (comm.is_root()) std::cout << line << std::endl;
+}
+
+// Next time an output is due after `time`, for an interval of `every` (0 = never).
+double next_due(double previous_due, double every, double time) {
+  if (!(every > 0)) return never;
+  double due = previous_due;
+  while (due <= time) due += every;
+  return due;
+}
+
+// The output schedule of a run: snapshot and checkpoint indices and due times.
+class OutputWriter {
+ public:
+  OutputWriter(const parallel::Communicator& comm, fs::path dir, const config::Params& params,
+               const Scene& scene)
+      : comm_(comm), dir_(std::move(dir)), params_(params), scene_(scene) {}
+
+  io::RunProgress progress;
+
+  void snapshot(const Simulation& sim) {
+    const std::string path = (dir_ / io::snapshot_name(progress.next_snapshot_index)).string();
+    io::write_state_file(comm_, path, header(sim), sim.particles(), params_);
+    ++progress.next_snapshot_index;
+    last_snapshot_step_ = sim.step();
+    parallel::collective(comm_, [&] {
+      if (comm_.is_root()) io::write_xdmf_index(dir_);
+    });
+  }
+  std::string checkpoint(const Simulation& sim) {
+    const std::string path = (dir_ / io::checkpoint_name(progress.next_checkpoint_index)).string();
+    io::RunProgress stored = progress;
+    ++stored.next_checkpoint_index;  // the restarted run must not overwrite this checkpoint
+    io::write_state_file(comm_, path, header(sim), sim.particles(), params_, &stored);
+    progress = stored;
+    last_checkpoint_step_ = sim.step();
+    return path;
+  }
+  // Writes whatever is due at the simulation's current time.
+  void scheduled(const Simulation& sim) {
+    const double t = sim.time(), tolerance = 1e-9 * scene_.dt;
+    if (t + tolerance >= progress.next_snapshot_time) {
+      snapshot(sim);
+      progress.next_snapshot_time = next_due(progress.next_snapshot_time,
+                                             params_.real("output.snapshot_every"), t + tolerance);
+    }
+    if (t + tolerance >= progress.next_checkpoint_time) {
+      progress.next_checkpoint_time = next_due(progress.next_checkpoint_time,
+                                               params_.real("output.checkpoint_every"), t + tolerance);
+      checkpoint(sim);
+    }
+  }
+  std::int64_t last_snapshot_step() const { return last_snapshot_step_; }
+  std::int64_t last_checkpoint_step() const { return last_checkpoint_step_; }
+
+ private:
+  io::StateHeader header(const Simulation& sim) const {
+    return {sim.time(), sim.step(), sim.particle_count(), scene_.omega, scene_.lx, scene_.ly};
+  }
+  const parallel::Communicator& comm_;
+  fs::path dir_;
+  const config::Params& params_;
+  const Scene& scene_;
+  std::int64_t last_snapshot_step_ = -1, last_checkpoint_step_ = -1;
+};
+
+std::string resolve_restart(const parallel::Communicator& comm, const RunRequest& request,
+                            const fs::path& dir) {
+  if (!request.restart) return "";
+  std::string path = *request.restart;
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    if (path == "auto") {
+      const auto latest = io::latest_checkpoint(dir);
+      path = latest ? latest->string() : "";
+    } else if (!fs::exists(path)) {
+      throw input_error("--restart: checkpoint '" + path + "' does not exist");
+    }
+  });
+  comm.broadcast(path);
+  return path;
+}
+
+}  // namespace
+
+config::Params load_params(const parallel::Communicator& comm, const std::string& path,
+                           const std::vector<std::string>& overrides) {
+  std::string text;
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw input_error("parameter file '" + path + "' does not exist or is not readable");
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  });
+  comm.broadcast(text);
+  return config::Params::parse(text, path, overrides);
+}
+
+int run(const parallel::Communicator& comm, const RunRequest& request) {
+  const config::Params params = load_params(comm, request.params_path, request.overrides);
+  const Scene scene = Scene::from(params);
+  const fs::path dir = request.output_dir ? fs::path(*request.output_dir) : fs::path(params.text("output.dir"));
+
+  if (request.dry_run) {
+    if (params.text("initial.source") == "random") {
+      const auto spec = RandomRingSpec::from(params);
+      say(comm, "dry run: " + std::to_string(spec.particle_count(scene)) + " particles (random), " +
+                    std::to_string(final_step(params, scene, 0.0)) + " steps, output to " + dir.string());
+    } else {
+      say(comm, "dry run: particles from " + params.text("initial.file") + ", output to " + dir.string());
+    }
+    return 0;
+  }
+
+  parallel::collective(comm, [&] {
+    if (comm.is_root()) io::prepare_output_directory(dir);
+  });
+  const std::string checkpoint = resolve_restart(comm, request, dir);
+  InitialState initial = make_initial_state(comm, params, scene, checkpoint);
+  const bool fresh = !initial.progress;
+  Simulation sim(scene, comm, std::move(initial.particles), initial.particle_count,
+                 fresh ? initial.time : initial.progress->start_time,
+                 fresh ? 0 : initial.step);
+  if (fresh && scene.has_boundaries()) ShearedBoundary(scene).wrap(sim.particles(), sim.time());
+  sim.rebalance();
+
+  const std::int64_t last_step = final_step(params, scene, sim.start_time());
+  say(comm, "ringpatch " + std::string(scene.frame == Frame::patch ? "patch" :
+                                       scene.frame == Frame::inertial ? "inertial" : "periodic") +
+                " frame, " + std::to_string(sim.particle_count()) + " particles from " +
+                initial.origin + ", " + std::to_string(comm.size()) + " rank(s), steps " +
+                std::to_string(sim.step()) + " -> " + std::to_string(last_step) + ", output " +
+                dir.string());
+
+  OutputWriter out(comm, dir, params, scene);
+  if (fresh) {
+    out.progress.start_time = sim.start_time();
+    out.progress.next_snapshot_time = next_due(sim.time(), params.real("output.snapshot_every"), sim.time());
+    out.progress.next_checkpoint_time =
+        next_due(sim.time(), params.real("output.checkpoint_every"), sim.time());
+    out.snapshot(sim);  // snapshot_00000: the initial state
+  } else {
+    out.progress = *initial.progress;
+  }
+
+  StopMonitor monitor(dir, params.real("run.max_wall_seconds"));
+  ProgressMeter meter(sim.particle_count(), sim.step(), last_step, scene.orbital_period(), scene.dt);
+  const std::int64_t log_every = params.integer("output.log_every");
+  while (sim.step() < last_step) {
+    const StepStats stats = sim.advance();
+    out.scheduled(sim);
+    if (sim.step() % log_every == 0 || sim.step() == last_step)
+      say(comm, meter.line(sim.step(), sim.time(), stats.collisions, stats.aggregates));
+    const StopReason reason = monitor.poll(comm);
+    if (reason != StopReason::none && sim.step() < last_step) {
+      const std::string path = out.last_checkpoint_step() == sim.step()
+                                   ? (dir / io::checkpoint_name(out.progress.next_checkpoint_index - 1)).string()
+                                   : out.checkpoint(sim);
+      monitor.acknowledge(reason);
+      say(comm, describe(reason) + " at step " + std::to_string(sim.step()) + ": checkpoint " +
+                    path + "; continue with --restart auto");
+      return static_cast<int>(ExitCode::stopped);
+    }
+  }
+  if (out.last_snapshot_step() != sim.step() && (sim.step() > 0 || !fresh)) out.snapshot(sim);
+  // A final checkpoint lets the run be extended (run.orbits = 0 writes only the initial snapshot).
+  if (last_step > 0 && out.last_checkpoint_step() != sim.step()) out.checkpoint(sim);
+  say(comm, "done: " + meter.summary(sim.step()) + "; " +
+                std::to_string(out.progress.next_snapshot_index) + " snapshot(s) in " + dir.string());
+  return 0;
+}
+
+int validate(const parallel::Communicator& comm, const std::string& path,
+             const std::vector<std::string>& overrides) {
+  const config::Params params = load_params(comm, path, overrides);
+  const Scene scene = Scene::from(params);
+  std::ostringstream s;
+  s << params.resolved_toml() << "\n# derived: Omega = " << scene.omega << " 1/s, orbital period "
+    << scene.orbital_period() << " s, " << final_step(params, scene, 0.0) << " steps";
+  if (params.text("initial.source") == "random")
+    s << ", " << RandomRingSpec::from(params).particle_count(scene) << " particles";
+  say(comm, s.str());
+  return 0;
+}
+
+int list_params(const parallel::Communicator& comm, bool markdown) {
+  if (markdown) {
+    if (comm.is_root()) std::cout << config::markdown_reference();
+    return 0;
+  }
+  std::ostringstream s;
+  for (const auto& spec : config::schema()) {
+    s << spec.name() << "  (" << (spec.type == config::ValueType::choice ? "string" : config::type_name(spec.type))
+      << (spec.unit.empty() ? "" : ", " + spec.unit) << ")  default "
+      << (spec.default_value ? config::to_toml(*spec.default_value) : "(unset)") << "\n    " << spec.help
+      << "\n";
+  }
+  if (comm.is_root()) std::cout << s.str();
+  return 0;
+}
+
+int info(const parallel::Communicator& comm, const std::string& snapshot) {
+  io::StateHeader h;
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    if (!fs::exists(snapshot)) throw input_error("'" + snapshot + "' does not exist");
+    h = io::read_header(snapshot);
+  });
+  std::ostringstream s;
+  s << snapshot << ": " << h.particle_count << " particles, t = " << h.time << " s";
+  if (h.omega > 0) s << " (" << h.time * h.omega / (2 * 3.141592653589793) << " orbits)";
+  s << ", step " << h.step << ", patch " << h.lx << " x " << h.ly << " m, Omega " << h.omega << " 1/s";
+  say(comm, s.str());
+  return 0;
+}
+
+}  // namespace ringpatch::run

@@ -1,0 +1,68 @@
+// src/scene/scene.cpp — parameters to Scene, with the cross-key checks.
+#include "ringpatch/scene/scene.hpp"
+
+#include <cmath>
+
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/error.hpp"
+
+namespace ringpatch {
+namespace {
+
+// Modules whose keys exist (the DESIGN.md contract) but whose code arrives with a later issue.
+void reject_unavailable(const config::Params& p, const char* name, const char* issue) {
+  if (p.boolean(name))
+    throw config_error(p.origin(name) + ": key '" + name + "' = true, but this module is not " +
+                       "available in this version of ringpatch yet (" + issue + ")");
+}
+
+}  // namespace
+
+double Scene::orbital_period() const { return constants::two_pi / omega; }
+
+Scene Scene::from(const config::Params& p) {
+  Scene s;
+  const std::string& frame = p.text("scene.frame");
+  s.frame = frame == "patch" ? Frame::patch : frame == "inertial" ? Frame::inertial : Frame::periodic;
+  s.central_gm = p.real("scene.central_gm");
+  s.orbit_radius = p.real("scene.orbit_radius");
+  s.omega = std::sqrt(s.central_gm / (s.orbit_radius * s.orbit_radius * s.orbit_radius));
+  s.omega_z = s.omega;
+  s.lx = p.real("patch.lx");
+  s.ly = p.real("patch.ly");
+  s.replicas = static_cast<int>(p.integer("patch.replicas"));
+  s.dt = p.real("run.dt");
+
+  reject_unavailable(p, "gravity.enabled", "issue 3");
+  reject_unavailable(p, "collisions.enabled", "issue 4");
+  reject_unavailable(p, "aggregates.enabled", "issue 5");
+  reject_unavailable(p, "perturber.enabled", "issue 7");
+
+  if (p.is_set("run.orbits") && p.is_set("run.t_end"))
+    throw config_error(p.origin("run.t_end") + ": run.t_end and run.orbits (" +
+                       p.origin("run.orbits") + ") both give the length of the run; keep one");
+  // Hill's equations are linearised in r/a (Perrine 2011 §1.3): a patch comparable to its orbit
+  // is not a patch.
+  if (s.frame == Frame::patch && std::max(s.lx, s.ly) > 0.01 * s.orbit_radius)
+    throw config_error(p.origin("patch.ly") + ": the patch (" + std::to_string(s.lx) + " x " +
+                       std::to_string(s.ly) + " m) must be much smaller than scene.orbit_radius "
+                       "for Hill's linearised equations; keep it below 1% of the orbit radius");
+  if (s.dt > 0.05 * s.orbital_period())
+    throw config_error(p.origin("run.dt") + ": run.dt = " + std::to_string(s.dt) +
+                       " s is more than 1/20 of an orbit (" + std::to_string(s.orbital_period()) +
+                       " s); the leapfrog would not resolve the epicycles");
+  return s;
+}
+
+std::int64_t final_step(const config::Params& p, const Scene& scene, double start_time) {
+  const double span = p.is_set("run.t_end") ? p.real("run.t_end") - start_time
+                                            : p.real("run.orbits") * scene.orbital_period();
+  if (span < 0)
+    throw config_error(p.origin("run.t_end") + ": run.t_end = " + std::to_string(p.real("run.t_end")) +
+                       " s is before the start time of the initial state (" +
+                       std::to_string(start_time) + " s)");
+  // The last step reaches or passes the end time; the tolerance keeps 2.0/0.5 from becoming 5.
+  return static_cast<std::int64_t>(std::ceil(span / scene.dt - 1e-9));
+}
+
+}  // namespace ringpatch

@@ -1,0 +1,1 @@
+# Tests (ctest labels: unit, physics, mpi, regression, validation) and kernel benchmarks.
