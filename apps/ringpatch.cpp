@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     if (comm.is_root()) app.exit(e);
     return 0;
   } catch (const CLI::ParseError& e) {
-    if (comm.is_root()) std::cerr << "ringpatch: usage error: " << e.what() << "\n" << "run 'ringpatch --help'\n";
+    if (comm.is_root()) std::cerr << "ringpatch: usage error: " << e.what() << " (see 'ringpatch --help')\n";
     return static_cast<int>(ExitCode::usage);
   }
 

@@ -1,1 +1,39 @@
 # Tests (ctest labels: unit, physics, mpi, regression, validation) and kernel benchmarks.
+# mpirun as root (CI, containers) needs these two variables; beyond 2 ranks on 2 cores, oversubscribe.
+set(RINGPATCH_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+add_library(ringpatch_test_main OBJECT tools/mpi_gtest_main.cpp)
+target_link_libraries(ringpatch_test_main PUBLIC ringpatch::ringpatch GTest::gtest)
+
+# ringpatch_gtest(NAME LABEL SOURCES... [RANKS n...]): one binary, run serially and under mpirun.
+function(ringpatch_gtest name label)
+  cmake_parse_arguments(ARG "" "" "SOURCES;RANKS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:ringpatch_test_main>)
+  target_link_libraries(${name} PRIVATE ringpatch::ringpatch GTest::gtest ringpatch_options)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "${label}" ENVIRONMENT "${RINGPATCH_MPI_ENV}")
+  foreach(np IN LISTS ARG_RANKS)
+    add_test(NAME ${name}_np${np} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:${name}>)
+    set_tests_properties(${name}_np${np} PROPERTIES LABELS "${label};mpi" ENVIRONMENT "${RINGPATCH_MPI_ENV}"
+      PROCESSORS ${np})
+  endforeach()
+endfunction()
+
+ringpatch_gtest(test_epicycles physics SOURCES physics/test_epicycles.cpp)
+ringpatch_gtest(test_params unit SOURCES unit/test_params.cpp)
+ringpatch_gtest(test_random_ring unit SOURCES unit/test_random_ring.cpp)
+ringpatch_gtest(test_boundary unit SOURCES unit/test_boundary.cpp)
+ringpatch_gtest(test_parallel unit SOURCES unit/test_parallel.cpp RANKS 2 3)
+
+# Command-line regression tests (bash + h5diff from hdf5-tools).
+function(ringpatch_script name labels)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/${name}.sh)
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}"
+    ENVIRONMENT "RINGPATCH_EXE=$<TARGET_FILE:ringpatch_app>;MPIEXEC=${MPIEXEC_EXECUTABLE};RINGPATCH_SOURCE_DIR=${PROJECT_SOURCE_DIR};${RINGPATCH_MPI_ENV}"
+    PROCESSORS 2)
+endfunction()
+ringpatch_script(ranks_bitwise "regression;mpi")
+ringpatch_script(restart_bitwise "regression;mpi")
+ringpatch_script(bad_input "regression")
+ringpatch_script(stop_resume "regression;mpi")
+ringpatch_script(cli "regression")

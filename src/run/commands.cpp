@@ -143,11 +143,12 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
     return 0;
   }
 
+  // Inputs first: a run that cannot start leaves no trace, not even an empty directory.
+  const std::string checkpoint = resolve_restart(comm, request, dir);
+  InitialState initial = make_initial_state(comm, params, scene, checkpoint);
   parallel::collective(comm, [&] {
     if (comm.is_root()) io::prepare_output_directory(dir);
   });
-  const std::string checkpoint = resolve_restart(comm, request, dir);
-  InitialState initial = make_initial_state(comm, params, scene, checkpoint);
   const bool fresh = !initial.progress;
   Simulation sim(scene, comm, std::move(initial.particles), initial.particle_count,
                  fresh ? initial.time : initial.progress->start_time,

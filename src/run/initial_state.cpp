@@ -27,7 +27,12 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
       throw config_error(params.origin("initial.source") +
                          ": initial.source = \"file\" needs initial.file");
     const std::string& path = params.text("initial.file");
-    io::StateFile f = io::read_state_file(comm, path);
+    io::StateFile f;
+    try {
+      f = io::read_state_file(comm, path);
+    } catch (const Error& e) {
+      throw Error(e.code(), params.origin("initial.file") + ": initial.file " + e.what());
+    }
     s.particles = std::move(f.particles);
     s.particle_count = f.header.particle_count;
     s.time = f.header.time;

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# A run of 2n steps equals n steps + checkpoint + restart + n steps, bit for bit, with np=1 and
+# np=2, and a restart may change the rank count (issue 2, point 8).
+source "$(dirname "$0")/lib.sh"
+n=257
+half="run.t_end=$((n * 100)).0"
+full="run.t_end=$((2 * n * 100)).0"
+rp 1 run "$tiny" --set "$full" --output "$work/straight" > "$work/straight.log" 2>&1 || fail "straight run"
+reference=$(ls "$work/straight"/snapshot_*.h5 | sort | tail -1)
+for case in "1 1" "2 2" "2 1" "1 3"; do
+  set -- $case
+  dir="$work/split_$1_$2"
+  rp "$1" run "$tiny" --set "$half" --output "$dir" > "$dir.log" 2>&1 || fail "first half on $1 ranks"
+  [ -f "$dir/checkpoint_00000.h5" ] || fail "no checkpoint after the first half ($1 ranks)"
+  rp "$2" run "$tiny" --set "$full" --output "$dir" --restart auto > "$dir.restart.log" 2>&1 ||
+    { fail "restart on $2 ranks"; cat "$dir.restart.log"; }
+  grep -q "from checkpoint" "$dir.restart.log" || fail "restart did not use the checkpoint"
+  final=$(ls "$dir"/snapshot_*.h5 | sort | tail -1)
+  same_particles "$reference" "$final" "2n steps vs n (np=$1) + restart + n (np=$2)"
+done
+# An explicit checkpoint path works too.
+dir="$work/explicit"
+rp 1 run "$tiny" --set "$half" --output "$dir" > /dev/null 2>&1
+rp 1 run "$tiny" --set "$full" --output "$dir" --restart "$dir/checkpoint_00000.h5" > /dev/null 2>&1 ||
+  fail "restart from an explicit checkpoint"
+same_particles "$reference" "$(ls "$dir"/snapshot_*.h5 | sort | tail -1)" "restart from an explicit path"
+finish
