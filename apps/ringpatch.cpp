@@ -22,12 +22,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option("params", request.params_path, "Parameter file (TOML)")->required();
   run_cmd->add_option("--set", request.overrides, "Override a parameter: section.key=value");
   run_cmd->add_option("--output", output, "Output directory (overrides output.dir)");
-  run_cmd->add_option("--restart", restart, "Continue from a checkpoint file, or 'auto' for the newest");
+  run_cmd->add_option("--restart", restart,
+                      "Continue from a checkpoint file, or 'auto' for the newest");
   run_cmd->add_flag("--dry-run", request.dry_run, "Resolve parameters and report the plan only");
 
   std::string validate_path;
   std::vector<std::string> validate_overrides;
-  auto* validate_cmd = app.add_subcommand("validate", "Check a parameter file, print the resolved set");
+  auto* validate_cmd =
+      app.add_subcommand("validate", "Check a parameter file, print the resolved set");
   validate_cmd->add_option("params", validate_path, "Parameter file (TOML)")->required();
   validate_cmd->add_option("--set", validate_overrides, "Override a parameter: section.key=value");
 
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
     if (comm.is_root()) app.exit(e);
     return 0;
   } catch (const CLI::ParseError& e) {
-    if (comm.is_root()) std::cerr << "ringpatch: usage error: " << e.what() << " (see 'ringpatch --help')\n";
+    if (comm.is_root())
+      std::cerr << "ringpatch: usage error: " << e.what() << " (see 'ringpatch --help')\n";
     return static_cast<int>(ExitCode::usage);
   }
 

@@ -74,13 +74,17 @@ void check_range(const ParamSpec& spec, const Value& value, const std::string& w
                        describe_expected(spec));
   }
   double v;
-  if (spec.type == ValueType::real) v = std::get<double>(value);
-  else if (spec.type == ValueType::integer) v = static_cast<double>(std::get<std::int64_t>(value));
-  else return;
+  if (spec.type == ValueType::real)
+    v = std::get<double>(value);
+  else if (spec.type == ValueType::integer)
+    v = static_cast<double>(std::get<std::int64_t>(value));
+  else
+    return;
   const bool below = spec.min_exclusive ? !(v > spec.min) : !(v >= spec.min);
   if (std::isnan(v) || below || v > spec.max) {
     std::ostringstream m;
-    m << where << ": key '" << spec.name() << "' = " << to_toml(value) << " is out of range: expected ";
+    m << where << ": key '" << spec.name() << "' = " << to_toml(value)
+      << " is out of range: expected ";
     if (std::isfinite(spec.min)) m << (spec.min_exclusive ? "> " : ">= ") << spec.min;
     if (std::isfinite(spec.min) && std::isfinite(spec.max)) m << " and ";
     if (std::isfinite(spec.max)) m << "<= " << spec.max;
@@ -107,16 +111,17 @@ Params Params::parse(const std::string& text, const std::string& source_name,
   try {
     root = toml::parse(std::string_view(text), std::string_view(source_name));
   } catch (const toml::parse_error& err) {
-    throw config_error(location(source_name, err.source()) + ": TOML syntax error: " +
-                       std::string(err.description()));
+    throw config_error(location(source_name, err.source()) +
+                       ": TOML syntax error: " + std::string(err.description()));
   }
   for (const auto& [section_key, section_node] : root) {
     const std::string section{section_key.str()};
     const std::string where = location(source_name, section_node.source());
     const toml::table* table = section_node.as_table();
     if (!table) {
-      throw config_error(unknown_key_message(where, section) + " (top-level keys must be inside a "
-                                                               "[section])");
+      throw config_error(unknown_key_message(where, section) +
+                         " (top-level keys must be inside a "
+                         "[section])");
     }
     for (const auto& [key, node] : *table) {
       const std::string name = section + "." + std::string(key.str());
@@ -129,8 +134,7 @@ Params Params::parse(const std::string& text, const std::string& source_name,
 
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
-    if (eq == std::string::npos)
-      throw config_error("--set " + o + ": expected section.key=value");
+    if (eq == std::string::npos) throw config_error("--set " + o + ": expected section.key=value");
     const std::string name = o.substr(0, eq), raw = o.substr(eq + 1);
     const std::string where = "--set " + name;
     const ParamSpec* spec = find_spec(name);
@@ -139,7 +143,8 @@ Params Params::parse(const std::string& text, const std::string& source_name,
     if (spec->type == ValueType::text || spec->type == ValueType::choice) {
       // Sweep scripts write --set initial.file=run3.h5 without TOML quotes; accept both.
       value = raw;
-      if (raw.size() >= 2 && raw.front() == '"' && raw.back() == '"') value = raw.substr(1, raw.size() - 2);
+      if (raw.size() >= 2 && raw.front() == '"' && raw.back() == '"')
+        value = raw.substr(1, raw.size() - 2);
     } else {
       toml::table t;
       try {
@@ -176,9 +181,15 @@ const Params::Entry& Params::entry(std::string_view name) const {
   return it->second;
 }
 
-bool Params::has(std::string_view name) const { return entry(name).value.has_value(); }
-bool Params::is_set(std::string_view name) const { return entry(name).origin != "default"; }
-std::string Params::origin(std::string_view name) const { return entry(name).origin; }
+bool Params::has(std::string_view name) const {
+  return entry(name).value.has_value();
+}
+bool Params::is_set(std::string_view name) const {
+  return entry(name).origin != "default";
+}
+std::string Params::origin(std::string_view name) const {
+  return entry(name).origin;
+}
 
 const Value& Params::value_of(std::string_view name, ValueType expected) const {
   const Entry& e = entry(name);
@@ -190,11 +201,15 @@ const Value& Params::value_of(std::string_view name, ValueType expected) const {
   return *e.value;
 }
 
-bool Params::boolean(std::string_view n) const { return std::get<bool>(value_of(n, ValueType::boolean)); }
+bool Params::boolean(std::string_view n) const {
+  return std::get<bool>(value_of(n, ValueType::boolean));
+}
 std::int64_t Params::integer(std::string_view n) const {
   return std::get<std::int64_t>(value_of(n, ValueType::integer));
 }
-double Params::real(std::string_view n) const { return std::get<double>(value_of(n, ValueType::real)); }
+double Params::real(std::string_view n) const {
+  return std::get<double>(value_of(n, ValueType::real));
+}
 const std::string& Params::text(std::string_view n) const {
   return std::get<std::string>(value_of(n, ValueType::text));
 }
@@ -218,7 +233,8 @@ std::string Params::resolved_toml() const {
       out << "\n[" << section << "]\n";
     }
     const Entry& e = entries_.at(spec.name());
-    std::string line = e.value ? spec.key + " = " + to_toml(*e.value) : "# " + spec.key + " (unset)";
+    std::string line =
+        e.value ? spec.key + " = " + to_toml(*e.value) : "# " + spec.key + " (unset)";
     if (line.size() < 36) line.resize(36, ' ');
     out << line << "  # " << (spec.unit.empty() ? "" : spec.unit + ", ") << e.origin << "\n";
   }

@@ -30,11 +30,12 @@ ParamSpec spec(std::string section, std::string key, ValueType type, std::option
 ParamSpec boolean(std::string s, std::string k, bool def, std::string help) {
   return spec(std::move(s), std::move(k), ValueType::boolean, Value{def}, "", std::move(help));
 }
-ParamSpec integer(std::string s, std::string k, std::optional<std::int64_t> def, double lo, double hi,
-                  std::string unit, std::string help) {
+ParamSpec integer(std::string s, std::string k, std::optional<std::int64_t> def, double lo,
+                  double hi, std::string unit, std::string help) {
   std::optional<Value> d;
   if (def) d = Value{*def};
-  ParamSpec p = spec(std::move(s), std::move(k), ValueType::integer, d, std::move(unit), std::move(help));
+  ParamSpec p =
+      spec(std::move(s), std::move(k), ValueType::integer, d, std::move(unit), std::move(help));
   p.min = lo;
   p.max = hi;
   return p;
@@ -43,7 +44,8 @@ ParamSpec real(std::string s, std::string k, std::optional<double> def, std::str
                double hi, bool lo_exclusive, std::string help) {
   std::optional<Value> d;
   if (def) d = Value{*def};
-  ParamSpec p = spec(std::move(s), std::move(k), ValueType::real, d, std::move(unit), std::move(help));
+  ParamSpec p =
+      spec(std::move(s), std::move(k), ValueType::real, d, std::move(unit), std::move(help));
   p.min = lo;
   p.max = hi;
   p.min_exclusive = lo_exclusive;
@@ -66,9 +68,10 @@ std::vector<ParamSpec> build_schema() {
   const bool open = false, exclusive = true;
   return {
       // [scene]
-      choice("scene", "frame", "patch", {"patch", "inertial", "periodic"},
-             "Reference frame: the rotating sliding patch with Hill's equations (Perrine 2011 "
-             "eq. 1.1), an inertial frame with no boundaries, or a periodic box without Hill terms."),
+      choice(
+          "scene", "frame", "patch", {"patch", "inertial", "periodic"},
+          "Reference frame: the rotating sliding patch with Hill's equations (Perrine 2011 "
+          "eq. 1.1), an inertial frame with no boundaries, or a periodic box without Hill terms."),
       real("scene", "central_gm", constants::saturn_gm, "m^3/s^2", 0, inf, exclusive,
            "G times the mass of the central planet (default Saturn)."),
       real("scene", "orbit_radius", 1.3653e8, "m", 0, inf, exclusive,
@@ -79,8 +82,9 @@ std::vector<ParamSpec> build_schema() {
            "Radial width of the patch (Perrine 2011 §3.1: about 4 lambda_crit in the A ring)."),
       real("patch", "ly", 880.0, "m", 0, inf, exclusive,
            "Azimuthal length of the patch (about 10 lambda_crit in the A ring)."),
-      integer("patch", "replicas", 3, 0, 3, "",
-              "Rings of sheared ghost patches around the patch for gravity (Perrine 2011 Fig. 1.1)."),
+      integer(
+          "patch", "replicas", 3, 0, 3, "",
+          "Rings of sheared ghost patches around the patch for gravity (Perrine 2011 Fig. 1.1)."),
       // [initial]
       choice("initial", "source", "random", {"random", "file"},
              "Where the initial particles come from: generated as in Perrine (2011) §3.1, or read "
@@ -115,7 +119,8 @@ std::vector<ParamSpec> build_schema() {
            "Wall-clock budget: when it is used up, every rank writes a checkpoint and the run "
            "exits with code 75 so a job script can resubmit."),
       // [gravity]
-      boolean("gravity", "enabled", false, "Self-gravity by the k-d tree (issue 3; not yet available)."),
+      boolean("gravity", "enabled", false,
+              "Self-gravity by the k-d tree (issue 3; not yet available)."),
       real("gravity", "theta", 0.5, "rad", 0, 1, open,
            "Tree opening angle (Perrine 2011 §3.1: 0.5)."),
       real("gravity", "softening", 0.0, "m", 0, inf, open, "Plummer softening length."),
@@ -169,7 +174,8 @@ std::vector<ParamSpec> build_schema() {
               "Rank 0 prints a progress line every this many steps."),
       boolean("output", "accelerations", false,
               "Add self-gravity accelerations to snapshots (with gravity)."),
-      boolean("output", "collision_log", false, "Write a log of every collision (with collisions)."),
+      boolean("output", "collision_log", false,
+              "Write a log of every collision (with collisions)."),
   };
 }
 
@@ -228,7 +234,8 @@ std::string nearest_name(std::string_view name) {
     std::size_t d = edit_distance(name, candidate);
     // A right key in the wrong section ("run.lx") is close too.
     const auto dot = name.find('.');
-    if (dot != std::string_view::npos && name.substr(dot + 1) == s.key) d = std::min<std::size_t>(d, 1);
+    if (dot != std::string_view::npos && name.substr(dot + 1) == s.key)
+      d = std::min<std::size_t>(d, 1);
     if (d < best_distance) {
       best_distance = d;
       best = candidate;
@@ -240,11 +247,16 @@ std::string nearest_name(std::string_view name) {
 
 std::string type_name(ValueType type) {
   switch (type) {
-    case ValueType::boolean: return "boolean";
-    case ValueType::integer: return "integer";
-    case ValueType::real: return "real number";
-    case ValueType::text: return "string";
-    case ValueType::choice: return "one of";
+    case ValueType::boolean:
+      return "boolean";
+    case ValueType::integer:
+      return "integer";
+    case ValueType::real:
+      return "real number";
+    case ValueType::text:
+      return "string";
+    case ValueType::choice:
+      return "one of";
   }
   return "?";
 }
@@ -282,11 +294,13 @@ std::string markdown_reference() {
     }
     std::string allowed;
     if (s.type == ValueType::choice) {
-      for (const auto& c : s.choices) allowed += (allowed.empty() ? "" : ", ") + ("`\"" + c + "\"`");
+      for (const auto& c : s.choices)
+        allowed += (allowed.empty() ? "" : ", ") + ("`\"" + c + "\"`");
     } else if (s.type == ValueType::real || s.type == ValueType::integer) {
       const bool has_lo = std::isfinite(s.min), has_hi = std::isfinite(s.max);
       auto num = [&](double v) {
-        return s.type == ValueType::integer ? std::to_string(static_cast<long long>(v)) : format_real(v);
+        return s.type == ValueType::integer ? std::to_string(static_cast<long long>(v))
+                                            : format_real(v);
       };
       if (has_lo) allowed += (s.min_exclusive ? "> " : ">= ") + num(s.min);
       if (has_hi && s.max < 1e18) allowed += (has_lo ? ", " : "") + ("<= " + num(s.max));

@@ -59,7 +59,8 @@ void ParticleStore::compact(const std::vector<bool>& keep) {
 void ParticleStore::sort_by_id() {
   std::vector<std::size_t> order(size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  std::sort(order.begin(), order.end(),
+            [this](std::size_t a, std::size_t b) { return id[a] < id[b]; });
   for_each_column([&order](auto& c) {
     auto copy = c;
     for (std::size_t i = 0; i < order.size(); ++i) c[i] = copy[order[i]];

@@ -7,8 +7,8 @@
 
 namespace ringpatch {
 
-ProgressMeter::ProgressMeter(std::uint64_t particles, std::int64_t first_step, std::int64_t final_step,
-                             double orbital_period, double dt)
+ProgressMeter::ProgressMeter(std::uint64_t particles, std::int64_t first_step,
+                             std::int64_t final_step, double orbital_period, double dt)
     : particles_(particles),
       first_step_(first_step),
       final_step_(final_step),
@@ -32,7 +32,8 @@ std::string ProgressMeter::line(std::int64_t step, double time, std::uint64_t co
   const double interval = std::chrono::duration<double>(now - last_).count();
   const auto steps = std::max<std::int64_t>(1, step - last_step_);
   const double ms_per_step = 1e3 * interval / static_cast<double>(steps);
-  const double rate = static_cast<double>(particles_) * static_cast<double>(steps) / std::max(interval, 1e-12);
+  const double rate =
+      static_cast<double>(particles_) * static_cast<double>(steps) / std::max(interval, 1e-12);
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double eta = elapsed / static_cast<double>(std::max<std::int64_t>(1, step - first_step_)) *
                      static_cast<double>(final_step_ - step);
@@ -51,16 +52,17 @@ std::string ProgressMeter::line(std::int64_t step, double time, std::uint64_t co
 
 double ProgressMeter::particle_steps_per_second(std::int64_t step) const {
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-  return static_cast<double>(particles_) * static_cast<double>(step - first_step_) / std::max(elapsed, 1e-12);
+  return static_cast<double>(particles_) * static_cast<double>(step - first_step_) /
+         std::max(elapsed, 1e-12);
 }
 
 std::string ProgressMeter::summary(std::int64_t step) const {
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   char buffer[256];
-  std::snprintf(buffer, sizeof buffer,
-                "%lld steps of %llu particles in %.3f s wall: %.4g particle-steps/s",
-                static_cast<long long>(step - first_step_), static_cast<unsigned long long>(particles_),
-                elapsed, particle_steps_per_second(step));
+  std::snprintf(
+      buffer, sizeof buffer, "%lld steps of %llu particles in %.3f s wall: %.4g particle-steps/s",
+      static_cast<long long>(step - first_step_), static_cast<unsigned long long>(particles_),
+      elapsed, particle_steps_per_second(step));
   return buffer;
 }
 

@@ -48,7 +48,8 @@ void drift(ParticleStore& p, double dt) {
 void closing_kick(ParticleStore& p, const Scene& scene, const AccelerationField& acc) {
   const double dt = scene.dt, h = 0.5 * dt;
   if (scene.has_hill_terms()) {
-    const double omega = scene.omega, omega2 = omega * omega, omegaz2 = scene.omega_z * scene.omega_z;
+    const double omega = scene.omega, omega2 = omega * omega,
+                 omegaz2 = scene.omega_z * scene.omega_z;
     auto &x = p.position[0], &z = p.position[2];
     auto &vx = p.velocity[0], &vy = p.velocity[1], &vz = p.velocity[2];
     const auto& py = p.momentum_y;

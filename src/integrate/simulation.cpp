@@ -9,8 +9,9 @@
 
 namespace ringpatch {
 
-Simulation::Simulation(const Scene& scene, const parallel::Communicator& comm, ParticleStore particles,
-                       std::uint64_t particle_count, double start_time, std::int64_t step)
+Simulation::Simulation(const Scene& scene, const parallel::Communicator& comm,
+                       ParticleStore particles, std::uint64_t particle_count, double start_time,
+                       std::int64_t step)
     : scene_(scene),
       comm_(comm),
       particles_(std::move(particles)),

@@ -23,13 +23,16 @@ void write_array_attribute(hid_t location, const std::string& name, hid_t type, 
                            hsize_t n, bool scalar) {
   Hdf5Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
   if (H5Aexists(location, name.c_str()) > 0) H5Adelete(location, name.c_str());
-  Hdf5Handle a(H5Acreate2(location, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Hdf5Handle a(H5Acreate2(location, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+               H5Aclose);
   require(a.valid() && H5Awrite(a.get(), type, data) >= 0, "cannot write attribute '" + name + "'");
 }
 
 }  // namespace
 
-void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void silence_hdf5_errors() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 bool has_link(hid_t location, const std::string& path) {
   // Checks every component, as H5Lexists requires.
@@ -81,7 +84,8 @@ std::vector<double> read_attribute_doubles(hid_t loc, const std::string& name) {
   Hdf5Handle space(H5Aget_space(a.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   std::vector<double> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
-  require(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()) >= 0, "cannot read attribute '" + name + "'");
+  require(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()) >= 0,
+          "cannot read attribute '" + name + "'");
   return v;
 }
 std::string read_attribute_string(hid_t loc, const std::string& name) {
@@ -117,7 +121,8 @@ void write_rows(hid_t group, const std::string& name, std::uint64_t total_rows, 
   const hsize_t rows = data.size() / static_cast<std::size_t>(width);
   const hsize_t start[2] = {first_row, 0}, count[2] = {rows, static_cast<hsize_t>(width)};
   Hdf5Handle memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
-  if (rows) H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  if (rows)
+    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   else {
     H5Sselect_none(file_space.get());
     H5Sselect_none(memory.get());
@@ -134,7 +139,8 @@ std::uint64_t dataset_rows(hid_t group, const std::string& name) {
   require(set.valid(), "cannot open dataset '" + name + "'");
   Hdf5Handle space(H5Dget_space(set.get()), H5Sclose);
   hsize_t dims[2] = {0, 0};
-  require(H5Sget_simple_extent_dims(space.get(), dims, nullptr) >= 1, "dataset '" + name + "' is empty");
+  require(H5Sget_simple_extent_dims(space.get(), dims, nullptr) >= 1,
+          "dataset '" + name + "' is empty");
   return dims[0];
 }
 
@@ -157,7 +163,8 @@ std::vector<T> read_rows(hid_t group, const std::string& name, int width, std::u
   T dummy{};
   const hsize_t start[2] = {first_row, 0}, count[2] = {rows, rank == 2 ? dims[1] : 1};
   Hdf5Handle memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
-  if (rows) H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  if (rows)
+    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   else {
     H5Sselect_none(file_space.get());
     H5Sselect_none(memory.get());
@@ -170,8 +177,8 @@ std::vector<T> read_rows(hid_t group, const std::string& name, int width, std::u
 
 template void write_rows<double>(hid_t, const std::string&, std::uint64_t, int, std::uint64_t,
                                  const std::vector<double>&, hid_t);
-template void write_rows<std::uint64_t>(hid_t, const std::string&, std::uint64_t, int, std::uint64_t,
-                                        const std::vector<std::uint64_t>&, hid_t);
+template void write_rows<std::uint64_t>(hid_t, const std::string&, std::uint64_t, int,
+                                        std::uint64_t, const std::vector<std::uint64_t>&, hid_t);
 template void write_rows<std::int64_t>(hid_t, const std::string&, std::uint64_t, int, std::uint64_t,
                                        const std::vector<std::int64_t>&, hid_t);
 template std::vector<double> read_rows<double>(hid_t, const std::string&, int, std::uint64_t,

@@ -20,8 +20,12 @@ std::string indexed_name(const char* prefix, std::int64_t index) {
 }
 }  // namespace
 
-std::string snapshot_name(std::int64_t index) { return indexed_name("snapshot", index); }
-std::string checkpoint_name(std::int64_t index) { return indexed_name("checkpoint", index); }
+std::string snapshot_name(std::int64_t index) {
+  return indexed_name("snapshot", index);
+}
+std::string checkpoint_name(std::int64_t index) {
+  return indexed_name("checkpoint", index);
+}
 
 void prepare_output_directory(const fs::path& dir) {
   std::error_code ec;
@@ -36,7 +40,8 @@ void prepare_output_directory(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-std::vector<std::pair<std::int64_t, fs::path>> list_indexed(const fs::path& dir, const std::string& prefix) {
+std::vector<std::pair<std::int64_t, fs::path>> list_indexed(const fs::path& dir,
+                                                            const std::string& prefix) {
   std::vector<std::pair<std::int64_t, fs::path>> out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
@@ -81,8 +86,10 @@ void write_xdmf_index(const fs::path& dir) {
     const StateHeader h = read_header(path.string());
     const std::string file = path.filename().string();
     const std::string n = std::to_string(h.particle_count);
-    auto item = [&](const char* name, const char* type, const char* number, int precision, int width) {
-      x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">\n"
+    auto item = [&](const char* name, const char* type, const char* number, int precision,
+                    int width) {
+      x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << type
+        << "\" Center=\"Node\">\n"
         << "     <DataItem Dimensions=\"" << n << (width > 1 ? " " + std::to_string(width) : "")
         << "\" NumberType=\"" << number << "\" Precision=\"" << precision << "\" Format=\"HDF\">"
         << file << ":/PartType1/" << name << "</DataItem>\n    </Attribute>\n";

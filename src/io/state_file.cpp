@@ -60,7 +60,8 @@ void write_header(hid_t file, const StateHeader& h) {
   write_attribute(g.get(), "Omega0", 0.0);
   write_attribute(g.get(), "OmegaLambda", 0.0);
   write_attribute(g.get(), "HubbleParam", 1.0);
-  for (const char* flag : {"Flag_Sfr", "Flag_Cooling", "Flag_Feedback", "Flag_StellarAge", "Flag_Metals"})
+  for (const char* flag :
+       {"Flag_Sfr", "Flag_Cooling", "Flag_Feedback", "Flag_StellarAge", "Flag_Metals"})
     write_attribute(g.get(), flag, std::int64_t{0});
 }
 
@@ -102,11 +103,15 @@ void write_aggregates(hid_t file, hid_t xfer) {
 void write_parameters(hid_t file, const config::Params& params) {
   auto g = make_group(file, "/RunParameters");
   for (const auto& [name, value] : params.values()) {
-    std::visit([&, &n = name](const auto& v) {
-      using V = std::decay_t<decltype(v)>;
-      if constexpr (std::is_same_v<V, bool>) write_attribute(g.get(), n, std::int64_t{v ? 1 : 0});
-      else write_attribute(g.get(), n, v);
-    }, value);
+    std::visit(
+        [&, &n = name](const auto& v) {
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, bool>)
+            write_attribute(g.get(), n, std::int64_t{v ? 1 : 0});
+          else
+            write_attribute(g.get(), n, v);
+        },
+        value);
   }
   write_attribute(g.get(), "parameter_file", params.source_text());
   write_attribute(g.get(), "parameter_source", params.source_name());
@@ -143,7 +148,8 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
     try {
       Hdf5Handle fapl(parallel::collective_file_access(comm), H5Pclose);
       Hdf5Handle xfer(parallel::collective_transfer(), H5Pclose);
-      Hdf5Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+      Hdf5Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
+                      H5Fclose);
       if (!file.valid()) throw std::runtime_error("cannot create the file");
       write_header(file.get(), header);
       write_units(file.get());
@@ -189,26 +195,32 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
       Hdf5Handle xfer(parallel::collective_transfer(), H5Pclose);
       Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
       if (!file.valid()) throw std::runtime_error("cannot open it as HDF5 (truncated?)");
-      if (!has_link(file.get(), "/PartType1")) throw std::runtime_error("missing group '/PartType1'");
+      if (!has_link(file.get(), "/PartType1"))
+        throw std::runtime_error("missing group '/PartType1'");
       Hdf5Handle g(H5Gopen2(file.get(), "/PartType1", H5P_DEFAULT), H5Gclose);
       const std::uint64_t n = dataset_rows(g.get(), "Coordinates");
       const auto [first, last] = parallel::id_block(n, comm.rank(), comm.size());
       const std::uint64_t rows = last - first;
       ParticleStore& p = out.particles;
       p.resize(rows);
-      deinterleave(read_rows<double>(g.get(), "Coordinates", 3, first, rows, xfer.get()), p.position);
-      deinterleave(read_rows<double>(g.get(), "Velocities", 3, first, rows, xfer.get()), p.velocity);
+      deinterleave(read_rows<double>(g.get(), "Coordinates", 3, first, rows, xfer.get()),
+                   p.position);
+      deinterleave(read_rows<double>(g.get(), "Velocities", 3, first, rows, xfer.get()),
+                   p.velocity);
       p.mass = read_rows<double>(g.get(), "Masses", 1, first, rows, xfer.get());
       p.radius = read_rows<double>(g.get(), "Radii", 1, first, rows, xfer.get());
       for (const char* name : {"Velocities", "Masses", "Radii"})
         if (dataset_rows(g.get(), name) != n)
           throw std::runtime_error(std::string("dataset '") + name + "' has " +
-                                   std::to_string(dataset_rows(g.get(), name)) + " rows but "
-                                   "Coordinates has " + std::to_string(n));
+                                   std::to_string(dataset_rows(g.get(), name)) +
+                                   " rows but "
+                                   "Coordinates has " +
+                                   std::to_string(n));
       if (has_link(g.get(), "Spins"))
         deinterleave(read_rows<double>(g.get(), "Spins", 3, first, rows, xfer.get()), p.spin);
       if (has_link(g.get(), "AggregateIDs"))
-        p.aggregate_id = read_rows<std::int64_t>(g.get(), "AggregateIDs", 1, first, rows, xfer.get());
+        p.aggregate_id =
+            read_rows<std::int64_t>(g.get(), "AggregateIDs", 1, first, rows, xfer.get());
       else
         std::fill(p.aggregate_id.begin(), p.aggregate_id.end(), -1);
       out.has_momentum_y = has_link(g.get(), "CanonicalMomentumY");
@@ -223,7 +235,8 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
       out.header.particle_count = n;
       if (has_link(file.get(), "/Header")) {
         Hdf5Handle h(H5Gopen2(file.get(), "/Header", H5P_DEFAULT), H5Gclose);
-        if (H5Aexists(h.get(), "Time") > 0) out.header.time = read_attribute_double(h.get(), "Time");
+        if (H5Aexists(h.get(), "Time") > 0)
+          out.header.time = read_attribute_double(h.get(), "Time");
         if (H5Aexists(h.get(), "Step") > 0) out.header.step = read_attribute_int(h.get(), "Step");
       }
       if (has_link(file.get(), "/Checkpoint")) {

@@ -31,7 +31,9 @@ MpiSession::MpiSession(int& argc, char**& argv) {
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
 }
 
-MpiSession::~MpiSession() { MPI_Finalize(); }
+MpiSession::~MpiSession() {
+  MPI_Finalize();
+}
 
 Communicator Communicator::world() {
   Communicator c;
@@ -91,14 +93,18 @@ void Communicator::broadcast(std::string& s, int root) const {
   std::uint64_t n = s.size();
   check(MPI_Bcast(&n, 1, MPI_UINT64_T, root, comm_of(*this)), "broadcast");
   s.resize(n);
-  if (n) check(MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, root, comm_of(*this)), "broadcast");
+  if (n)
+    check(MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, root, comm_of(*this)), "broadcast");
 }
 
 void Communicator::barrier() const {
   if (size_ > 1) check(MPI_Barrier(comm_of(*this)), "barrier");
 }
 
-void Communicator::abort(int exit_code) const { MPI_Abort(comm_of(*this), exit_code); std::abort(); }
+void Communicator::abort(int exit_code) const {
+  MPI_Abort(comm_of(*this), exit_code);
+  std::abort();
+}
 
 std::vector<std::byte> Communicator::exchange_bytes(const std::vector<std::size_t>& bytes,
                                                     const std::vector<const void*>& data) const {
@@ -156,7 +162,8 @@ void collective(const Communicator& comm, const std::function<void()>& action) {
   std::string payload = std::to_string(code) + "\n" + message;
   comm.broadcast(payload, root);
   const auto newline = payload.find('\n');
-  throw Error(static_cast<ExitCode>(std::stoi(payload.substr(0, newline))), payload.substr(newline + 1));
+  throw Error(static_cast<ExitCode>(std::stoi(payload.substr(0, newline))),
+              payload.substr(newline + 1));
 }
 
 }  // namespace ringpatch::parallel

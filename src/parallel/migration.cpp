@@ -29,9 +29,9 @@ std::vector<bool> pack(const ParticleStore& p, int self, int ranks, Destination 
 std::size_t migrate(const Communicator& comm, const OrbDecomposition& domains, ParticleStore& p) {
   if (comm.size() == 1) return 0;
   std::vector<std::vector<ParticleRecord>> outgoing;
-  const auto stays = pack(p, comm.rank(), comm.size(),
-                          [&](std::size_t i) { return domains.owner(p.position[0][i], p.position[1][i]); },
-                          outgoing);
+  const auto stays = pack(
+      p, comm.rank(), comm.size(),
+      [&](std::size_t i) { return domains.owner(p.position[0][i], p.position[1][i]); }, outgoing);
   std::size_t sent = 0;
   for (const auto& o : outgoing) sent += o.size();
   const auto received = comm.exchange(outgoing);
@@ -46,7 +46,8 @@ std::pair<std::uint64_t, std::uint64_t> id_block(std::uint64_t n_total, int rank
   return {n_total * r / P, n_total * (r + 1) / P};
 }
 
-ParticleStore gather_id_block(const Communicator& comm, const ParticleStore& p, std::uint64_t n_total) {
+ParticleStore gather_id_block(const Communicator& comm, const ParticleStore& p,
+                              std::uint64_t n_total) {
   auto rank_of_id = [&](std::uint64_t id) {
     // Inverse of id_block: the largest r with n_total * r / P <= id.
     const auto P = static_cast<std::uint64_t>(comm.size());
@@ -56,7 +57,8 @@ ParticleStore gather_id_block(const Communicator& comm, const ParticleStore& p, 
     return r;
   };
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.id[i] >= n_total) throw internal_error("particle id " + std::to_string(p.id[i]) + " >= N");
+    if (p.id[i] >= n_total)
+      throw internal_error("particle id " + std::to_string(p.id[i]) + " >= N");
   std::vector<std::vector<ParticleRecord>> outgoing(static_cast<std::size_t>(comm.size()));
   for (std::size_t i = 0; i < p.size(); ++i)
     outgoing[static_cast<std::size_t>(rank_of_id(p.id[i]))].push_back(p.record(i));

@@ -32,8 +32,10 @@ void OrbDecomposition::build(const Communicator& comm, const ParticleStore& p, c
   while (!open.empty()) {
     std::vector<Group> splitting, next;
     for (const auto& g : open) {
-      if (g.ranks == 1) nodes_[static_cast<std::size_t>(g.node)].rank = g.first_rank;
-      else splitting.push_back(g);
+      if (g.ranks == 1)
+        nodes_[static_cast<std::size_t>(g.node)].rank = g.first_rank;
+      else
+        splitting.push_back(g);
     }
     if (splitting.empty()) break;
     const std::size_t n = splitting.size();
@@ -81,7 +83,8 @@ void OrbDecomposition::build(const Communicator& comm, const ParticleStore& p, c
       below_box.hi[axis[g]] = cut[g];
       above_box.lo[axis[g]] = cut[g];
       next.push_back({node.below, parent.first_rank, left_ranks, below_box});
-      next.push_back({node.above, parent.first_rank + left_ranks, parent.ranks - left_ranks, above_box});
+      next.push_back(
+          {node.above, parent.first_rank + left_ranks, parent.ranks - left_ranks, above_box});
       nodes_[static_cast<std::size_t>(parent.node)] = node;
     }
     open = std::move(next);

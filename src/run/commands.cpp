@@ -74,8 +74,8 @@ class OutputWriter {
                                              params_.real("output.snapshot_every"), t + tolerance);
     }
     if (t + tolerance >= progress.next_checkpoint_time) {
-      progress.next_checkpoint_time = next_due(progress.next_checkpoint_time,
-                                               params_.real("output.checkpoint_every"), t + tolerance);
+      progress.next_checkpoint_time = next_due(
+          progress.next_checkpoint_time, params_.real("output.checkpoint_every"), t + tolerance);
       checkpoint(sim);
     }
   }
@@ -130,15 +130,18 @@ config::Params load_params(const parallel::Communicator& comm, const std::string
 int run(const parallel::Communicator& comm, const RunRequest& request) {
   const config::Params params = load_params(comm, request.params_path, request.overrides);
   const Scene scene = Scene::from(params);
-  const fs::path dir = request.output_dir ? fs::path(*request.output_dir) : fs::path(params.text("output.dir"));
+  const fs::path dir =
+      request.output_dir ? fs::path(*request.output_dir) : fs::path(params.text("output.dir"));
 
   if (request.dry_run) {
     if (params.text("initial.source") == "random") {
       const auto spec = RandomRingSpec::from(params);
       say(comm, "dry run: " + std::to_string(spec.particle_count(scene)) + " particles (random), " +
-                    std::to_string(final_step(params, scene, 0.0)) + " steps, output to " + dir.string());
+                    std::to_string(final_step(params, scene, 0.0)) + " steps, output to " +
+                    dir.string());
     } else {
-      say(comm, "dry run: particles from " + params.text("initial.file") + ", output to " + dir.string());
+      say(comm,
+          "dry run: particles from " + params.text("initial.file") + ", output to " + dir.string());
     }
     return 0;
   }
@@ -151,14 +154,15 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   });
   const bool fresh = !initial.progress;
   Simulation sim(scene, comm, std::move(initial.particles), initial.particle_count,
-                 fresh ? initial.time : initial.progress->start_time,
-                 fresh ? 0 : initial.step);
+                 fresh ? initial.time : initial.progress->start_time, fresh ? 0 : initial.step);
   if (fresh && scene.has_boundaries()) ShearedBoundary(scene).wrap(sim.particles(), sim.time());
   sim.rebalance();
 
   const std::int64_t last_step = final_step(params, scene, sim.start_time());
-  say(comm, "ringpatch " + std::string(scene.frame == Frame::patch ? "patch" :
-                                       scene.frame == Frame::inertial ? "inertial" : "periodic") +
+  say(comm, "ringpatch " +
+                std::string(scene.frame == Frame::patch      ? "patch"
+                            : scene.frame == Frame::inertial ? "inertial"
+                                                             : "periodic") +
                 " frame, " + std::to_string(sim.particle_count()) + " particles from " +
                 initial.origin + ", " + std::to_string(comm.size()) + " rank(s), steps " +
                 std::to_string(sim.step()) + " -> " + std::to_string(last_step) + ", output " +
@@ -167,7 +171,8 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   OutputWriter out(comm, dir, params, scene);
   if (fresh) {
     out.progress.start_time = sim.start_time();
-    out.progress.next_snapshot_time = next_due(sim.time(), params.real("output.snapshot_every"), sim.time());
+    out.progress.next_snapshot_time =
+        next_due(sim.time(), params.real("output.snapshot_every"), sim.time());
     out.progress.next_checkpoint_time =
         next_due(sim.time(), params.real("output.checkpoint_every"), sim.time());
     out.snapshot(sim);  // snapshot_00000: the initial state
@@ -176,7 +181,8 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   }
 
   StopMonitor monitor(dir, params.real("run.max_wall_seconds"));
-  ProgressMeter meter(sim.particle_count(), sim.step(), last_step, scene.orbital_period(), scene.dt);
+  ProgressMeter meter(sim.particle_count(), sim.step(), last_step, scene.orbital_period(),
+                      scene.dt);
   const std::int64_t log_every = params.integer("output.log_every");
   while (sim.step() < last_step) {
     const StepStats stats = sim.advance();
@@ -185,20 +191,22 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
       say(comm, meter.line(sim.step(), sim.time(), stats.collisions, stats.aggregates));
     const StopReason reason = monitor.poll(comm);
     if (reason != StopReason::none && sim.step() < last_step) {
-      const std::string path = out.last_checkpoint_step() == sim.step()
-                                   ? (dir / io::checkpoint_name(out.progress.next_checkpoint_index - 1)).string()
-                                   : out.checkpoint(sim);
+      const std::string path =
+          out.last_checkpoint_step() == sim.step()
+              ? (dir / io::checkpoint_name(out.progress.next_checkpoint_index - 1)).string()
+              : out.checkpoint(sim);
       monitor.acknowledge(reason);
       say(comm, describe(reason) + " at step " + std::to_string(sim.step()) + ": checkpoint " +
                     path + "; continue with --restart auto");
       return static_cast<int>(ExitCode::stopped);
     }
   }
+  const std::string timing = meter.summary(sim.step());  // the loop alone, before final output
   if (out.last_snapshot_step() != sim.step() && (sim.step() > 0 || !fresh)) out.snapshot(sim);
   // A final checkpoint lets the run be extended (run.orbits = 0 writes only the initial snapshot).
   if (last_step > 0 && out.last_checkpoint_step() != sim.step()) out.checkpoint(sim);
-  say(comm, "done: " + meter.summary(sim.step()) + "; " +
-                std::to_string(out.progress.next_snapshot_index) + " snapshot(s) in " + dir.string());
+  say(comm, "done: " + timing + "; " + std::to_string(out.progress.next_snapshot_index) +
+                " snapshot(s) in " + dir.string());
   return 0;
 }
 
@@ -222,10 +230,11 @@ int list_params(const parallel::Communicator& comm, bool markdown) {
   }
   std::ostringstream s;
   for (const auto& spec : config::schema()) {
-    s << spec.name() << "  (" << (spec.type == config::ValueType::choice ? "string" : config::type_name(spec.type))
+    s << spec.name() << "  ("
+      << (spec.type == config::ValueType::choice ? "string" : config::type_name(spec.type))
       << (spec.unit.empty() ? "" : ", " + spec.unit) << ")  default "
-      << (spec.default_value ? config::to_toml(*spec.default_value) : "(unset)") << "\n    " << spec.help
-      << "\n";
+      << (spec.default_value ? config::to_toml(*spec.default_value) : "(unset)") << "\n    "
+      << spec.help << "\n";
   }
   if (comm.is_root()) std::cout << s.str();
   return 0;
@@ -241,7 +250,8 @@ int info(const parallel::Communicator& comm, const std::string& snapshot) {
   std::ostringstream s;
   s << snapshot << ": " << h.particle_count << " particles, t = " << h.time << " s";
   if (h.omega > 0) s << " (" << h.time * h.omega / (2 * 3.141592653589793) << " orbits)";
-  s << ", step " << h.step << ", patch " << h.lx << " x " << h.ly << " m, Omega " << h.omega << " 1/s";
+  s << ", step " << h.step << ", patch " << h.lx << " x " << h.ly << " m, Omega " << h.omega
+    << " 1/s";
   say(comm, s.str());
   return 0;
 }

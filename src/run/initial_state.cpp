@@ -12,7 +12,8 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
   if (!checkpoint.empty()) {
     io::StateFile f = io::read_state_file(comm, checkpoint);
     if (!f.progress || !f.has_momentum_y)
-      throw input_error("'" + checkpoint + "' is not a checkpoint (no /Checkpoint group); "
+      throw input_error("'" + checkpoint +
+                        "' is not a checkpoint (no /Checkpoint group); "
                         "use it as initial.file instead");
     s.particles = std::move(f.particles);
     s.particle_count = f.header.particle_count;

@@ -8,16 +8,22 @@ namespace {
 
 volatile std::sig_atomic_t signal_received = 0;
 
-extern "C" void on_stop_signal(int signal_number) { signal_received = signal_number; }
+extern "C" void on_stop_signal(int signal_number) {
+  signal_received = signal_number;
+}
 
 }  // namespace
 
 std::string describe(StopReason reason) {
   switch (reason) {
-    case StopReason::none: return "not stopped";
-    case StopReason::signal: return "stopped by signal " + std::to_string(signal_received);
-    case StopReason::stop_file: return "stopped by the STOP file";
-    case StopReason::wall_clock: return "stopped at run.max_wall_seconds";
+    case StopReason::none:
+      return "not stopped";
+    case StopReason::signal:
+      return "stopped by signal " + std::to_string(signal_received);
+    case StopReason::stop_file:
+      return "stopped by the STOP file";
+    case StopReason::wall_clock:
+      return "stopped at run.max_wall_seconds";
   }
   return "stopped";
 }
@@ -39,8 +45,10 @@ StopReason StopMonitor::poll(const parallel::Communicator& comm) const {
     std::error_code ec;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-    if (std::filesystem::exists(stop_file_, ec)) local = StopReason::stop_file;
-    else if (elapsed > max_wall_seconds_) local = StopReason::wall_clock;
+    if (std::filesystem::exists(stop_file_, ec))
+      local = StopReason::stop_file;
+    else if (elapsed > max_wall_seconds_)
+      local = StopReason::wall_clock;
   }
   return static_cast<StopReason>(comm.max(static_cast<std::int64_t>(local)));
 }

@@ -59,10 +59,12 @@ class PlacementGrid {
 
  private:
   long cell_x(double x) const {
-    return std::clamp<long>(static_cast<long>((x / lx_ + 0.5) * static_cast<double>(nx_)), 0, nx_ - 1);
+    return std::clamp<long>(static_cast<long>((x / lx_ + 0.5) * static_cast<double>(nx_)), 0,
+                            nx_ - 1);
   }
   long cell_y(double y) const {
-    return std::clamp<long>(static_cast<long>((y / ly_ + 0.5) * static_cast<double>(ny_)), 0, ny_ - 1);
+    return std::clamp<long>(static_cast<long>((y / ly_ + 0.5) * static_cast<double>(ny_)), 0,
+                            ny_ - 1);
   }
   double lx_, ly_;
   bool periodic_;
@@ -80,7 +82,8 @@ double RandomRingSpec::mean_mass() const {
 }
 
 std::uint64_t RandomRingSpec::particle_count(const Scene& scene) const {
-  return static_cast<std::uint64_t>(std::llround(surface_density * scene.lx * scene.ly / mean_mass()));
+  return static_cast<std::uint64_t>(
+      std::llround(surface_density * scene.lx * scene.ly / mean_mass()));
 }
 
 double RandomRingSpec::radius_for(double u) const {
@@ -96,17 +99,20 @@ RandomRingSpec RandomRingSpec::from(const config::Params& p) {
   const bool poly = p.is_set("initial.radius_min") || p.is_set("initial.radius_max");
   if (poly) {
     if (p.is_set("initial.radius"))
-      throw config_error(p.origin("initial.radius") + ": initial.radius (monodisperse) and "
+      throw config_error(p.origin("initial.radius") +
+                         ": initial.radius (monodisperse) and "
                          "initial.radius_min/radius_max (polydisperse) contradict; keep one");
     if (!p.is_set("initial.radius_min") || !p.is_set("initial.radius_max"))
-      throw config_error(std::string(p.is_set("initial.radius_min") ? p.origin("initial.radius_min")
-                                                                   : p.origin("initial.radius_max")) +
+      throw config_error(std::string(p.is_set("initial.radius_min")
+                                         ? p.origin("initial.radius_min")
+                                         : p.origin("initial.radius_max")) +
                          ": a polydisperse population needs both initial.radius_min and "
                          "initial.radius_max");
     s.radius_min = p.real("initial.radius_min");
     s.radius_max = p.real("initial.radius_max");
     if (!(s.radius_min < s.radius_max))
-      throw config_error(p.origin("initial.radius_max") + ": initial.radius_max must exceed "
+      throw config_error(p.origin("initial.radius_max") +
+                         ": initial.radius_max must exceed "
                          "initial.radius_min");
   } else {
     s.radius_min = s.radius_max = p.real("initial.radius");
@@ -141,9 +147,10 @@ ParticleStore generate_random_ring(const Scene& scene, const RandomRingSpec& spe
       if (!grid.overlaps(p, r.position[0], r.position[1], r.position[2], r.radius)) break;
     }
     if (attempt == max_attempts) {
-      const double filling = static_cast<double>(n) * spec.mean_mass() / spec.density / (scene.lx * scene.ly * spec.thickness);
-      throw config_error("initial conditions: could not place particle " + std::to_string(i) + " of " +
-                         std::to_string(n) + " without overlap (volume filling factor " +
+      const double filling = static_cast<double>(n) * spec.mean_mass() / spec.density /
+                             (scene.lx * scene.ly * spec.thickness);
+      throw config_error("initial conditions: could not place particle " + std::to_string(i) +
+                         " of " + std::to_string(n) + " without overlap (volume filling factor " +
                          std::to_string(filling) + "); increase initial.thickness");
     }
     // Perrine (2011) §3.1: uniform in +-2 Omega R (x, y) and +-Omega R (z), plus the shear.

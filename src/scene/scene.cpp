@@ -18,12 +18,16 @@ void reject_unavailable(const config::Params& p, const char* name, const char* i
 
 }  // namespace
 
-double Scene::orbital_period() const { return constants::two_pi / omega; }
+double Scene::orbital_period() const {
+  return constants::two_pi / omega;
+}
 
 Scene Scene::from(const config::Params& p) {
   Scene s;
   const std::string& frame = p.text("scene.frame");
-  s.frame = frame == "patch" ? Frame::patch : frame == "inertial" ? Frame::inertial : Frame::periodic;
+  s.frame = frame == "patch"      ? Frame::patch
+            : frame == "inertial" ? Frame::inertial
+                                  : Frame::periodic;
   s.central_gm = p.real("scene.central_gm");
   s.orbit_radius = p.real("scene.orbit_radius");
   s.omega = std::sqrt(s.central_gm / (s.orbit_radius * s.orbit_radius * s.orbit_radius));
@@ -45,7 +49,8 @@ Scene Scene::from(const config::Params& p) {
   // is not a patch.
   if (s.frame == Frame::patch && std::max(s.lx, s.ly) > 0.01 * s.orbit_radius)
     throw config_error(p.origin("patch.ly") + ": the patch (" + std::to_string(s.lx) + " x " +
-                       std::to_string(s.ly) + " m) must be much smaller than scene.orbit_radius "
+                       std::to_string(s.ly) +
+                       " m) must be much smaller than scene.orbit_radius "
                        "for Hill's linearised equations; keep it below 1% of the orbit radius");
   if (s.dt > 0.05 * s.orbital_period())
     throw config_error(p.origin("run.dt") + ": run.dt = " + std::to_string(s.dt) +
@@ -58,9 +63,9 @@ std::int64_t final_step(const config::Params& p, const Scene& scene, double star
   const double span = p.is_set("run.t_end") ? p.real("run.t_end") - start_time
                                             : p.real("run.orbits") * scene.orbital_period();
   if (span < 0)
-    throw config_error(p.origin("run.t_end") + ": run.t_end = " + std::to_string(p.real("run.t_end")) +
-                       " s is before the start time of the initial state (" +
-                       std::to_string(start_time) + " s)");
+    throw config_error(
+        p.origin("run.t_end") + ": run.t_end = " + std::to_string(p.real("run.t_end")) +
+        " s is before the start time of the initial state (" + std::to_string(start_time) + " s)");
   // The last step reaches or passes the end time; the tolerance keeps 2.0/0.5 from becoming 5.
   return static_cast<std::int64_t>(std::ceil(span / scene.dt - 1e-9));
 }

@@ -11,8 +11,10 @@ namespace {
 double box_index(double x, double length) {
   double k = std::floor((x + 0.5 * length) / length);
   const double inside = x - k * length;
-  if (inside >= 0.5 * length) k += 1;
-  else if (inside < -0.5 * length) k -= 1;
+  if (inside >= 0.5 * length)
+    k += 1;
+  else if (inside < -0.5 * length)
+    k -= 1;
   return k;
 }
 

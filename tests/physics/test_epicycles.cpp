@@ -64,11 +64,14 @@ ParticleStore one_particle(const State6& s, double omega) {
 double jacobi_energy(const ParticleStore& p, double omega) {
   const double vx = p.velocity[0][0], vy = p.velocity[1][0], vz = p.velocity[2][0];
   const double x = p.position[0][0], z = p.position[2][0];
-  return 0.5 * (vx * vx + vy * vy + vz * vz) - 1.5 * omega * omega * x * x + 0.5 * omega * omega * z * z;
+  return 0.5 * (vx * vx + vy * vy + vz * vz) - 1.5 * omega * omega * x * x +
+         0.5 * omega * omega * z * z;
 }
 
 // Frequency of the Stormer-Verlet map for x'' = -Omega^2 x: sin(w dt / 2) = Omega dt / 2.
-double leapfrog_frequency(double omega, double dt) { return 2.0 / dt * std::asin(0.5 * omega * dt); }
+double leapfrog_frequency(double omega, double dt) {
+  return 2.0 / dt * std::asin(0.5 * omega * dt);
+}
 
 class Epicycles : public ::testing::Test {
  protected:
@@ -91,7 +94,8 @@ TEST_F(Epicycles, FollowHillsAnalyticSolutionWithinThePhaseErrorOfTheScheme) {
   const double py0 = s0.vy + 2 * omega * s0.x;
   const double e0 = jacobi_energy(sim.particles(), omega);
 
-  // Exact discrete solution of the x and z oscillators (the map is linear: x_n = x_g + C cos n theta
+  // Exact discrete solution of the x and z oscillators (the map is linear: x_n = x_g + C cos n
+  // theta
   // + D sin n theta), from the first step.
   const double x_guide = 2 * py0 / omega, theta = leapfrog_frequency(omega, dt) * dt;
   double cx = s0.x - x_guide, dx = 0, cz = s0.z, dz = 0;
@@ -129,9 +133,11 @@ TEST_F(Epicycles, FollowHillsAnalyticSolutionWithinThePhaseErrorOfTheScheme) {
   // The positions are the Stormer-Verlet solution to round-off: 10^4 steps of ~eps each.
   EXPECT_LT(worst_discrete, 1e4 * 16 * eps);
   // P_y: no azimuthal force, so only round-off of P_y = v_y + 2 Omega x each step.
-  EXPECT_LT(worst_py, 1e4 * 4 * eps * (std::abs(py0) + 2 * omega * (std::abs(x_guide) + amplitude_x)));
+  EXPECT_LT(worst_py,
+            1e4 * 4 * eps * (std::abs(py0) + 2 * omega * (std::abs(x_guide) + amplitude_x)));
   // E_J: bounded at O((Omega dt)^2) of the epicyclic energy, and no secular growth.
-  const double epicyclic_energy = 0.5 * omega * omega * (amplitude_x * amplitude_x + amplitude_z * amplitude_z);
+  const double epicyclic_energy =
+      0.5 * omega * omega * (amplitude_x * amplitude_x + amplitude_z * amplitude_z);
   EXPECT_LT(energy_early, std::pow(omega * dt, 2) * epicyclic_energy);
   EXPECT_LT(energy_late, 1.05 * energy_early + 1e3 * eps * std::abs(e0));
   EXPECT_GT(energy_early, 0.0);
@@ -168,7 +174,8 @@ TEST_F(Epicycles, CrossingTheShearedBoundaryKeepsTheGuidingCentre) {
     worst_guide = std::max(worst_guide, std::abs(shift - k) * lx);
     if (k != box) ++box_changes;
     box = k;
-    // Unwrapped, the particle is on its analytic epicycle: image of box k at (x + k lx, y - k s(t)).
+    // Unwrapped, the particle is on its analytic epicycle: image of box k at (x + k lx, y - k
+    // s(t)).
     const State6 a = hill_solution(s0, omega, t);
     const double xu = p.position[0][0] + k * lx;
     double dy = std::remainder(p.position[1][0] - k * boundary.shear_offset(t) - a.y, ly);
@@ -233,8 +240,10 @@ TEST_F(Epicycles, InertialFrameIsExactForConstantForce) {
   for (int n = 0; n < 200; ++n) sim.advance();
   const double t = sim.time();
   // Leapfrog integrates a constant force exactly: x = x0 + v0 t + a t^2 / 2.
-  EXPECT_NEAR(sim.particles().position[0][0], s0.x + s0.vx * t + 0.5 * a[0] * t * t, 1e-12 * (1 + a[0] * t * t));
-  EXPECT_NEAR(sim.particles().position[1][0], s0.y + s0.vy * t + 0.5 * a[1] * t * t, 1e-12 * (1 + std::abs(a[1]) * t * t));
+  EXPECT_NEAR(sim.particles().position[0][0], s0.x + s0.vx * t + 0.5 * a[0] * t * t,
+              1e-12 * (1 + a[0] * t * t));
+  EXPECT_NEAR(sim.particles().position[1][0], s0.y + s0.vy * t + 0.5 * a[1] * t * t,
+              1e-12 * (1 + std::abs(a[1]) * t * t));
   EXPECT_NEAR(sim.particles().position[2][0], s0.z + s0.vz * t, 1e-12 * (1 + t));
   EXPECT_NEAR(sim.particles().velocity[0][0], s0.vx + a[0] * t, 1e-14 * (1 + t));
 }

@@ -63,7 +63,8 @@ TEST(ShearedBoundary, EdgeValuesEndInsideTheHalfOpenPatch) {
 }
 
 TEST(ShearedBoundary, PeriodicBoxHasNoShear) {
-  const Scene s = Scene::from(config::Params::parse("[scene]\nframe = \"periodic\"\n[patch]\nlx = 100.0\n", "t"));
+  const Scene s = Scene::from(
+      config::Params::parse("[scene]\nframe = \"periodic\"\n[patch]\nlx = 100.0\n", "t"));
   ParticleStore p = at(51.0, 0.0, 0.5, s.omega);
   ShearedBoundary(s).wrap(p, 1e5);
   EXPECT_DOUBLE_EQ(p.position[0][0], -49.0);

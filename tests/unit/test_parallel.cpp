@@ -37,12 +37,14 @@ TEST(Parallel, OrbBalancesCountsAndMigrationDeliversToOwners) {
   orb.build(comm, p, Box2{{-50, -200}, {50, 200}});
   migrate(comm, orb, p);
   EXPECT_EQ(comm.sum(static_cast<std::uint64_t>(p.size())), n);
-  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(orb.owner(p.position[0][i], p.position[1][i]), comm.rank());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    EXPECT_EQ(orb.owner(p.position[0][i], p.position[1][i]), comm.rank());
   // Equal shares to within one particle per cut level.
   const double share = static_cast<double>(n) / comm.size();
   EXPECT_NEAR(static_cast<double>(p.size()), share, 4.0);
   // Records survive the trip intact.
-  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p.velocity[0][i], static_cast<double>(p.id[i]));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    EXPECT_EQ(p.velocity[0][i], static_cast<double>(p.id[i]));
 }
 
 TEST(Parallel, GatherIdBlockGivesContiguousSortedBlocks) {

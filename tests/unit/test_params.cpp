@@ -25,7 +25,8 @@ std::string config_message(F&& f) {
 
 TEST(Params, DefaultsExistForEveryKeyWithADefault) {
   const Params p = Params::defaults();
-  for (const auto& spec : schema()) EXPECT_EQ(p.has(spec.name()), spec.default_value.has_value()) << spec.name();
+  for (const auto& spec : schema())
+    EXPECT_EQ(p.has(spec.name()), spec.default_value.has_value()) << spec.name();
   EXPECT_DOUBLE_EQ(p.real("run.dt"), 5.0);
   EXPECT_EQ(p.text("scene.frame"), "patch");
 }
@@ -40,7 +41,8 @@ TEST(Params, ReadsTomlWithOrigins) {
 }
 
 TEST(Params, UnknownKeySuggestsTheNearestAndNamesTheLine) {
-  const std::string m = config_message([] { Params::parse("[patch]\nlx = 1\nlyy = 2\n", "b.toml"); });
+  const std::string m =
+      config_message([] { Params::parse("[patch]\nlx = 1\nlyy = 2\n", "b.toml"); });
   EXPECT_NE(m.find("b.toml:3"), std::string::npos) << m;
   EXPECT_NE(m.find("'patch.lyy'"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'patch.ly'?"), std::string::npos) << m;
@@ -49,28 +51,34 @@ TEST(Params, UnknownKeySuggestsTheNearestAndNamesTheLine) {
 }
 
 TEST(Params, WrongTypeAndRangeAreExplained) {
-  const std::string type = config_message([] { Params::parse("[run]\ndt = \"fast\"\n", "d.toml"); });
+  const std::string type =
+      config_message([] { Params::parse("[run]\ndt = \"fast\"\n", "d.toml"); });
   EXPECT_NE(type.find("d.toml:2"), std::string::npos) << type;
   EXPECT_NE(type.find("expects a real number (s)"), std::string::npos) << type;
-  const std::string negative = config_message([] { Params::parse("[run]\ndt = -5.0\n", "e.toml"); });
+  const std::string negative =
+      config_message([] { Params::parse("[run]\ndt = -5.0\n", "e.toml"); });
   EXPECT_NE(negative.find("out of range"), std::string::npos) << negative;
   EXPECT_NE(negative.find("> 0"), std::string::npos) << negative;
-  const std::string choice = config_message([] { Params::parse("[scene]\nframe = \"box\"\n", "f.toml"); });
+  const std::string choice =
+      config_message([] { Params::parse("[scene]\nframe = \"box\"\n", "f.toml"); });
   EXPECT_NE(choice.find("\"patch\""), std::string::npos) << choice;
   const std::string syntax = config_message([] { Params::parse("[run\ndt = 1\n", "g.toml"); });
   EXPECT_NE(syntax.find("g.toml:1"), std::string::npos) << syntax;
 }
 
 TEST(Params, SetOverridesTheFile) {
-  const Params p = Params::parse("[run]\ndt = 2.0\n", "h.toml",
-                                 {"run.dt=4.5", "initial.source=file", "initial.file=\"x.h5\"", "gravity.theta=0.7"});
+  const Params p = Params::parse(
+      "[run]\ndt = 2.0\n", "h.toml",
+      {"run.dt=4.5", "initial.source=file", "initial.file=\"x.h5\"", "gravity.theta=0.7"});
   EXPECT_DOUBLE_EQ(p.real("run.dt"), 4.5);
   EXPECT_EQ(p.origin("run.dt"), "--set run.dt");
   EXPECT_EQ(p.text("initial.file"), "x.h5");
   EXPECT_EQ(p.text("initial.source"), "file");
-  EXPECT_NE(config_message([] { Params::parse("", "i", {"run.dtt=1"}); }).find("did you mean 'run.dt'?"),
+  EXPECT_NE(
+      config_message([] { Params::parse("", "i", {"run.dtt=1"}); }).find("did you mean 'run.dt'?"),
+      std::string::npos);
+  EXPECT_NE(config_message([] { Params::parse("", "i", {"run.dt=abc"}); }).find("run.dt"),
             std::string::npos);
-  EXPECT_NE(config_message([] { Params::parse("", "i", {"run.dt=abc"}); }).find("run.dt"), std::string::npos);
   EXPECT_NE(config_message([] { Params::parse("", "i", {"run.dt"}); }).find("section.key=value"),
             std::string::npos);
 }
@@ -81,25 +89,32 @@ TEST(Params, InfinityIsAValidStrength) {
 }
 
 TEST(Params, ContradictionsAreConfigErrors) {
-  EXPECT_NE(config_message([] { Scene::from(Params::parse("[run]\norbits = 1\nt_end = 5.0\n", "k.toml")); })
-                .find("keep one"),
+  EXPECT_NE(config_message([] {
+              Scene::from(Params::parse("[run]\norbits = 1\nt_end = 5.0\n", "k.toml"));
+            }).find("keep one"),
             std::string::npos);
   EXPECT_NE(config_message([] {
-              RandomRingSpec::from(Params::parse("[initial]\nradius = 1\nradius_min = 0.8\nradius_max = 1.2\n", "l"));
+              RandomRingSpec::from(Params::parse(
+                  "[initial]\nradius = 1\nradius_min = 0.8\nradius_max = 1.2\n", "l"));
             }).find("contradict"),
             std::string::npos);
-  EXPECT_NE(config_message([] { RandomRingSpec::from(Params::parse("[initial]\nradius_min = 0.8\n", "m")); })
-                .find("needs both"),
+  EXPECT_NE(config_message([] {
+              RandomRingSpec::from(Params::parse("[initial]\nradius_min = 0.8\n", "m"));
+            }).find("needs both"),
             std::string::npos);
-  EXPECT_NE(config_message([] { Scene::from(Params::parse("[gravity]\nenabled = true\n", "n.toml")); })
-                .find("not available"),
+  EXPECT_NE(config_message([] {
+              Scene::from(Params::parse("[gravity]\nenabled = true\n", "n.toml"));
+            }).find("not available"),
             std::string::npos);
-  EXPECT_NE(config_message([] { Scene::from(Params::parse("[run]\ndt = 5000.0\n", "o.toml")); }).find("1/20"),
+  EXPECT_NE(config_message([] {
+              Scene::from(Params::parse("[run]\ndt = 5000.0\n", "o.toml"));
+            }).find("1/20"),
             std::string::npos);
 }
 
 TEST(Params, ResolvedSetReadsBackToTheSameValues) {
-  const Params p = Params::parse("[patch]\nlx = 123.25\n[initial]\nradius_min = 0.8\nradius_max = 1.2\n", "p");
+  const Params p =
+      Params::parse("[patch]\nlx = 123.25\n[initial]\nradius_min = 0.8\nradius_max = 1.2\n", "p");
   const Params q = Params::parse(p.resolved_toml(), "resolved");
   const auto original = p.values(), reread = q.values();
   ASSERT_EQ(original.size(), reread.size());
@@ -113,7 +128,8 @@ TEST(Params, ResolvedSetReadsBackToTheSameValues) {
 
 TEST(Schema, MarkdownListsEveryKey) {
   const std::string md = markdown_reference();
-  for (const auto& spec : schema()) EXPECT_NE(md.find("| `" + spec.key + "` |"), std::string::npos) << spec.name();
+  for (const auto& spec : schema())
+    EXPECT_NE(md.find("| `" + spec.key + "` |"), std::string::npos) << spec.name();
 }
 
 }  // namespace

@@ -35,7 +35,8 @@ void expect_no_overlaps(const ParticleStore& p, const Scene& s) {
 }
 
 TEST(RandomRing, MonodisperseCountMatchesSurfaceDensity) {
-  const auto [scene, spec] = make("[initial]\nsurface_density = 500.0\nradius = 1.0\ndensity = 500.0\n");
+  const auto [scene, spec] =
+      make("[initial]\nsurface_density = 500.0\nradius = 1.0\ndensity = 500.0\n");
   const ParticleStore p = generate_random_ring(scene, spec);
   const double m = 4.0 / 3.0 * constants::pi * 500.0;
   EXPECT_EQ(p.size(), static_cast<std::size_t>(std::llround(500.0 * 60.0 * 150.0 / m)));
@@ -70,7 +71,8 @@ TEST(RandomRing, VelocitiesAndPositionsWithinTheirBounds) {
 }
 
 TEST(RandomRing, PolydisperseFollowsThePowerLaw) {
-  const auto [scene, spec] = make("[initial]\nradius_min = 0.8\nradius_max = 1.2\nsize_slope = -3.0\n");
+  const auto [scene, spec] =
+      make("[initial]\nradius_min = 0.8\nradius_max = 1.2\nsize_slope = -3.0\n");
   // <m> analytic for n(R) ~ R^-3 on [0.8, 1.2]: (4/3) pi rho * int R^0 / int R^-3.
   const double mean_r3 = (1.2 - 0.8) / ((std::pow(0.8, -2) - std::pow(1.2, -2)) / 2);
   EXPECT_NEAR(spec.mean_mass(), 4.0 / 3.0 * constants::pi * 500.0 * mean_r3, 1e-9);

@@ -21,8 +21,8 @@ class Params {
   // The defaults only (for tests and tools).
   static Params defaults() { return parse("", "<defaults>"); }
 
-  bool has(std::string_view name) const;        // a value exists (set or defaulted)
-  bool is_set(std::string_view name) const;     // given by the user
+  bool has(std::string_view name) const;            // a value exists (set or defaulted)
+  bool is_set(std::string_view name) const;         // given by the user
   std::string origin(std::string_view name) const;  // "demo.toml:12", "--set", "default"
 
   bool boolean(std::string_view name) const;

@@ -6,7 +6,7 @@
 namespace ringpatch::constants {
 
 inline constexpr double gravitational_constant = 6.67430e-11;  // m^3 kg^-1 s^-2 (CODATA 2018)
-inline constexpr double saturn_gm = 3.7931187e16;                // m^3 s^-2 (Jacobson et al. 2006)
+inline constexpr double saturn_gm = 3.7931187e16;              // m^3 s^-2 (Jacobson et al. 2006)
 inline constexpr double pi = std::numbers::pi;
 inline constexpr double two_pi = 2.0 * std::numbers::pi;
 

@@ -10,12 +10,12 @@ namespace ringpatch {
 
 enum class ExitCode : int {
   ok = 0,
-  usage = 64,       // bad command line
-  no_input = 66,    // an input file is missing or unreadable
-  internal = 70,    // a bug: an invariant broke
-  io = 74,          // an output could not be written
-  stopped = 75,     // stopped by signal / STOP file / wall-clock limit after a checkpoint
-  config = 78,      // bad configuration
+  usage = 64,     // bad command line
+  no_input = 66,  // an input file is missing or unreadable
+  internal = 70,  // a bug: an invariant broke
+  io = 74,        // an output could not be written
+  stopped = 75,   // stopped by signal / STOP file / wall-clock limit after a checkpoint
+  config = 78,    // bad configuration
 };
 
 class Error : public std::runtime_error {
@@ -27,10 +27,20 @@ class Error : public std::runtime_error {
   ExitCode code_;
 };
 
-inline Error config_error(const std::string& m) { return {ExitCode::config, m}; }
-inline Error input_error(const std::string& m) { return {ExitCode::no_input, m}; }
-inline Error io_error(const std::string& m) { return {ExitCode::io, m}; }
-inline Error internal_error(const std::string& m) { return {ExitCode::internal, m}; }
-inline Error usage_error(const std::string& m) { return {ExitCode::usage, m}; }
+inline Error config_error(const std::string& m) {
+  return {ExitCode::config, m};
+}
+inline Error input_error(const std::string& m) {
+  return {ExitCode::no_input, m};
+}
+inline Error io_error(const std::string& m) {
+  return {ExitCode::io, m};
+}
+inline Error internal_error(const std::string& m) {
+  return {ExitCode::internal, m};
+}
+inline Error usage_error(const std::string& m) {
+  return {ExitCode::usage, m};
+}
 
 }  // namespace ringpatch

@@ -15,7 +15,8 @@ class ProgressMeter {
                 double orbital_period, double dt);
 
   // The line for `step`, measuring the interval since the previous call.
-  std::string line(std::int64_t step, double time, std::uint64_t collisions, std::uint64_t aggregates);
+  std::string line(std::int64_t step, double time, std::uint64_t collisions,
+                   std::uint64_t aggregates);
   // "N steps, wall s, particle-steps/s".
   std::string summary(std::int64_t step) const;
   double particle_steps_per_second(std::int64_t step) const;

@@ -49,7 +49,8 @@ void write_attribute(hid_t location, const std::string& name, double value);
 void write_attribute(hid_t location, const std::string& name, std::int64_t value);
 void write_attribute(hid_t location, const std::string& name, const std::string& value);
 void write_attribute(hid_t location, const std::string& name, const std::vector<double>& values);
-void write_attribute(hid_t location, const std::string& name, const std::vector<std::uint64_t>& values);
+void write_attribute(hid_t location, const std::string& name,
+                     const std::vector<std::uint64_t>& values);
 
 double read_attribute_double(hid_t location, const std::string& name);
 std::int64_t read_attribute_int(hid_t location, const std::string& name);
@@ -57,10 +58,20 @@ std::string read_attribute_string(hid_t location, const std::string& name);
 std::vector<double> read_attribute_doubles(hid_t location, const std::string& name);
 
 // Element type tags for the row-block helpers.
-template <class T> hid_t native_type();
-template <> inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> inline hid_t native_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
-template <> inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <class T>
+hid_t native_type();
+template <>
+inline hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+inline hid_t native_type<std::uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
+template <>
+inline hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
 
 // Collective: creates `name` in `group` as total_rows x width (width 1: a 1-D dataset) and
 // writes this rank's rows [first_row, first_row + rows) from `data` (row-major).

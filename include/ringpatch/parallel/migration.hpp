@@ -12,7 +12,8 @@
 namespace ringpatch::parallel {
 
 // Sends every particle to the owner of its (x, y). Returns the number this rank sent.
-std::size_t migrate(const Communicator& comm, const OrbDecomposition& domains, ParticleStore& particles);
+std::size_t migrate(const Communicator& comm, const OrbDecomposition& domains,
+                    ParticleStore& particles);
 
 // The id range [first, last) that rank `rank` holds in files: ids are 0..n_total-1.
 std::pair<std::uint64_t, std::uint64_t> id_block(std::uint64_t n_total, int rank, int ranks);
