@@ -20,6 +20,7 @@ function(ringpatch_gtest name label)
 endfunction()
 
 ringpatch_gtest(test_epicycles physics SOURCES physics/test_epicycles.cpp)
+ringpatch_gtest(test_particle_store unit SOURCES unit/test_particle_store.cpp)
 ringpatch_gtest(test_params unit SOURCES unit/test_params.cpp)
 ringpatch_gtest(test_random_ring unit SOURCES unit/test_random_ring.cpp)
 ringpatch_gtest(test_boundary unit SOURCES unit/test_boundary.cpp)
@@ -37,3 +38,9 @@ ringpatch_script(restart_bitwise "regression;mpi")
 ringpatch_script(bad_input "regression")
 ringpatch_script(stop_resume "regression;mpi")
 ringpatch_script(cli "regression")
+
+# Kernel benchmarks (not tests): build/release/bin/bench_leapfrog.
+if(RINGPATCH_BUILD_BENCHMARKS)
+  add_executable(bench_leapfrog benchmarks/bench_leapfrog.cpp)
+  target_link_libraries(bench_leapfrog PRIVATE ringpatch::ringpatch benchmark::benchmark ringpatch_options)
+endif()

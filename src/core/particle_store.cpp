@@ -47,12 +47,16 @@ void ParticleStore::set(std::size_t i, const ParticleRecord& r) {
   momentum_y[i] = r.momentum_y;
 }
 
-void ParticleStore::compact(const std::vector<bool>& keep) {
-  for_each_column([&keep](auto& c) {
-    std::size_t out = 0;
-    for (std::size_t i = 0; i < c.size(); ++i)
-      if (keep[i]) c[out++] = c[i];
-    c.resize(out);
+void ParticleStore::remove_unordered(const std::vector<std::size_t>& indices) {
+  const std::size_t n = size(), kept = n - indices.size();
+  for_each_column([&](auto& c) {
+    std::size_t last = n;
+    // From the highest index down, so a particle moved into a hole is never itself removed.
+    for (auto it = indices.rbegin(); it != indices.rend(); ++it) {
+      --last;
+      if (*it != last) c[*it] = c[last];
+    }
+    c.resize(kept);
   });
 }
 

@@ -28,6 +28,20 @@ void write_array_attribute(hid_t location, const std::string& name, hid_t type, 
   require(a.valid() && H5Awrite(a.get(), type, data) >= 0, "cannot write attribute '" + name + "'");
 }
 
+// Selects rows [first, first + rows) of an N x width dataspace and returns the matching memory
+// space; a rank without rows selects nothing but still takes part in the collective transfer.
+Hdf5Handle select_rows(hid_t file_space, int rank, hsize_t first, hsize_t rows, hsize_t width) {
+  const hsize_t start[2] = {first, 0}, count[2] = {rows, width};
+  Hdf5Handle memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (rows) {
+    H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  } else {
+    H5Sselect_none(file_space);
+    H5Sselect_none(memory.get());
+  }
+  return memory;
+}
+
 }  // namespace
 
 void silence_hdf5_errors() {
@@ -119,14 +133,8 @@ void write_rows(hid_t group, const std::string& name, std::uint64_t total_rows, 
   require(set.valid(), "cannot create dataset '" + name + "'");
   if (total_rows == 0) return;  // nothing to write (HDF5 rejects the empty transfer)
   const hsize_t rows = data.size() / static_cast<std::size_t>(width);
-  const hsize_t start[2] = {first_row, 0}, count[2] = {rows, static_cast<hsize_t>(width)};
-  Hdf5Handle memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
-  if (rows)
-    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-  else {
-    H5Sselect_none(file_space.get());
-    H5Sselect_none(memory.get());
-  }
+  Hdf5Handle memory =
+      select_rows(file_space.get(), rank, first_row, rows, static_cast<hsize_t>(width));
   const T dummy{};  // a rank with no rows must still pass a non-null buffer
   require(H5Dwrite(set.get(), native_type<T>(), memory.get(), file_space.get(), transfer,
                    rows ? data.data() : &dummy) >= 0,
@@ -161,14 +169,7 @@ std::vector<T> read_rows(hid_t group, const std::string& name, int width, std::u
   require(first_row + rows <= dims[0], "dataset '" + name + "' has fewer rows than expected");
   std::vector<T> out(rows * static_cast<std::size_t>(width));
   T dummy{};
-  const hsize_t start[2] = {first_row, 0}, count[2] = {rows, rank == 2 ? dims[1] : 1};
-  Hdf5Handle memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
-  if (rows)
-    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-  else {
-    H5Sselect_none(file_space.get());
-    H5Sselect_none(memory.get());
-  }
+  Hdf5Handle memory = select_rows(file_space.get(), rank, first_row, rows, rank == 2 ? dims[1] : 1);
   require(H5Dread(set.get(), native_type<T>(), memory.get(), file_space.get(), transfer,
                   rows ? out.data() : &dummy) >= 0,
           "cannot read dataset '" + name + "' (truncated or corrupt file?)");

@@ -44,35 +44,31 @@ Communicator Communicator::world() {
   return c;
 }
 
-double Communicator::sum(double v) const {
-  double r = v;
-  if (size_ > 1) check(MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_SUM, comm_of(*this)), "sum");
+// One all-reduce of a single value; a single rank skips MPI entirely.
+template <class T>
+T all_reduce(const Communicator& c, T v, MPI_Datatype type, MPI_Op op, const char* what) {
+  T r = v;
+  if (c.size() > 1) check(MPI_Allreduce(&v, &r, 1, type, op, comm_of(c)), what);
   return r;
+}
+
+double Communicator::sum(double v) const {
+  return all_reduce(*this, v, MPI_DOUBLE, MPI_SUM, "sum");
 }
 std::uint64_t Communicator::sum(std::uint64_t v) const {
-  std::uint64_t r = v;
-  if (size_ > 1) check(MPI_Allreduce(&v, &r, 1, MPI_UINT64_T, MPI_SUM, comm_of(*this)), "sum");
-  return r;
+  return all_reduce(*this, v, MPI_UINT64_T, MPI_SUM, "sum");
 }
 double Communicator::max(double v) const {
-  double r = v;
-  if (size_ > 1) check(MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_MAX, comm_of(*this)), "max");
-  return r;
+  return all_reduce(*this, v, MPI_DOUBLE, MPI_MAX, "max");
 }
 double Communicator::min(double v) const {
-  double r = v;
-  if (size_ > 1) check(MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_MIN, comm_of(*this)), "min");
-  return r;
+  return all_reduce(*this, v, MPI_DOUBLE, MPI_MIN, "min");
 }
 std::int64_t Communicator::max(std::int64_t v) const {
-  std::int64_t r = v;
-  if (size_ > 1) check(MPI_Allreduce(&v, &r, 1, MPI_INT64_T, MPI_MAX, comm_of(*this)), "max");
-  return r;
+  return all_reduce(*this, v, MPI_INT64_T, MPI_MAX, "max");
 }
 bool Communicator::any(bool v) const {
-  int in = v ? 1 : 0, out = in;
-  if (size_ > 1) check(MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, comm_of(*this)), "any");
-  return out != 0;
+  return all_reduce(*this, v ? 1 : 0, MPI_INT, MPI_LOR, "any") != 0;
 }
 void Communicator::sum_in_place(std::vector<double>& values) const {
   if (size_ > 1 && !values.empty())

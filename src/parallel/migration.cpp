@@ -6,39 +6,26 @@
 #include "ringpatch/core/error.hpp"
 
 namespace ringpatch::parallel {
-namespace {
-
-// Packs particles for their destination ranks; returns which stay.
-template <class Destination>
-std::vector<bool> pack(const ParticleStore& p, int self, int ranks, Destination destination,
-                       std::vector<std::vector<ParticleRecord>>& outgoing) {
-  outgoing.assign(static_cast<std::size_t>(ranks), {});
-  std::vector<bool> stays(p.size(), true);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const int to = destination(i);
-    if (to != self) {
-      outgoing[static_cast<std::size_t>(to)].push_back(p.record(i));
-      stays[i] = false;
-    }
-  }
-  return stays;
-}
-
-}  // namespace
 
 std::size_t migrate(const Communicator& comm, const OrbDecomposition& domains, ParticleStore& p) {
   if (comm.size() == 1) return 0;
-  std::vector<std::vector<ParticleRecord>> outgoing;
-  const auto stays = pack(
-      p, comm.rank(), comm.size(),
-      [&](std::size_t i) { return domains.owner(p.position[0][i], p.position[1][i]); }, outgoing);
-  std::size_t sent = 0;
-  for (const auto& o : outgoing) sent += o.size();
+  // Few particles leave per step: collect only the leavers, then fill their holes from the end.
+  std::vector<std::vector<ParticleRecord>> outgoing(static_cast<std::size_t>(comm.size()));
+  std::vector<std::size_t> leaving;
+  const auto& x = p.position[0];
+  const auto& y = p.position[1];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int to = domains.owner(x[i], y[i]);
+    if (to != comm.rank()) {
+      outgoing[static_cast<std::size_t>(to)].push_back(p.record(i));
+      leaving.push_back(i);
+    }
+  }
   const auto received = comm.exchange(outgoing);
-  p.compact(stays);
+  p.remove_unordered(leaving);
   p.reserve(p.size() + received.size());
   for (const auto& r : received) p.append(r);
-  return sent;
+  return leaving.size();
 }
 
 std::pair<std::uint64_t, std::uint64_t> id_block(std::uint64_t n_total, int rank, int ranks) {

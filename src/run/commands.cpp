@@ -128,10 +128,11 @@ config::Params load_params(const parallel::Communicator& comm, const std::string
 }
 
 int run(const parallel::Communicator& comm, const RunRequest& request) {
-  const config::Params params = load_params(comm, request.params_path, request.overrides);
+  config::Params params = load_params(comm, request.params_path, request.overrides);
+  // --output is output.dir given on the command line: files record where they were written.
+  if (request.output_dir) params.set("output.dir", *request.output_dir);
   const Scene scene = Scene::from(params);
-  const fs::path dir =
-      request.output_dir ? fs::path(*request.output_dir) : fs::path(params.text("output.dir"));
+  const fs::path dir = params.text("output.dir");
 
   if (request.dry_run) {
     if (params.text("initial.source") == "random") {

@@ -39,7 +39,7 @@ class Params {
   const std::string& source_name() const { return source_name_; }
 
   // Sets a value as if given with --set (for tests and programmatic scenes).
-  void set(std::string_view name, Value value);
+  void set(std::string_view name, Value value);  // origin "--set section.key"
 
  private:
   struct Entry {

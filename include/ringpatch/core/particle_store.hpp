@@ -54,8 +54,9 @@ class ParticleStore {
   ParticleRecord record(std::size_t i) const;
   void set(std::size_t i, const ParticleRecord& r);
 
-  // Keeps the particles for which keep[i] is true, preserving their order.
-  void compact(const std::vector<bool>& keep);
+  // Removes the particles at `indices` (ascending) by moving the last particles into their
+  // places: O(removed), but it reorders the rest.
+  void remove_unordered(const std::vector<std::size_t>& indices);
   // Reorders so that the particles are sorted by id.
   void sort_by_id();
 
