@@ -24,12 +24,15 @@ rp 0 run "$tiny" --set run.orbits=0 --output "$work/zero" > /dev/null 2>&1 || fa
 [ "$(ls "$work/zero" | grep -c '\.h5$')" = 1 ] && [ -f "$work/zero/snapshot_00000.h5" ] &&
   pass "run.orbits = 0 writes only snapshot_00000.h5" || fail "orbits = 0 wrote: $(ls "$work/zero")"
 
-rp 2 run "$tiny" --set run.orbits=0.5 --set output.snapshot_every=5000.0 --set output.log_every=50 \
+rp 2 run "$tiny" --set run.orbits=0.5 --set output.snapshot_every=5000.0 --set output.checkpoint_every=10000.0 --set output.log_every=50 \
   --output "$work/series" > "$work/series.log" 2>&1 || fail "series run"
 snapshots=$(ls "$work/series" | grep -c '^snapshot_.*\.h5$')
 listed=$(grep -c '<Grid Name="snapshot_' "$work/series/snapshots.xmf")
 [ "$snapshots" -ge 6 ] && [ "$snapshots" = "$listed" ] && pass "snapshots.xmf lists all $listed snapshots" ||
   fail "$snapshots snapshots, $listed in snapshots.xmf"
+# 0.5 orbit = 25733 s: checkpoints at 10000 s, 20000 s and the end.
+checkpoints=$(ls "$work/series" | grep -c '^checkpoint_.*\.h5$')
+[ "$checkpoints" = 3 ] && pass "output.checkpoint_every wrote 3 checkpoints" || fail "$checkpoints checkpoints, expected 3"
 line=$(grep -m1 '^step ' "$work/series.log")
 echo "$line" | grep -Eq '^step [0-9]+/[0-9]+  t [0-9.]+ orb  dt [0-9.]+ s  coll [0-9]+  agg [0-9]+  [0-9.]+ ms/step  [0-9.e+]+ p-steps/s  ETA [0-9:]+$' &&
   pass "progress line: $line" || fail "progress line format: $line"

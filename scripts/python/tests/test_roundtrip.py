@@ -4,6 +4,9 @@
 snapshot_00000.h5 must hold the initial conditions bit for bit, in the layout
 the reader expects (DESIGN.md, "Contract: snapshot and initial-condition files").
 """
+import os
+import subprocess
+
 import h5py
 import numpy as np
 import pytest
@@ -129,3 +132,30 @@ def test_particle_datasets_have_the_contract_types(initial_run):
     assert kinds.pop("ParticleIDs") == np.uint64
     assert kinds.pop("AggregateIDs") == np.int64
     assert all(dtype == np.float64 for dtype in kinds.values()), kinds
+
+
+def test_aggregate_ids_and_spins_from_the_file_survive_a_run(tmp_path, ringpatch_exe):
+    """AggregateIDs and Spins of an IC file are stored (the aggregates issue will use them) and
+    carried unchanged through steps, wraps and migration between 2 ranks."""
+    ic = initial_conditions(seed=5)
+    rng = np.random.default_rng(6)
+    aggregate_ids = np.where(np.arange(N) < 20, np.arange(N) // 4, -1).astype(np.int64)
+    spins = rng.normal(0.0, 1e-3, (N, 3))
+    with h5py.File(tmp_path / "ic.h5", "w") as f:
+        for name, data in ic.items():
+            f.create_dataset(f"PartType1/{name}", data=data)
+        f.create_dataset("PartType1/AggregateIDs", data=aggregate_ids)
+        f.create_dataset("PartType1/Spins", data=spins)
+    params = PARAMS.format(ic=tmp_path / "ic.h5").replace("orbits = 0", "orbits = 0.5")
+    (tmp_path / "params.toml").write_text(params)
+    env = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+    done = subprocess.run(["mpirun", "-np", "2", "--oversubscribe", str(ringpatch_exe), "run",
+                           str(tmp_path / "params.toml"), "--output", str(tmp_path / "out")],
+                          capture_output=True, text=True, env=env, timeout=300)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    last = ringpatch.last_snapshot(tmp_path / "out").by_id()
+    assert last.orbits == pytest.approx(0.5, abs=1e-3)
+    np.testing.assert_array_equal(last.aggregate_ids, aggregate_ids)
+    np.testing.assert_array_equal(last.spins, spins)
+    # The particles did move (the check above is not comparing the initial state with itself).
+    assert np.abs(last.coordinates[:, 1] - ic["Coordinates"][:, 1]).max() > 1.0
