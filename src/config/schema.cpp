@@ -70,21 +70,21 @@ std::vector<ParamSpec> build_schema() {
       // [scene]
       choice(
           "scene", "frame", "patch", {"patch", "inertial", "periodic"},
-          "Reference frame: the rotating sliding patch with Hill's equations (Perrine 2011 "
-          "eq. 1.1), an inertial frame with no boundaries, or a periodic box without Hill terms."),
+          "Reference frame: the rotating sliding patch with Hill's equations (Perrine (2011) "
+          "eq. (1.1)), an inertial frame with no boundaries, or a periodic box without Hill terms."),
       real("scene", "central_gm", constants::saturn_gm, "m^3/s^2", 0, inf, exclusive,
            "G times the mass of the central planet (default Saturn)."),
       real("scene", "orbit_radius", 1.3653e8, "m", 0, inf, exclusive,
            "Orbital radius a of the patch centre; Omega = sqrt(central_gm / a^3) (default: A ring, "
-           "Perrine 2011 §3.1)."),
+           "Perrine (2011) §3.1)."),
       // [patch]
       real("patch", "lx", 350.0, "m", 0, inf, exclusive,
-           "Radial width of the patch (Perrine 2011 §3.1: about 4 lambda_crit in the A ring)."),
+           "Radial width of the patch (Perrine (2011) §3.1: about 4 lambda_crit in the A ring)."),
       real("patch", "ly", 880.0, "m", 0, inf, exclusive,
            "Azimuthal length of the patch (about 10 lambda_crit in the A ring)."),
       integer(
           "patch", "replicas", 3, 0, 3, "",
-          "Rings of sheared ghost patches around the patch for gravity (Perrine 2011 Fig. 1.1)."),
+          "Rings of sheared ghost patches around the patch for gravity (Perrine (2011) Fig. 1.1)."),
       // [initial]
       choice("initial", "source", "random", {"random", "file"},
              "Where the initial particles come from: generated as in Perrine (2011) §3.1, or read "
@@ -102,14 +102,14 @@ std::vector<ParamSpec> build_schema() {
       real("initial", "size_slope", -3.0, "", -inf, inf, open,
            "Exponent of the differential size distribution n(R) ~ R^size_slope."),
       real("initial", "density", 500.0, "kg/m^3", 0, inf, exclusive,
-           "Internal density of the particles (Perrine 2011: 0.5 g/cm^3, porous ice)."),
+           "Internal density of the particles (Perrine (2011): 0.5 g/cm^3, porous ice)."),
       real("initial", "thickness", 20.0, "m", 0, inf, exclusive,
            "Thickness of the uniform vertical slab the particles start in."),
       integer("initial", "seed", 1, 0, 9.2e18, "",
               "Seed of the initial-condition generator; the same seed gives the same particles on "
               "any rank count."),
       // [run]
-      real("run", "dt", 5.0, "s", 0, inf, exclusive, "Time step (Perrine 2011 §3.1: about 5 s)."),
+      real("run", "dt", 5.0, "s", 0, inf, exclusive, "Time step (Perrine (2011) §3.1: about 5 s)."),
       real("run", "orbits", 1.0, "orbits", 0, inf, open,
            "Length of the run in orbital periods 2 pi / Omega (0 writes only the initial "
            "snapshot). Do not combine with run.t_end."),
@@ -122,27 +122,27 @@ std::vector<ParamSpec> build_schema() {
       boolean("gravity", "enabled", false,
               "Self-gravity by the k-d tree (issue 3; not yet available)."),
       real("gravity", "theta", 0.5, "rad", 0, 1, open,
-           "Tree opening angle (Perrine 2011 §3.1: 0.5)."),
+           "Tree opening angle (Perrine (2011) §3.1: 0.5)."),
       real("gravity", "softening", 0.0, "m", 0, inf, open, "Plummer softening length."),
       // [collisions]
       boolean("collisions", "enabled", false,
               "Hard-sphere collisions predicted during the drift (issue 4; not yet available)."),
       choice("collisions", "restitution", "borderies", {"constant", "borderies", "bridges"},
-             "Normal coefficient of restitution law (Perrine 2011 eq. 3.1 is \"borderies\")."),
+             "Normal coefficient of restitution law (Perrine (2011) eq. (3.1) is \"borderies\")."),
       real("collisions", "eps_n", 0.5, "", 0, 1, open, "Normal restitution for the constant law."),
       real("collisions", "v_star", 1.0e-5, "m/s", 0, inf, exclusive,
-           "Velocity scale v* of the Borderies et al. (1984) law (Perrine 2011: 0.001 cm/s)."),
+           "Velocity scale v* of the Borderies et al. (1984) law (Perrine (2011): 0.001 cm/s)."),
       real("collisions", "eps_t", 1.0, "", -1, 1, open,
            "Tangential restitution (1 = smooth, no surface friction; -1 = perfectly rough)."),
       choice("collisions", "overlap", "repel", {"repel", "backstep", "adjust"},
-             "How overlapping pairs are handled (Perrine 2011 §2.3.6)."),
+             "How overlapping pairs are handled (Perrine (2011) §2.3.6)."),
       real("collisions", "repel_factor", 1.0, "", 0, inf, open,
            "Strength of the repulsion used by overlap = \"repel\"."),
       // [aggregates]
       boolean("aggregates", "enabled", false,
               "Cohesive rigid aggregates (issue 5; not yet available)."),
       real("aggregates", "merge_limit", 0.5, "limit_units", 0, inf, open,
-           "Impacts slower than this stick (Perrine 2011 §2.2; fiducial 0.5 v_esc)."),
+           "Impacts slower than this stick (Perrine (2011) §2.2; fiducial 0.5 v_esc)."),
       real("aggregates", "frag_limit", 1.0, "limit_units", 0, inf, open,
            "Impacts faster than this liberate the impacted particle (fiducial 1 or 2 v_esc)."),
       choice("aggregates", "limit_units", "v_esc", {"v_esc", "m/s"},
@@ -198,6 +198,11 @@ std::string format_real(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return "nan";
   char buffer[40];
+  // Whole numbers of ordinary size read best as 350.0, not 3.5e+02.
+  if (v == std::floor(v) && std::abs(v) < 1e15) {
+    std::snprintf(buffer, sizeof buffer, "%.1f", v);
+    return buffer;
+  }
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
   // Shortest form that reads back to the same double.
   for (int precision = 1; precision <= 17; ++precision) {

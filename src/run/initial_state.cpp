@@ -53,7 +53,7 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
   parallel::collective(comm, [&] {
     if (comm.is_root()) s.particles = generate_random_ring(scene, spec);
   });
-  s.origin = "random (Perrine 2011 §3.1, seed " + std::to_string(spec.seed) + ")";
+  s.origin = "random (Perrine (2011) §3.1, seed " + std::to_string(spec.seed) + ")";
   return s;
 }
 

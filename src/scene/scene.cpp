@@ -45,7 +45,7 @@ Scene Scene::from(const config::Params& p) {
   if (p.is_set("run.orbits") && p.is_set("run.t_end"))
     throw config_error(p.origin("run.t_end") + ": run.t_end and run.orbits (" +
                        p.origin("run.orbits") + ") both give the length of the run; keep one");
-  // Hill's equations are linearised in r/a (Perrine 2011 §1.3): a patch comparable to its orbit
+  // Hill's equations are linearised in r/a (Perrine (2011) §1.3): a patch comparable to its orbit
   // is not a patch.
   if (s.frame == Frame::patch && std::max(s.lx, s.ly) > 0.01 * s.orbit_radius)
     throw config_error(p.origin("patch.ly") + ": the patch (" + std::to_string(s.lx) + " x " +

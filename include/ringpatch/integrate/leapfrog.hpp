@@ -1,6 +1,6 @@
 // ringpatch/integrate/leapfrog.hpp — the kick and drift kernels of the symplectic leapfrog for
-// Hill's equations (Quinn, Perrine, Richardson & Barnes 2010, AJ 139, 803; Perrine 2011 §2.1,
-// eq. 2.1) and the plain kick-drift-kick of the inertial and periodic frames.
+// Hill's equations (Quinn, Perrine, Richardson & Barnes 2010, AJ 139, 803; Perrine (2011) §2.1,
+// eq. (2.1)) and the plain kick-drift-kick of the inertial and periodic frames.
 //
 // Splitting (derived in docs/physics.md): H = H_kick + H_drift with
 //   H_kick  = Omega^2 x^2 / 2 + Omega_z^2 z^2 / 2 - 2 Omega x P_y + Phi(r),

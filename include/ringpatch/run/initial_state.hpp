@@ -1,5 +1,5 @@
 // ringpatch/run/initial_state.hpp — where a run's particles come from: random initial conditions
-// (Perrine 2011 §3.1), an initial-condition file, or a checkpoint to continue from.
+// (Perrine (2011) §3.1), an initial-condition file, or a checkpoint to continue from.
 #pragma once
 
 #include <optional>

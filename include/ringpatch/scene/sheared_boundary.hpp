@@ -1,5 +1,5 @@
 // ringpatch/scene/sheared_boundary.hpp — the sheared periodic boundaries of the sliding patch
-// (Perrine 2011 §1.3, Fig. 1.1; Wisdom & Tremaine 1988) and the plain periodic box. Owns the
+// (Perrine (2011) §1.3, Fig. 1.1; Wisdom & Tremaine 1988) and the plain periodic box. Owns the
 // shear offset s(t) of the radial neighbour boxes and the wrap of particles back into the patch.
 #pragma once
 
