@@ -68,10 +68,10 @@ std::vector<ParamSpec> build_schema() {
   const bool open = false, exclusive = true;
   return {
       // [scene]
-      choice(
-          "scene", "frame", "patch", {"patch", "inertial", "periodic"},
-          "Reference frame: the rotating sliding patch with Hill's equations (Perrine (2011) "
-          "eq. (1.1)), an inertial frame with no boundaries, or a periodic box without Hill terms."),
+      choice("scene", "frame", "patch", {"patch", "inertial", "periodic"},
+             "Reference frame: the rotating sliding patch with Hill's equations (Perrine (2011) "
+             "eq. (1.1)), an inertial frame with no boundaries, or a periodic box without Hill "
+             "terms."),
       real("scene", "central_gm", constants::saturn_gm, "m^3/s^2", 0, inf, exclusive,
            "G times the mass of the central planet (default Saturn)."),
       real("scene", "orbit_radius", 1.3653e8, "m", 0, inf, exclusive,

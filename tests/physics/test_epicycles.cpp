@@ -1,7 +1,7 @@
 // tests/physics/test_epicycles.cpp — the Hill leapfrog against answers written down elsewhere:
-// the analytic free solution of Hill's equations (Perrine (2011) eq. (1.1); equations.md), the exact
-// discrete solution of the Stormer-Verlet map for a harmonic oscillator, conservation of P_y and
-// of the Jacobi-like energy E_J, and the sheared periodic boundary.
+// the analytic free solution of Hill's equations (Perrine (2011) eq. (1.1); equations.md), the
+// exact discrete solution of the Stormer-Verlet map for a harmonic oscillator, conservation of P_y
+// and of the Jacobi-like energy E_J, and the sheared periodic boundary.
 #include <gtest/gtest.h>
 
 #include <cmath>
