@@ -27,6 +27,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 if(RINGPATCH_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
@@ -38,6 +39,8 @@ endif()
 add_library(ringpatch_options INTERFACE)
 target_compile_options(ringpatch_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${RINGPATCH_WERROR}>:-Werror>
+  # sqrt may then be vectorised; ringpatch never reads errno.
+  -fno-math-errno
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation at -O3 (GCC PR 105329).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(RINGPATCH_SANITIZE)

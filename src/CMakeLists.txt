@@ -9,6 +9,12 @@ add_library(ringpatch
   scene/random_ring.cpp
   scene/scene.cpp
   scene/sheared_boundary.cpp
+  gravity/direct_sum.cpp
+  gravity/essential_tree.cpp
+  gravity/kd_tree.cpp
+  gravity/replicas.cpp
+  gravity/self_gravity.cpp
+  gravity/tree_walk.cpp
   integrate/leapfrog.cpp
   integrate/simulation.cpp
   parallel/communicator.cpp
@@ -29,4 +35,4 @@ target_include_directories(ringpatch SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(ringpatch PUBLIC ${HDF5_DEFINITIONS} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_link_libraries(ringpatch
   PUBLIC Eigen3::Eigen MPI::MPI_C ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
-  PRIVATE ringpatch_options GSL::gsl PkgConfig::FFTW3)
+  PRIVATE ringpatch_options GSL::gsl PkgConfig::FFTW3 OpenMP::OpenMP_CXX)

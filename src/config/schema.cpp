@@ -120,10 +120,14 @@ std::vector<ParamSpec> build_schema() {
            "exits with code 75 so a job script can resubmit."),
       // [gravity]
       boolean("gravity", "enabled", false,
-              "Self-gravity by the k-d tree (issue 3; not yet available)."),
+              "Self-gravity by the parallel k-d tree with sheared replicas (Perrine (2011) §2.1)."),
       real("gravity", "theta", 0.5, "rad", 0, 1, open,
            "Tree opening angle (Perrine (2011) §3.1: 0.5)."),
       real("gravity", "softening", 0.0, "m", 0, inf, open, "Plummer softening length."),
+      integer("gravity", "multipole_order", 4, 2, 4, "",
+              "Highest multipole of tree cells: 2 quadrupole, 3 octupole, 4 hexadecapole."),
+      integer("gravity", "bucket_size", 16, 1, 4096, "",
+              "Most particles in a leaf of the tree (they share one interaction list)."),
       // [collisions]
       boolean("collisions", "enabled", false,
               "Hard-sphere collisions predicted during the drift (issue 4; not yet available)."),

@@ -25,31 +25,53 @@ void Simulation::add_force(std::unique_ptr<ForceModule> module) {
   forces_current_ = false;
 }
 
-void Simulation::rebalance() {
-  parallel::Box2 box{};
-  if (scene_.has_boundaries()) {
-    box = {{-0.5 * scene_.lx, -0.5 * scene_.ly}, {0.5 * scene_.lx, 0.5 * scene_.ly}};
-  } else {
-    // Inertial frame: the bounding box of all particles, a little enlarged so none sits on hi.
-    double lo[2], hi[2];
-    for (int k = 0; k < 2; ++k) {
-      double l = std::numeric_limits<double>::max(), h = std::numeric_limits<double>::lowest();
-      for (double v : particles_.position[k]) {
-        l = std::min(l, v);
-        h = std::max(h, v);
-      }
-      lo[k] = comm_.min(l);
-      hi[k] = comm_.max(h);
-      if (!(lo[k] <= hi[k])) lo[k] = hi[k] = 0;  // no particles anywhere
-      const double pad = 1e-9 * (hi[k] - lo[k]) + 1e-300;
-      lo[k] -= pad;
-      hi[k] += pad;
+parallel::Box2 Simulation::domain_box() const {
+  if (scene_.has_boundaries())
+    return {{-0.5 * scene_.lx, -0.5 * scene_.ly}, {0.5 * scene_.lx, 0.5 * scene_.ly}};
+  // Inertial frame: the bounding box of all particles, a little enlarged so none sits on hi.
+  double lo[2], hi[2];
+  for (int k = 0; k < 2; ++k) {
+    double l = std::numeric_limits<double>::max(), h = std::numeric_limits<double>::lowest();
+    for (double v : particles_.position[k]) {
+      l = std::min(l, v);
+      h = std::max(h, v);
     }
-    box = {{lo[0], lo[1]}, {hi[0], hi[1]}};
+    lo[k] = comm_.min(l);
+    hi[k] = comm_.max(h);
+    if (!(lo[k] <= hi[k])) lo[k] = hi[k] = 0;  // no particles anywhere
+    const double pad = 1e-9 * (hi[k] - lo[k]) + 1e-300;
+    lo[k] -= pad;
+    hi[k] += pad;
   }
-  domains_.build(comm_, particles_, box);
+  return {{lo[0], lo[1]}, {hi[0], hi[1]}};
+}
+
+void Simulation::rebalance() {
+  domains_.build(comm_, particles_, domain_box());
   parallel::migrate(comm_, domains_, particles_);
   forces_current_ = false;
+}
+
+std::vector<double> Simulation::cost_weights() const {
+  std::vector<double> weights;
+  for (const auto& f : forces_) {
+    const std::vector<double>* c = f->costs();
+    if (!c || c->size() != particles_.size()) continue;
+    if (weights.empty()) weights.assign(particles_.size(), 1.0);  // a floor for the step itself
+    for (std::size_t i = 0; i < weights.size(); ++i) weights[i] += (*c)[i];
+  }
+  return weights;
+}
+
+void Simulation::rebalance_if_uneven() {
+  if (comm_.size() == 1 || step_ % rebalance_interval != 0) return;
+  const std::vector<double> weights = cost_weights();
+  double local = 0;
+  for (double w : weights) local += w;
+  if (!comm_.any(!weights.empty())) return;
+  const double busiest = comm_.max(local), mean = comm_.sum(local) / comm_.size();
+  if (busiest > rebalance_threshold * mean)
+    domains_.build(comm_, particles_, domain_box(), weights);
 }
 
 void Simulation::compute_forces() {
@@ -59,13 +81,18 @@ void Simulation::compute_forces() {
   forces_current_ = true;
 }
 
+void Simulation::ensure_forces() {
+  if (!forces_current_) compute_forces();
+}
+
 StepStats Simulation::advance() {
   StepStats stats;
-  if (!forces_current_) compute_forces();
+  ensure_forces();
   opening_kick(particles_, scene_, accelerations_);
   drift(particles_, scene_.dt);
   ++step_;
   if (scene_.has_boundaries()) stats.wraps = boundary_.wrap(particles_, time());
+  rebalance_if_uneven();  // costs still match the particle order: nothing has moved between ranks
   stats.migrated = parallel::migrate(comm_, domains_, particles_);
   forces_current_ = false;
   compute_forces();

@@ -135,13 +135,35 @@ void write_progress(hid_t file, const RunProgress& r) {
   write_attribute(g.get(), "next_checkpoint_time", r.next_checkpoint_time);
 }
 
+struct AccelerationRecord {
+  std::uint64_t id;
+  double a[3];
+};
+
+// The accelerations of this rank's id block, interleaved (N x 3).
+std::vector<double> acceleration_block(const parallel::Communicator& comm,
+                                       const ParticleStore& local,
+                                       const ParticleStore::VectorColumns& a, std::uint64_t n) {
+  std::vector<AccelerationRecord> records(local.size());
+  for (std::size_t i = 0; i < local.size(); ++i)
+    records[i] = {local.id[i], {a[0][i], a[1][i], a[2][i]}};
+  std::vector<double> out;
+  for (const auto& r : parallel::gather_id_block(comm, records, n))
+    out.insert(out.end(), r.a, r.a + 3);
+  return out;
+}
+
 }  // namespace
 
 void write_state_file(const parallel::Communicator& comm, const std::string& path,
                       const StateHeader& header, const ParticleStore& local,
-                      const config::Params& params, const RunProgress* checkpoint) {
+                      const config::Params& params, const RunProgress* checkpoint,
+                      const ParticleStore::VectorColumns* accelerations) {
   silence_hdf5_errors();
   const ParticleStore block = parallel::gather_id_block(comm, local, header.particle_count);
+  const std::vector<double> acceleration_rows =
+      accelerations ? acceleration_block(comm, local, *accelerations, header.particle_count)
+                    : std::vector<double>{};
   const auto first = parallel::id_block(header.particle_count, comm.rank(), comm.size()).first;
   const std::string temporary = path + ".tmp";
   parallel::collective(comm, [&] {
@@ -154,6 +176,11 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
       write_header(file.get(), header);
       write_units(file.get());
       write_particles(file.get(), block, header.particle_count, first, xfer.get());
+      if (accelerations) {
+        Hdf5Handle g(H5Gopen2(file.get(), "/PartType1", H5P_DEFAULT), H5Gclose);
+        write_rows(g.get(), "Accelerations", header.particle_count, 3, first, acceleration_rows,
+                   xfer.get());
+      }
       write_aggregates(file.get(), xfer.get());
       write_parameters(file.get(), params);
       write_code(file.get(), comm.size());

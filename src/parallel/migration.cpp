@@ -33,32 +33,32 @@ std::pair<std::uint64_t, std::uint64_t> id_block(std::uint64_t n_total, int rank
   return {n_total * r / P, n_total * (r + 1) / P};
 }
 
+int id_block_owner(std::uint64_t id, std::uint64_t n_total, int ranks) {
+  if (id >= n_total) throw internal_error("particle id " + std::to_string(id) + " >= N");
+  // The largest r with n_total * r / P <= id; the estimate is off by at most one.
+  const auto P = static_cast<std::uint64_t>(ranks);
+  auto r = static_cast<int>(std::min<std::uint64_t>(P - 1, (id * P + P - 1) / n_total));
+  while (r > 0 && id_block(n_total, r, ranks).first > id) --r;
+  while (r + 1 < ranks && id_block(n_total, r + 1, ranks).first <= id) ++r;
+  return r;
+}
+
+void check_id_block(const Communicator& comm, std::size_t received, std::uint64_t n_total) {
+  const auto [first, last] = id_block(n_total, comm.rank(), comm.size());
+  if (received != last - first)
+    throw internal_error("output block of rank " + std::to_string(comm.rank()) + " holds " +
+                         std::to_string(received) + " records, expected " +
+                         std::to_string(last - first) + " (particle ids must be 0..N-1)");
+}
+
 ParticleStore gather_id_block(const Communicator& comm, const ParticleStore& p,
                               std::uint64_t n_total) {
-  auto rank_of_id = [&](std::uint64_t id) {
-    // Inverse of id_block: the largest r with n_total * r / P <= id.
-    const auto P = static_cast<std::uint64_t>(comm.size());
-    auto r = static_cast<int>((id * P + P - 1) / n_total);
-    while (r > 0 && id_block(n_total, r, comm.size()).first > id) --r;
-    while (r + 1 < comm.size() && id_block(n_total, r + 1, comm.size()).first <= id) ++r;
-    return r;
-  };
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.id[i] >= n_total)
-      throw internal_error("particle id " + std::to_string(p.id[i]) + " >= N");
-  std::vector<std::vector<ParticleRecord>> outgoing(static_cast<std::size_t>(comm.size()));
-  for (std::size_t i = 0; i < p.size(); ++i)
-    outgoing[static_cast<std::size_t>(rank_of_id(p.id[i]))].push_back(p.record(i));
-  const auto received = comm.exchange(outgoing);
+  std::vector<ParticleRecord> records(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) records[i] = p.record(i);
   ParticleStore block;
-  block.reserve(received.size());
-  for (const auto& r : received) block.append(r);
-  block.sort_by_id();
-  const auto [first, last] = id_block(n_total, comm.rank(), comm.size());
-  if (block.size() != last - first)
-    throw internal_error("output block of rank " + std::to_string(comm.rank()) + " holds " +
-                         std::to_string(block.size()) + " particles, expected " +
-                         std::to_string(last - first) + " (particle ids must be 0..N-1)");
+  const auto gathered = gather_id_block(comm, records, n_total);
+  block.reserve(gathered.size());
+  for (const auto& r : gathered) block.append(r);
   return block;
 }
 

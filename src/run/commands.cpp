@@ -12,6 +12,7 @@
 
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/core/progress.hpp"
+#include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/io/run_directory.hpp"
 #include "ringpatch/io/state_file.hpp"
@@ -47,9 +48,12 @@ class OutputWriter {
 
   io::RunProgress progress;
 
-  void snapshot(const Simulation& sim) {
+  void snapshot(Simulation& sim) {
     const std::string path = (dir_ / io::snapshot_name(progress.next_snapshot_index)).string();
-    io::write_state_file(comm_, path, header(sim), sim.particles(), params_);
+    const bool accelerations = params_.boolean("output.accelerations");
+    if (accelerations) sim.ensure_forces();  // the initial snapshot comes before any step
+    io::write_state_file(comm_, path, header(sim), sim.particles(), params_, nullptr,
+                         accelerations ? &sim.accelerations().a : nullptr);
     ++progress.next_snapshot_index;
     last_snapshot_step_ = sim.step();
     parallel::collective(comm_, [&] {
@@ -66,7 +70,7 @@ class OutputWriter {
     return path;
   }
   // Writes whatever is due at the simulation's current time.
-  void scheduled(const Simulation& sim) {
+  void scheduled(Simulation& sim) {
     const double t = sim.time(), tolerance = 1e-9 * scene_.dt;
     if (t + tolerance >= progress.next_snapshot_time) {
       snapshot(sim);
@@ -157,6 +161,9 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   Simulation sim(scene, comm, std::move(initial.particles), initial.particle_count,
                  fresh ? initial.time : initial.progress->start_time, fresh ? 0 : initial.step);
   if (fresh && scene.has_boundaries()) ShearedBoundary(scene).wrap(sim.particles(), sim.time());
+  if (scene.enabled.gravity)
+    sim.add_force(std::make_unique<gravity::SelfGravity>(
+        scene, gravity::GravitySettings::from(params), comm));
   sim.rebalance();
 
   const std::int64_t last_step = final_step(params, scene, sim.start_time());

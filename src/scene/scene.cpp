@@ -36,12 +36,16 @@ Scene Scene::from(const config::Params& p) {
   s.ly = p.real("patch.ly");
   s.replicas = static_cast<int>(p.integer("patch.replicas"));
   s.dt = p.real("run.dt");
+  s.enabled.gravity = p.boolean("gravity.enabled");
 
-  reject_unavailable(p, "gravity.enabled", "issue 3");
   reject_unavailable(p, "collisions.enabled", "issue 4");
   reject_unavailable(p, "aggregates.enabled", "issue 5");
   reject_unavailable(p, "perturber.enabled", "issue 7");
 
+  if (p.boolean("output.accelerations") && !s.enabled.gravity)
+    throw config_error(p.origin("output.accelerations") +
+                       ": output.accelerations = true writes "
+                       "self-gravity accelerations, but gravity.enabled is false");
   if (p.is_set("run.orbits") && p.is_set("run.t_end"))
     throw config_error(p.origin("run.t_end") + ": run.t_end and run.orbits (" +
                        p.origin("run.orbits") + ") both give the length of the run; keep one");

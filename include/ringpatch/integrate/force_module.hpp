@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
@@ -18,6 +19,9 @@ class ForceModule {
   // (already sized and zeroed by the pipeline).
   virtual void add_accelerations(const ParticleStore& particles, double time,
                                  AccelerationField& field) = 0;
+  // Work per particle of the last evaluation (same order as the particles then), the weights of
+  // the cost-weighted domain decomposition; nullptr when the module's cost is negligible.
+  virtual const std::vector<double>* costs() const { return nullptr; }
 };
 
 }  // namespace ringpatch

@@ -35,6 +35,15 @@ class Simulation {
   void rebalance();
   // One leapfrog step (collective).
   StepStats advance();
+  // Evaluates the forces at the current positions if they are not current (collective).
+  void ensure_forces();
+
+  // Accelerations of the force modules at the current positions (empty without modules).
+  const AccelerationField& accelerations() const { return accelerations_; }
+  // Steps between checks of the cost balance of the domains (cost-weighted ORB).
+  static constexpr std::int64_t rebalance_interval = 16;
+  // Rebuild the domains when the busiest rank carries more than this times the mean cost.
+  static constexpr double rebalance_threshold = 1.1;
 
   double time() const { return start_time_ + static_cast<double>(step_) * scene_.dt; }
   std::int64_t step() const { return step_; }
@@ -46,6 +55,10 @@ class Simulation {
 
  private:
   void compute_forces();
+  parallel::Box2 domain_box() const;
+  // Cost weights of the particles (sum over modules), or empty when no module reports costs.
+  std::vector<double> cost_weights() const;
+  void rebalance_if_uneven();
 
   Scene scene_;
   const parallel::Communicator& comm_;

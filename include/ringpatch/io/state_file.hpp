@@ -43,9 +43,11 @@ struct StateFile {
 };
 
 // Collective. Throws Error(io) naming the file; never leaves a partial file at `path`.
+// `accelerations` (same order as `local`) adds /PartType1/Accelerations.
 void write_state_file(const parallel::Communicator& comm, const std::string& path,
                       const StateHeader& header, const ParticleStore& local,
-                      const config::Params& params, const RunProgress* checkpoint = nullptr);
+                      const config::Params& params, const RunProgress* checkpoint = nullptr,
+                      const ParticleStore::VectorColumns* accelerations = nullptr);
 
 // Collective. Only Coordinates, Velocities, Masses and Radii are required; particle ids are the
 // row index. Throws Error(no_input) naming the file and what is missing.

@@ -1,0 +1,59 @@
+// src/gravity/self_gravity.cpp — local tree, essential-tree exchange, walks.
+#include "ringpatch/gravity/self_gravity.hpp"
+
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/gravity/essential_tree.hpp"
+#include "ringpatch/gravity/replicas.hpp"
+
+namespace ringpatch::gravity {
+
+GravitySettings GravitySettings::from(const config::Params& p) {
+  GravitySettings s;
+  s.theta = p.real("gravity.theta");
+  s.softening = p.real("gravity.softening");
+  s.bucket_size = static_cast<int>(p.integer("gravity.bucket_size"));
+  s.multipole_order = static_cast<int>(p.integer("gravity.multipole_order"));
+  s.replicas = static_cast<int>(p.integer("patch.replicas"));
+  return s;
+}
+
+SelfGravity::SelfGravity(const Scene& scene, const GravitySettings& settings,
+                         const parallel::Communicator& comm)
+    : scene_(scene), settings_(settings), comm_(comm) {}
+
+void SelfGravity::add_accelerations(const ParticleStore& p, double time, AccelerationField& field) {
+  const WalkSettings walk_settings{settings_.theta, settings_.softening,
+                                   constants::gravitational_constant, settings_.multipole_order};
+  const std::vector<Vec3> offsets = replica_offsets(scene_, time, settings_.replicas);
+  KdTree tree;
+  tree.build(p.position[0], p.position[1], p.position[2], p.mass, settings_.bucket_size);
+  std::vector<Acceleration> acc(p.size());
+  std::vector<double> cost(p.size(), 0.0);
+  stats_ = walk(tree, tree, offsets, walk_settings, acc, &cost);
+
+  if (comm_.size() > 1) {
+    const Box3 mine = bounding_box(p.position[0], p.position[1], p.position[2]);
+    const auto ranks = static_cast<std::size_t>(comm_.size());
+    const std::vector<Box3> boxes = comm_.exchange(std::vector<std::vector<Box3>>(ranks, {mine}));
+    std::vector<std::vector<std::byte>> outgoing(ranks);
+    for (std::size_t r = 0; r < ranks; ++r)
+      if (static_cast<int>(r) != comm_.rank() && !boxes[r].empty)
+        serialize(essential_tree(tree, boxes[r], offsets, settings_.theta), outgoing[r]);
+    for (const KdTree& remote : deserialize_all(comm_.exchange(outgoing)))
+      stats_ += walk(tree, remote, offsets, walk_settings, acc, &cost);
+  }
+
+  potential_.resize(p.size());
+  cost_.resize(p.size());
+  const auto& order = tree.order();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto k = static_cast<std::size_t>(order[i]);
+    field.a[0][k] += acc[i].x;
+    field.a[1][k] += acc[i].y;
+    field.a[2][k] += acc[i].z;
+    potential_[k] = acc[i].potential;
+    cost_[k] = cost[i];
+  }
+}
+
+}  // namespace ringpatch::gravity
