@@ -53,7 +53,8 @@ void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
     }
     for (std::int32_t i = cell.begin; i < cell.end; ++i) {
       for (int k = 0; k < 3; ++k) {
-        const double v = (*coordinate[k])[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])];
+        const double v =
+            (*coordinate[k])[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])];
         cell.lo[k] = std::min(cell.lo[k], v);
         cell.hi[k] = std::max(cell.hi[k], v);
       }
@@ -64,8 +65,8 @@ void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
         if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
       const std::int32_t middle = cell.begin + (cell.end - cell.begin) / 2;
       const auto& v = *coordinate[axis];
-      std::nth_element(order_.begin() + cell.begin, order_.begin() + middle, order_.begin() + cell.end,
-                       [&v](std::int32_t a, std::int32_t b) {
+      std::nth_element(order_.begin() + cell.begin, order_.begin() + middle,
+                       order_.begin() + cell.end, [&v](std::int32_t a, std::int32_t b) {
                          return v[static_cast<std::size_t>(a)] < v[static_cast<std::size_t>(b)];
                        });
       cell.first_child = static_cast<std::int32_t>(cells_.size());

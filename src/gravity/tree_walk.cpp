@@ -80,7 +80,8 @@ WalkStats walk(const KdTree& targets, const KdTree& sources, const std::vector<V
     WalkStats stats;
 #pragma omp for schedule(dynamic, 4) nowait
     for (std::int64_t b = 0; b < n_buckets; ++b) {
-      const Cell& bucket = targets.cells()[static_cast<std::size_t>(buckets[static_cast<std::size_t>(b)])];
+      const Cell& bucket =
+          targets.cells()[static_cast<std::size_t>(buckets[static_cast<std::size_t>(b)])];
       lists.clear();
       for (const Vec3& offset : offsets) collect(bucket, sources, offset, s.theta, lists, stats);
       const auto& lp = lists.particles;

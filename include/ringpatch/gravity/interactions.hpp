@@ -1,8 +1,10 @@
 // ringpatch/gravity/interactions.hpp — the two gravity kernels, header-visible so that the walk
 // and the direct sum inline them into plain loops the compiler vectorises:
-//   particle-particle with Plummer softening, a = G m d / (|d|^2 + eps^2)^(3/2), d = source - target;
-//   particle-cell, monopole + traceless quadrupole (Q_ij = sum m (3 d_i d_j - d^2 delta_ij)):
-//     phi = -G M / r - (G/2) r.Q.r / r^5,   a = -G M r / r^3 + G [Q.r / r^5 - (5/2) (r.Q.r) r / r^7],
+//   particle-particle with Plummer softening, a = G m d / (|d|^2 + eps^2)^(3/2), d = source -
+//   target; particle-cell, monopole + traceless quadrupole (Q_ij = sum m (3 d_i d_j - d^2
+//   delta_ij)):
+//     phi = -G M / r - (G/2) r.Q.r / r^5,   a = -G M r / r^3 + G [Q.r / r^5 - (5/2) (r.Q.r) r /
+//     r^7],
 //   r = target - centre of mass (e.g. Barnes & Hut 1986; Hernquist 1987, ApJS 64, 715, eq. 2.1).
 // A source at exactly the target's position (the target itself) contributes nothing.
 #pragma once
@@ -66,8 +68,8 @@ struct CellList {
   }
 };
 
-inline void add_cells(Acceleration& acc, double tx, double ty, double tz, const CellList& c, double g,
-                      double softening2) {
+inline void add_cells(Acceleration& acc, double tx, double ty, double tz, const CellList& c,
+                      double g, double softening2) {
   double ax = 0, ay = 0, az = 0, phi = 0;
   const std::size_t n = c.size();
   for (std::size_t j = 0; j < n; ++j) {
@@ -118,7 +120,8 @@ inline void add_high_order(Acceleration& acc, double tx, double ty, double tz, c
       double s4;
       contract(hexadecapole_terms, m.hexadecapole, 4, r[0], r[1], r[2], s4, v4);
       const double* t = m.hexadecapole_trace;
-      const double tr[3] = {t[0] * r[0] + t[1] * r[1] + t[2] * r[2], t[1] * r[0] + t[3] * r[1] + t[4] * r[2],
+      const double tr[3] = {t[0] * r[0] + t[1] * r[1] + t[2] * r[2],
+                            t[1] * r[0] + t[3] * r[1] + t[4] * r[2],
                             t[2] * r[0] + t[4] * r[1] + t[5] * r[2]};
       const double rtr = r[0] * tr[0] + r[1] * tr[1] + r[2] * tr[2];
       const double s = m.hexadecapole_trace2;

@@ -31,7 +31,7 @@ struct Multipole {
 struct Cell {
   double lo[3], hi[3];  // bounding box of the particles below
   Multipole moments;
-  double b_max = 0;  // largest distance from the centre of mass to a point of the box
+  double b_max = 0;               // largest distance from the centre of mass to a point of the box
   std::int32_t first_child = -1;  // children at first_child and first_child + 1; -1: a leaf
   std::int32_t begin = 0, end = 0;  // particles [begin, end) in tree order (empty: multipole leaf)
   bool leaf() const { return first_child < 0; }
@@ -49,8 +49,8 @@ class KdTree {
   KdTree() = default;
   // Builds over the given particles (copied in tree order); `order` maps tree position -> input
   // index. Splits each cell at the median of its longest side until at most bucket_size remain.
-  void build(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-             const std::vector<double>& mass, int bucket_size);
+  void build(const std::vector<double>& x, const std::vector<double>& y,
+             const std::vector<double>& z, const std::vector<double>& mass, int bucket_size);
   // Adopts cells and particles as they are (a received locally essential tree).
   void adopt(std::vector<Cell> cells, SourceParticles particles);
 

@@ -9,18 +9,35 @@
 namespace ringpatch::gravity {
 
 struct Monomial {
-  int a, b, c;   // exponents of x, y, z
-  double weight; // n! / (a! b! c!): how many index orderings the component stands for
+  int a, b, c;    // exponents of x, y, z
+  double weight;  // n! / (a! b! c!): how many index orderings the component stands for
 };
 
-inline constexpr std::array<Monomial, 10> octupole_terms{{{3, 0, 0, 1}, {2, 1, 0, 3}, {2, 0, 1, 3},
-                                                          {1, 2, 0, 3}, {1, 1, 1, 6}, {1, 0, 2, 3},
-                                                          {0, 3, 0, 1}, {0, 2, 1, 3}, {0, 1, 2, 3},
+inline constexpr std::array<Monomial, 10> octupole_terms{{{3, 0, 0, 1},
+                                                          {2, 1, 0, 3},
+                                                          {2, 0, 1, 3},
+                                                          {1, 2, 0, 3},
+                                                          {1, 1, 1, 6},
+                                                          {1, 0, 2, 3},
+                                                          {0, 3, 0, 1},
+                                                          {0, 2, 1, 3},
+                                                          {0, 1, 2, 3},
                                                           {0, 0, 3, 1}}};
-inline constexpr std::array<Monomial, 15> hexadecapole_terms{
-    {{4, 0, 0, 1}, {3, 1, 0, 4}, {3, 0, 1, 4}, {2, 2, 0, 6}, {2, 1, 1, 12},
-     {2, 0, 2, 6}, {1, 3, 0, 4}, {1, 2, 1, 12}, {1, 1, 2, 12}, {1, 0, 3, 4},
-     {0, 4, 0, 1}, {0, 3, 1, 4}, {0, 2, 2, 6}, {0, 1, 3, 4}, {0, 0, 4, 1}}};
+inline constexpr std::array<Monomial, 15> hexadecapole_terms{{{4, 0, 0, 1},
+                                                              {3, 1, 0, 4},
+                                                              {3, 0, 1, 4},
+                                                              {2, 2, 0, 6},
+                                                              {2, 1, 1, 12},
+                                                              {2, 0, 2, 6},
+                                                              {1, 3, 0, 4},
+                                                              {1, 2, 1, 12},
+                                                              {1, 1, 2, 12},
+                                                              {1, 0, 3, 4},
+                                                              {0, 4, 0, 1},
+                                                              {0, 3, 1, 4},
+                                                              {0, 2, 2, 6},
+                                                              {0, 1, 3, 4},
+                                                              {0, 0, 4, 1}}};
 
 inline double integer_power(double v, int n) {
   double r = 1;

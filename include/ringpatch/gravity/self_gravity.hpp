@@ -26,10 +26,12 @@ struct GravitySettings {
 
 class SelfGravity : public ForceModule {
  public:
-  SelfGravity(const Scene& scene, const GravitySettings& settings, const parallel::Communicator& comm);
+  SelfGravity(const Scene& scene, const GravitySettings& settings,
+              const parallel::Communicator& comm);
 
   std::string name() const override { return "self-gravity"; }
-  void add_accelerations(const ParticleStore& particles, double time, AccelerationField& field) override;
+  void add_accelerations(const ParticleStore& particles, double time,
+                         AccelerationField& field) override;
   const std::vector<double>* costs() const override { return &cost_; }
 
   // Of the last evaluation, per particle in the store's order.
