@@ -103,8 +103,12 @@ TEST(Params, ContradictionsAreConfigErrors) {
             }).find("needs both"),
             std::string::npos);
   EXPECT_NE(config_message([] {
-              Scene::from(Params::parse("[gravity]\nenabled = true\n", "n.toml"));
+              Scene::from(Params::parse("[collisions]\nenabled = true\n", "n.toml"));
             }).find("not available"),
+            std::string::npos);
+  EXPECT_NE(config_message([] {
+              Scene::from(Params::parse("[output]\naccelerations = true\n", "q.toml"));
+            }).find("gravity.enabled"),
             std::string::npos);
   EXPECT_NE(config_message([] {
               Scene::from(Params::parse("[run]\ndt = 5000.0\n", "o.toml"));
