@@ -1,0 +1,296 @@
+// tests/physics/test_gravity.cpp — self-gravity against answers written down elsewhere: direct
+// summation with the same sheared replicas, Newton's law for two bodies, the images of the sheared
+// boundary, invariance under lattice shifts of the sheared patch, the field 2 pi G Sigma of a wide
+// uniform sheet, and conservation of momentum and energy. Runs on 1, 2 and 3 ranks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/core/random.hpp"
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/gravity/direct_sum.hpp"
+#include "ringpatch/gravity/replicas.hpp"
+#include "ringpatch/gravity/self_gravity.hpp"
+#include "ringpatch/integrate/simulation.hpp"
+#include "ringpatch/scene/random_ring.hpp"
+#include "ringpatch/scene/sheared_boundary.hpp"
+
+namespace ringpatch::gravity {
+namespace {
+
+constexpr double G = constants::gravitational_constant;
+const parallel::Communicator& world() {
+  static const parallel::Communicator c = parallel::Communicator::world();
+  return c;
+}
+
+Scene make_scene(const std::string& toml) { return Scene::from(config::Params::parse(toml, "test")); }
+
+GravitySettings settings(double theta, int replicas, int order = 4) {
+  GravitySettings s;
+  s.theta = theta;
+  s.replicas = replicas;
+  s.multipole_order = order;
+  return s;
+}
+
+ParticleStore particle_at(std::uint64_t id, double mass, double x, double y, double z) {
+  ParticleStore p;
+  ParticleRecord r{};
+  r.id = id;
+  r.aggregate_id = -1;
+  r.mass = mass;
+  r.radius = 1;
+  r.position[0] = x;
+  r.position[1] = y;
+  r.position[2] = z;
+  p.append(r);
+  return p;
+}
+
+// Tree accelerations of `all` (the same on every rank) spread over the ranks, by particle id.
+struct Field {
+  std::vector<double> ax, ay, az, potential;
+};
+Field tree_field(const Scene& scene, const ParticleStore& all, const GravitySettings& s, double time,
+                 SelfGravity** module_out = nullptr) {
+  ParticleStore mine = world().is_root() ? all : ParticleStore{};
+  Simulation sim(scene, world(), std::move(mine), all.size(), time, 0);
+  auto module = std::make_unique<SelfGravity>(scene, s, world());
+  SelfGravity* gravity = module.get();
+  sim.add_force(std::move(module));
+  sim.rebalance();
+  sim.ensure_forces();
+  Field f;
+  for (auto* c : {&f.ax, &f.ay, &f.az, &f.potential}) c->assign(all.size(), 0.0);
+  const ParticleStore& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto k = static_cast<std::size_t>(p.id[i]);
+    f.ax[k] = sim.accelerations().a[0][i];
+    f.ay[k] = sim.accelerations().a[1][i];
+    f.az[k] = sim.accelerations().a[2][i];
+    f.potential[k] = gravity->potential()[i];
+  }
+  // Every rank ends with the whole field (each entry is non-zero on one rank only).
+  for (auto* c : {&f.ax, &f.ay, &f.az, &f.potential}) world().sum_in_place(*c);
+  if (module_out) *module_out = nullptr;  // the module dies with the simulation
+  return f;
+}
+
+std::vector<Acceleration> direct_field(const Scene& scene, const ParticleStore& all, int replicas,
+                                       double time) {
+  const SourceParticles sources{all.position[0], all.position[1], all.position[2], all.mass};
+  return direct_sum(all.position[0], all.position[1], all.position[2], sources,
+                    replica_offsets(scene, time, replicas), 0.0, G);
+}
+
+double rms_relative_error(const Field& tree, const std::vector<Acceleration>& direct) {
+  double sum = 0;
+  for (std::size_t i = 0; i < direct.size(); ++i) {
+    const double dx = tree.ax[i] - direct[i].x, dy = tree.ay[i] - direct[i].y, dz = tree.az[i] - direct[i].z;
+    sum += (dx * dx + dy * dy + dz * dz) /
+           (direct[i].x * direct[i].x + direct[i].y * direct[i].y + direct[i].z * direct[i].z);
+  }
+  return std::sqrt(sum / static_cast<double>(direct.size()));
+}
+
+// A 2000-particle random A-ring patch (Perrine (2011) §3.1 initial conditions).
+const char* patch_2000 = "[patch]\nlx = 58.0\nly = 144.5\n[initial]\nseed = 4\n";
+
+TEST(Gravity, TreeMatchesDirectSummationWithinItsTolerance) {
+  const auto params = config::Params::parse(patch_2000, "test");
+  const Scene scene = Scene::from(params);
+  const ParticleStore all = generate_random_ring(scene, RandomRingSpec::from(params));
+  ASSERT_NEAR(static_cast<double>(all.size()), 2000.0, 10.0);
+  const double time = 12345.0;  // a non-zero shear offset of the replicas
+  const auto direct = direct_field(scene, all, 1, time);
+  struct Case {
+    double theta;
+    int order;
+    double bound;  // issue 3: 2e-3 at theta 0.5, 1e-2 at theta 0.8
+  };
+  for (const Case c : {Case{0.5, 4, 2e-3}, Case{0.8, 4, 1e-2}, Case{0.5, 2, 2e-3}, Case{0.8, 2, 1e-2}}) {
+    const double error = rms_relative_error(tree_field(scene, all, settings(c.theta, 1, c.order), time), direct);
+    EXPECT_LE(error, c.bound) << "theta " << c.theta << " order " << c.order << " on "
+                              << world().size() << " rank(s)";
+    if (world().is_root())
+      std::printf("theta %.1f order %d ranks %d: rms relative force error %.3g\n", c.theta, c.order,
+                  world().size(), error);
+  }
+  // theta = 0 opens every cell: the direct sum to round-off.
+  EXPECT_LT(rms_relative_error(tree_field(scene, all, settings(0.0, 1), time), direct), 1e-12);
+}
+
+TEST(Gravity, TwoBodiesFeelNewtonsLawExactly) {
+  const Scene scene = make_scene("[scene]\nframe = \"inertial\"\n");
+  ParticleStore all = particle_at(0, 3e9, 1.0, 2.0, 3.0);
+  all.append(particle_at(1, 5e9, 4.0, -2.0, 3.5).record(0));
+  const Field f = tree_field(scene, all, settings(0.5, 0), 0.0);
+  const double d[3] = {3.0, -4.0, 0.5}, r2 = 25.25, r = std::sqrt(r2);
+  for (int k = 0; k < 3; ++k) {
+    const double on0 = G * 5e9 * d[k] / (r2 * r), on1 = -G * 3e9 * d[k] / (r2 * r);
+    EXPECT_NEAR((k == 0 ? f.ax : k == 1 ? f.ay : f.az)[0], on0, 1e-14 * std::abs(G * 5e9 / r2));
+    EXPECT_NEAR((k == 0 ? f.ax : k == 1 ? f.ay : f.az)[1], on1, 1e-14 * std::abs(G * 3e9 / r2));
+  }
+  EXPECT_NEAR(f.potential[0], -G * 5e9 / r, 1e-14 * G * 5e9 / r);
+}
+
+TEST(Gravity, ShearedImagesMeetAcrossTheRadialBoundary) {
+  const Scene scene = make_scene("[patch]\nlx = 100.0\nly = 300.0\n");
+  const double time = 20000.0, s = ShearedBoundary(scene).shear_offset(time);
+  // B sits just inside x = -lx/2, shifted azimuthally by s(t): its image in the outer box is 2 m
+  // from A, which sits just inside x = +lx/2.
+  ParticleStore all = particle_at(0, 1e9, 49.0, 10.0, 0.0);
+  all.append(particle_at(1, 1e9, -49.0, std::remainder(10.0 + s, 300.0), 0.0).record(0));
+  const Field f = tree_field(scene, all, settings(0.5, 1), time);
+  const auto direct = direct_field(scene, all, 1, time);
+  // The far images of the pair are a cell at >= 2 patch widths: hexadecapole error ~ (1/4)^5 of a
+  // term 1e-4 of the total.
+  EXPECT_NEAR(f.ax[0], direct[0].x, 1e-6 * std::abs(direct[0].x));
+  // Newton for the 2 m pair, plus the far images (>= 98 m away) at well under 1%.
+  EXPECT_NEAR(f.ax[0], G * 1e9 / 4.0, 0.01 * G * 1e9 / 4.0);
+  EXPECT_NEAR(f.ax[1], -G * 1e9 / 4.0, 0.01 * G * 1e9 / 4.0);
+  EXPECT_LT(std::abs(f.ay[0]), 0.01 * G * 1e9 / 4.0);
+}
+
+TEST(Gravity, ForcesAreInvariantUnderLatticeShiftsOfTheShearedPatch) {
+  const auto params = config::Params::parse(patch_2000, "test");
+  const Scene scene = Scene::from(params);
+  const ParticleStore all = generate_random_ring(scene, RandomRingSpec::from(params));
+  const double time = 7777.0, s = ShearedBoundary(scene).shear_offset(time);
+  const Field reference = tree_field(scene, all, settings(0.5, 1), time);
+  const auto direct = direct_field(scene, all, 1, time);
+  double worst_tree_error = 0;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    worst_tree_error = std::max(
+        worst_tree_error, std::hypot(reference.ax[i] - direct[i].x, reference.ay[i] - direct[i].y,
+                                     reference.az[i] - direct[i].z) /
+                              std::hypot(direct[i].x, direct[i].y, direct[i].z));
+  const double lattice[3][2] = {{scene.lx, -s}, {0.0, scene.ly}, {-2 * scene.lx, 2 * s + scene.ly}};
+  for (const auto& shift : lattice) {
+    ParticleStore moved = all;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      moved.position[0][i] += shift[0];
+      moved.position[1][i] += shift[1];
+    }
+    ShearedBoundary(scene).wrap(moved, time);
+    const Field f = tree_field(scene, moved, settings(0.5, 1), time);
+    double worst = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const double scale = std::hypot(reference.ax[i], reference.ay[i], reference.az[i]);
+      worst = std::max(worst, std::hypot(f.ax[i] - reference.ax[i], f.ay[i] - reference.ay[i],
+                                         f.az[i] - reference.az[i]) / scale);
+    }
+    // The wrap returns every particle to its place up to round-off of x + lx - lx. On one rank
+    // the tree is then the same; on several, round-off may move a particle across a domain cut,
+    // which changes the trees: the forces then agree within twice the tree's own worst error.
+    const double bound = world().size() == 1 ? 1e-9 : 2 * worst_tree_error + 1e-9;
+    EXPECT_LT(worst, bound) << "shift (" << shift[0] << ", " << shift[1] << ")";
+    // The physics itself (the direct sum over the replicas) is invariant to round-off.
+    const auto direct_moved = direct_field(scene, moved, 1, time);
+    double worst_direct = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const auto& a = direct[static_cast<std::size_t>(i)];
+      const auto& b = direct_moved[i];
+      worst_direct = std::max(worst_direct, std::hypot(a.x - b.x, a.y - b.y, a.z - b.z) /
+                                                std::hypot(a.x, a.y, a.z));
+    }
+    EXPECT_LT(worst_direct, 1e-9);
+  }
+}
+
+// a_z above the centre of a uniform rectangle 2A x 2B at height h:
+// -4 G Sigma atan(A B / (h sqrt(A^2 + B^2 + h^2))), which tends to -2 pi G Sigma for a wide sheet.
+double rectangle_field(double sigma, double a, double b, double h) {
+  return -4 * G * sigma * std::atan(a * b / (h * std::sqrt(a * a + b * b + h * h)));
+}
+
+TEST(Gravity, VerticalFieldOfAWideSheetApproachesTwoPiGSigma) {
+  const double l = 100.0, spacing = 2.0, mass = 4e6, h = 10.0;
+  const Scene scene = make_scene("[patch]\nlx = 100.0\nly = 100.0\n");
+  ParticleStore all;
+  std::uint64_t id = 0;
+  for (double x = -l / 2 + spacing / 2; x < l / 2; x += spacing)
+    for (double y = -l / 2 + spacing / 2; y < l / 2; y += spacing)
+      all.append(particle_at(id++, mass, x, y, 0.0).record(0));
+  const std::uint64_t probe = id;
+  all.append(particle_at(probe, 1e-30, 0.0, 0.0, h).record(0));  // a test particle
+  const double sigma = mass / (spacing * spacing), sheet = -2 * constants::pi * G * sigma;
+  double previous = 0;
+  for (int rings = 0; rings <= 3; ++rings) {
+    const double az = tree_field(scene, all, settings(0.5, rings), 0.0).az[probe];
+    const double half = (2 * rings + 1) * l / 2;
+    // Discreteness of a grid of spacing 2 m seen from 10 m: ~exp(-2 pi h / spacing) ~ 1e-14.
+    EXPECT_NEAR(az, rectangle_field(sigma, half, half, h), 1e-4 * std::abs(sheet)) << rings << " rings";
+    EXPECT_LT(az, previous) << "the field grows with every ring";
+    previous = az;
+  }
+  EXPECT_GT(previous / sheet, 0.97);
+  EXPECT_LT(previous / sheet, 1.0);
+}
+
+TEST(Gravity, ClusterConservesMomentumAndEnergyWithinTheTreeError) {
+  // 300 particles of 1e7 kg in a 40 m ball, inertial frame, Plummer softening 2 m: dynamical
+  // time sqrt(R^3 / G M) ~ 570 s, a softened close passage sqrt(eps^3 / G m) ~ 110 s; 100 steps
+  // of 1 s resolve both.
+  const Scene scene = make_scene("[scene]\nframe = \"inertial\"\n[run]\ndt = 1.0\n");
+  ParticleStore all;
+  Random rng(17);
+  while (all.size() < 300) {
+    const double x = rng.uniform(-40, 40), y = rng.uniform(-40, 40), z = rng.uniform(-40, 40);
+    if (x * x + y * y + z * z < 1600) all.append(particle_at(all.size(), 1e7, x, y, z).record(0));
+  }
+  struct Totals {
+    double p[3], energy, force_scale;
+  };
+  auto run = [&](double theta) {
+    GravitySettings s = settings(theta, 0);
+    s.softening = 2.0;
+    ParticleStore mine = world().is_root() ? all : ParticleStore{};
+    Simulation sim(scene, world(), std::move(mine), all.size(), 0.0, 0);
+    auto module = std::make_unique<SelfGravity>(scene, s, world());
+    SelfGravity* gravity = module.get();
+    sim.add_force(std::move(module));
+    sim.rebalance();
+    auto totals = [&]() {
+      sim.ensure_forces();
+      const ParticleStore& p = sim.particles();
+      Totals t{{0, 0, 0}, 0, 0};
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3 v = p.velocity_of(i);
+        for (int k = 0; k < 3; ++k) t.p[k] += p.mass[i] * v[k];
+        t.energy += 0.5 * p.mass[i] * v.squaredNorm() + 0.5 * p.mass[i] * gravity->potential()[i];
+        const auto& a = sim.accelerations().a;
+        t.force_scale += p.mass[i] * std::hypot(a[0][i], a[1][i], a[2][i]);
+      }
+      for (int k = 0; k < 3; ++k) t.p[k] = world().sum(t.p[k]);
+      t.energy = world().sum(t.energy);
+      t.force_scale = world().sum(t.force_scale);
+      return t;
+    };
+    const Totals start = totals();
+    for (int n = 0; n < 100; ++n) sim.advance();
+    const Totals end = totals();
+    return std::pair{start, end};
+  };
+  const auto [exact_start, exact_end] = run(0.0);
+  const auto [tree_start, tree_end] = run(0.5);
+  const double duration = 100 * scene.dt;
+  // Pairwise forces are antisymmetric: the exact sum conserves momentum to round-off.
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(std::abs(exact_end.p[k] - exact_start.p[k]), 1e-12 * exact_start.force_scale * duration);
+  // The tree's forces are not: the drift is bounded by its force error (< 2e-3 rms, 1e-2 worst)
+  // times the total force magnitude and the time.
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(std::abs(tree_end.p[k] - tree_start.p[k]), 1e-2 * tree_start.force_scale * duration);
+  // Energy: the leapfrog's own error is what the exact run shows; the tree may add its relative
+  // potential error (~1e-3) of the binding energy.
+  const double exact_drift = std::abs(exact_end.energy - exact_start.energy);
+  EXPECT_LT(exact_drift, 1e-4 * std::abs(exact_start.energy));
+  EXPECT_LT(std::abs(tree_end.energy - tree_start.energy), exact_drift + 1e-3 * std::abs(tree_start.energy));
+  EXPECT_NEAR(tree_start.energy, exact_start.energy, 1e-3 * std::abs(exact_start.energy));
+}
+
+}  // namespace
+}  // namespace ringpatch::gravity
