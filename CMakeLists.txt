@@ -13,6 +13,9 @@ option(RINGPATCH_WERROR "Treat compiler warnings as errors" OFF)
 option(RINGPATCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RINGPATCH_BUILD_TESTS "Build the test suite" ON)
 option(RINGPATCH_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
+# The gravity kernels are vector loops; -march=native lets them use AVX2/AVX-512 (about 2-3x).
+# Turn off for a binary that must run on older processors than the build machine.
+option(RINGPATCH_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
 
 # --- dependencies (DESIGN.md contract: Debian 12 packages installed by scripts/setup.sh) ---
 set(HDF5_PREFER_PARALLEL TRUE)
@@ -40,7 +43,7 @@ add_library(ringpatch_options INTERFACE)
 target_compile_options(ringpatch_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${RINGPATCH_WERROR}>:-Werror>
   # sqrt may then be vectorised; ringpatch never reads errno.
-  -fno-math-errno
+  -fno-math-errno $<$<BOOL:${RINGPATCH_NATIVE}>:-march=native>
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation at -O3 (GCC PR 105329).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(RINGPATCH_SANITIZE)

@@ -61,6 +61,30 @@ void collect(const Cell& bucket, const KdTree& sources, const Vec3& offset, doub
   }
 }
 
+// The kernels over one bucket: both loops vectorise (over sources, over targets); build with
+// RINGPATCH_NATIVE (the default) for the processor's full vector width.
+void evaluate(const TargetBlock& t, const Lists& l, int order, double g, double eps2) {
+  const auto& lp = l.particles;
+  for (std::size_t i = 0; i < t.n; ++i) {
+    Acceleration a;
+    add_particles(a, t.x[i], t.y[i], t.z[i], lp.x.data(), lp.y.data(), lp.z.data(), lp.mass.data(),
+                  lp.size(), g, eps2);
+    t.ax[i] += a.x;
+    t.ay[i] += a.y;
+    t.az[i] += a.z;
+    t.phi[i] += a.potential;
+  }
+  const CellList& c = l.cells;
+  for (std::size_t j = 0; j < c.size(); ++j) {
+    const Multipole& m = *c.moments[j];
+    switch (order) {
+      case 2: add_cell<2>(t, m, c.x[j], c.y[j], c.z[j], g, eps2); break;
+      case 3: add_cell<3>(t, m, c.x[j], c.y[j], c.z[j], g, eps2); break;
+      default: add_cell<4>(t, m, c.x[j], c.y[j], c.z[j], g, eps2); break;
+    }
+  }
+}
+
 }  // namespace
 
 WalkStats walk(const KdTree& targets, const KdTree& sources, const std::vector<Vec3>& offsets,
@@ -84,23 +108,29 @@ WalkStats walk(const KdTree& targets, const KdTree& sources, const std::vector<V
           targets.cells()[static_cast<std::size_t>(buckets[static_cast<std::size_t>(b)])];
       lists.clear();
       for (const Vec3& offset : offsets) collect(bucket, sources, offset, s.theta, lists, stats);
-      const auto& lp = lists.particles;
-      for (std::int32_t i = bucket.begin; i < bucket.end; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        Acceleration a;
-        add_particles(a, tp.x[k], tp.y[k], tp.z[k], lp.x.data(), lp.y.data(), lp.z.data(),
-                      lp.mass.data(), lp.size(), g, eps2);
-        add_cells(a, tp.x[k], tp.y[k], tp.z[k], lists.cells, g, eps2);
-        if (s.multipole_order > 2)
-          add_high_order(a, tp.x[k], tp.y[k], tp.z[k], lists.cells, s.multipole_order, g, eps2);
-        out[k].x += a.x;
-        out[k].y += a.y;
-        out[k].z += a.z;
-        out[k].potential += a.potential;
-        if (cost) (*cost)[k] += static_cast<double>(lp.size() + lists.cells.size());
+      const auto first = static_cast<std::size_t>(bucket.begin);
+      const auto members = static_cast<std::size_t>(bucket.end - bucket.begin);
+      double ax[64], ay[64], az[64], phi[64];
+      // Buckets hold at most bucket_size targets; evaluate them in blocks of 64.
+      for (std::size_t block = 0; block < members; block += 64) {
+        const std::size_t n = std::min<std::size_t>(64, members - block);
+        std::fill(ax, ax + n, 0.0);
+        std::fill(ay, ay + n, 0.0);
+        std::fill(az, az + n, 0.0);
+        std::fill(phi, phi + n, 0.0);
+        const std::size_t k = first + block;
+        const TargetBlock t{tp.x.data() + k, tp.y.data() + k, tp.z.data() + k, n, ax, ay, az, phi};
+        evaluate(t, lists, s.multipole_order, g, eps2);
+        for (std::size_t i = 0; i < n; ++i) {
+          out[k + i].x += ax[i];
+          out[k + i].y += ay[i];
+          out[k + i].z += az[i];
+          out[k + i].potential += phi[i];
+          if (cost)
+            (*cost)[k + i] += static_cast<double>(lists.particles.size() + lists.cells.size());
+        }
       }
-      const auto members = static_cast<std::uint64_t>(bucket.end - bucket.begin);
-      stats.particle_interactions += members * lp.size();
+      stats.particle_interactions += members * lists.particles.size();
       stats.cell_interactions += members * lists.cells.size();
     }
 #pragma omp critical

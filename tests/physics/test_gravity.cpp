@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "ringpatch/config/params.hpp"
-#include "ringpatch/core/random.hpp"
 #include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/random.hpp"
 #include "ringpatch/gravity/direct_sum.hpp"
 #include "ringpatch/gravity/replicas.hpp"
 #include "ringpatch/gravity/self_gravity.hpp"
@@ -25,7 +25,9 @@ const parallel::Communicator& world() {
   return c;
 }
 
-Scene make_scene(const std::string& toml) { return Scene::from(config::Params::parse(toml, "test")); }
+Scene make_scene(const std::string& toml) {
+  return Scene::from(config::Params::parse(toml, "test"));
+}
 
 GravitySettings settings(double theta, int replicas, int order = 4) {
   GravitySettings s;
@@ -53,8 +55,8 @@ ParticleStore particle_at(std::uint64_t id, double mass, double x, double y, dou
 struct Field {
   std::vector<double> ax, ay, az, potential;
 };
-Field tree_field(const Scene& scene, const ParticleStore& all, const GravitySettings& s, double time,
-                 SelfGravity** module_out = nullptr) {
+Field tree_field(const Scene& scene, const ParticleStore& all, const GravitySettings& s,
+                 double time, SelfGravity** module_out = nullptr) {
   ParticleStore mine = world().is_root() ? all : ParticleStore{};
   Simulation sim(scene, world(), std::move(mine), all.size(), time, 0);
   auto module = std::make_unique<SelfGravity>(scene, s, world());
@@ -88,7 +90,8 @@ std::vector<Acceleration> direct_field(const Scene& scene, const ParticleStore& 
 double rms_relative_error(const Field& tree, const std::vector<Acceleration>& direct) {
   double sum = 0;
   for (std::size_t i = 0; i < direct.size(); ++i) {
-    const double dx = tree.ax[i] - direct[i].x, dy = tree.ay[i] - direct[i].y, dz = tree.az[i] - direct[i].z;
+    const double dx = tree.ax[i] - direct[i].x, dy = tree.ay[i] - direct[i].y,
+                 dz = tree.az[i] - direct[i].z;
     sum += (dx * dx + dy * dy + dz * dz) /
            (direct[i].x * direct[i].x + direct[i].y * direct[i].y + direct[i].z * direct[i].z);
   }
@@ -110,8 +113,10 @@ TEST(Gravity, TreeMatchesDirectSummationWithinItsTolerance) {
     int order;
     double bound;  // issue 3: 2e-3 at theta 0.5, 1e-2 at theta 0.8
   };
-  for (const Case c : {Case{0.5, 4, 2e-3}, Case{0.8, 4, 1e-2}, Case{0.5, 2, 2e-3}, Case{0.8, 2, 1e-2}}) {
-    const double error = rms_relative_error(tree_field(scene, all, settings(c.theta, 1, c.order), time), direct);
+  for (const Case c :
+       {Case{0.5, 4, 2e-3}, Case{0.8, 4, 1e-2}, Case{0.5, 2, 2e-3}, Case{0.8, 2, 1e-2}}) {
+    const double error =
+        rms_relative_error(tree_field(scene, all, settings(c.theta, 1, c.order), time), direct);
     EXPECT_LE(error, c.bound) << "theta " << c.theta << " order " << c.order << " on "
                               << world().size() << " rank(s)";
     if (world().is_root())
@@ -180,7 +185,8 @@ TEST(Gravity, ForcesAreInvariantUnderLatticeShiftsOfTheShearedPatch) {
     for (std::size_t i = 0; i < all.size(); ++i) {
       const double scale = std::hypot(reference.ax[i], reference.ay[i], reference.az[i]);
       worst = std::max(worst, std::hypot(f.ax[i] - reference.ax[i], f.ay[i] - reference.ay[i],
-                                         f.az[i] - reference.az[i]) / scale);
+                                         f.az[i] - reference.az[i]) /
+                                  scale);
     }
     // The wrap returns every particle to its place up to round-off of x + lx - lx. On one rank
     // the tree is then the same; on several, round-off may move a particle across a domain cut,
@@ -193,8 +199,8 @@ TEST(Gravity, ForcesAreInvariantUnderLatticeShiftsOfTheShearedPatch) {
     for (std::size_t i = 0; i < all.size(); ++i) {
       const auto& a = direct[static_cast<std::size_t>(i)];
       const auto& b = direct_moved[i];
-      worst_direct = std::max(worst_direct, std::hypot(a.x - b.x, a.y - b.y, a.z - b.z) /
-                                                std::hypot(a.x, a.y, a.z));
+      worst_direct = std::max(
+          worst_direct, std::hypot(a.x - b.x, a.y - b.y, a.z - b.z) / std::hypot(a.x, a.y, a.z));
     }
     EXPECT_LT(worst_direct, 1e-9);
   }
@@ -222,7 +228,8 @@ TEST(Gravity, VerticalFieldOfAWideSheetApproachesTwoPiGSigma) {
     const double az = tree_field(scene, all, settings(0.5, rings), 0.0).az[probe];
     const double half = (2 * rings + 1) * l / 2;
     // Discreteness of a grid of spacing 2 m seen from 10 m: ~exp(-2 pi h / spacing) ~ 1e-14.
-    EXPECT_NEAR(az, rectangle_field(sigma, half, half, h), 1e-4 * std::abs(sheet)) << rings << " rings";
+    EXPECT_NEAR(az, rectangle_field(sigma, half, half, h), 1e-4 * std::abs(sheet))
+        << rings << " rings";
     EXPECT_LT(az, previous) << "the field grows with every ring";
     previous = az;
   }
@@ -279,7 +286,8 @@ TEST(Gravity, ClusterConservesMomentumAndEnergyWithinTheTreeError) {
   const double duration = 100 * scene.dt;
   // Pairwise forces are antisymmetric: the exact sum conserves momentum to round-off.
   for (int k = 0; k < 3; ++k)
-    EXPECT_LT(std::abs(exact_end.p[k] - exact_start.p[k]), 1e-12 * exact_start.force_scale * duration);
+    EXPECT_LT(std::abs(exact_end.p[k] - exact_start.p[k]),
+              1e-12 * exact_start.force_scale * duration);
   // The tree's forces are not: the drift is bounded by its force error (< 2e-3 rms, 1e-2 worst)
   // times the total force magnitude and the time.
   for (int k = 0; k < 3; ++k)
@@ -288,7 +296,8 @@ TEST(Gravity, ClusterConservesMomentumAndEnergyWithinTheTreeError) {
   // potential error (~1e-3) of the binding energy.
   const double exact_drift = std::abs(exact_end.energy - exact_start.energy);
   EXPECT_LT(exact_drift, 1e-4 * std::abs(exact_start.energy));
-  EXPECT_LT(std::abs(tree_end.energy - tree_start.energy), exact_drift + 1e-3 * std::abs(tree_start.energy));
+  EXPECT_LT(std::abs(tree_end.energy - tree_start.energy),
+            exact_drift + 1e-3 * std::abs(tree_start.energy));
   EXPECT_NEAR(tree_start.energy, exact_start.energy, 1e-3 * std::abs(exact_start.energy));
 }
 

@@ -1,15 +1,22 @@
 // ringpatch/gravity/interactions.hpp — the two gravity kernels, header-visible so that the walk
 // and the direct sum inline them into plain loops the compiler vectorises:
 //   particle-particle with Plummer softening, a = G m d / (|d|^2 + eps^2)^(3/2), d = source -
-//   target; particle-cell, monopole + traceless quadrupole (Q_ij = sum m (3 d_i d_j - d^2
-//   delta_ij)):
-//     phi = -G M / r - (G/2) r.Q.r / r^5,   a = -G M r / r^3 + G [Q.r / r^5 - (5/2) (r.Q.r) r /
-//     r^7],
-//   r = target - centre of mass (e.g. Barnes & Hut 1986; Hernquist 1987, ApJS 64, 715, eq. 2.1).
+//   target,
+//     vectorised over the sources of one target;
+//   particle-cell to hexadecapole order, vectorised over the targets of one bucket (the cell's
+//     moments are then loop constants). With symmetric trace-free moments Q_n the expansion is
+//       phi = -G sum_n c_n Q_n[r^n] / r^(2n+1),  c_n = (2n-1)!!/n!  (1, 1, 3/2, 5/2, 35/8),
+//       a = G sum_n c_n [n Q_n[r^(n-1)] / r^(2n+1) - (2n+1) Q_n[r^n] r / r^(2n+3)],
+//     r = target - centre of mass (the Legendre expansion of 1/|r - d|; no dipole about the centre
+//     of mass). The trace-free contractions follow from the raw moments and their traces:
+//       Q_2[r^2] = (1/3) r.Q.r with Q = sum m (3 d d - d^2 I),
+//       Q_3[r^3] = M_3[r^3] - (3/5) r^2 (t_3 . r),
+//       Q_4[r^4] = M_4[r^4] - (6/7) r^2 T_4[r^2] + (3/35) s_4 r^4.
 // A source at exactly the target's position (the target itself) contributes nothing.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "ringpatch/gravity/kd_tree.hpp"
@@ -21,10 +28,18 @@ struct Acceleration {
   double x = 0, y = 0, z = 0, potential = 0;
 };
 
+// Targets of one evaluation, structure of arrays; results are added to a*, phi.
+struct TargetBlock {
+  const double *x, *y, *z;
+  std::size_t n;
+  double *ax, *ay, *az, *phi;
+};
+
 // Sums particle-particle terms over n sources (SoA) for a target at (tx, ty, tz).
-inline void add_particles(Acceleration& acc, double tx, double ty, double tz, const double* sx,
-                          const double* sy, const double* sz, const double* sm, std::size_t n,
-                          double g, double softening2) {
+[[gnu::always_inline]] inline void add_particles(Acceleration& acc, double tx, double ty, double tz,
+                                                 const double* sx, const double* sy,
+                                                 const double* sz, const double* sm, std::size_t n,
+                                                 double g, double softening2) {
   double ax = 0, ay = 0, az = 0, phi = 0;
   for (std::size_t j = 0; j < n; ++j) {
     const double dx = sx[j] - tx, dy = sy[j] - ty, dz = sz[j] - tz;
@@ -43,107 +58,87 @@ inline void add_particles(Acceleration& acc, double tx, double ty, double tz, co
   acc.potential += phi;
 }
 
-// Cells accepted for a bucket, SoA: centre (already shifted by the replica offset), mass, Q, and
-// the full moments for the higher orders.
+// The field of one cell (centre already displaced by its replica offset) on every target of a
+// block, through multipole Order (2, 3 or 4; a template so that the loop has no branches).
+template <int Order>
+[[gnu::always_inline]] inline void add_cell(const TargetBlock& t, const Multipole& m, double cx,
+                                            double cy, double cz, double g, double softening2) {
+  const double* q = m.quadrupole;
+  const double* t3 = m.octupole_trace;
+  const double* t4 = m.hexadecapole_trace;
+  const double s4 = m.hexadecapole_trace2;
+  const double* __restrict tx = t.x;
+  const double* __restrict ty = t.y;
+  const double* __restrict tz = t.z;
+  double* __restrict out_x = t.ax;
+  double* __restrict out_y = t.ay;
+  double* __restrict out_z = t.az;
+  double* __restrict out_phi = t.phi;
+  const std::size_t n = t.n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rx = tx[i] - cx, ry = ty[i] - cy, rz = tz[i] - cz;
+    const double r2 = rx * rx + ry * ry + rz * rz;
+    const double inv = 1.0 / std::sqrt(r2 + softening2), inv2 = inv * inv;
+    const double inv3 = inv * inv2, inv5 = inv3 * inv2, inv7 = inv5 * inv2, inv9 = inv7 * inv2,
+                 inv11 = inv9 * inv2;
+    // Monopole and quadrupole.
+    const double qrx = q[0] * rx + q[1] * ry + q[2] * rz;
+    const double qry = q[1] * rx + q[3] * ry + q[4] * rz;
+    const double qrz = q[2] * rx + q[4] * ry + q[5] * rz;
+    const double rqr = rx * qrx + ry * qry + rz * qrz;
+    double radial = -m.mass * inv3 - 2.5 * rqr * inv7;
+    double ax = qrx * inv5, ay = qry * inv5, az = qrz * inv5;
+    double phi = m.mass * inv + 0.5 * rqr * inv5;
+    if constexpr (Order >= 3) {
+      double s3, v3[3];
+      contract_octupole(m.octupole, rx, ry, rz, s3, v3);
+      const double rt = t3[0] * rx + t3[1] * ry + t3[2] * rz;
+      const double p3 = s3 - 0.6 * r2 * rt;
+      radial -= 17.5 * p3 * inv9;
+      ax += 7.5 * (v3[0] - 0.2 * (2 * rx * rt + r2 * t3[0])) * inv7;
+      ay += 7.5 * (v3[1] - 0.2 * (2 * ry * rt + r2 * t3[1])) * inv7;
+      az += 7.5 * (v3[2] - 0.2 * (2 * rz * rt + r2 * t3[2])) * inv7;
+      phi += 2.5 * p3 * inv7;
+    }
+    if constexpr (Order >= 4) {
+      double s, v4[3];
+      contract_hexadecapole(m.hexadecapole, rx, ry, rz, s, v4);
+      const double trx = t4[0] * rx + t4[1] * ry + t4[2] * rz;
+      const double try_ = t4[1] * rx + t4[3] * ry + t4[4] * rz;
+      const double trz = t4[2] * rx + t4[4] * ry + t4[5] * rz;
+      const double rtr = rx * trx + ry * try_ + rz * trz;
+      const double p4 = s - (6.0 / 7.0) * r2 * rtr + (3.0 / 35.0) * s4 * r2 * r2;
+      const double common = -(3.0 / 7.0) * rtr + (3.0 / 35.0) * s4 * r2;
+      radial -= 39.375 * p4 * inv11;
+      ax += 17.5 * (v4[0] + common * rx - (3.0 / 7.0) * r2 * trx) * inv9;
+      ay += 17.5 * (v4[1] + common * ry - (3.0 / 7.0) * r2 * try_) * inv9;
+      az += 17.5 * (v4[2] + common * rz - (3.0 / 7.0) * r2 * trz) * inv9;
+      phi += 4.375 * p4 * inv9;
+    }
+    out_x[i] += g * (ax + radial * rx);
+    out_y[i] += g * (ay + radial * ry);
+    out_z[i] += g * (az + radial * rz);
+    out_phi[i] -= g * phi;
+  }
+}
+
+// Cells accepted for a bucket: their moments and displaced centres.
 struct CellList {
-  std::vector<double> x, y, z, mass, qxx, qxy, qxz, qyy, qyz, qzz;
   std::vector<const Multipole*> moments;
-  std::size_t size() const { return x.size(); }
+  std::vector<double> x, y, z;
+  std::size_t size() const { return moments.size(); }
   void clear() {
-    for (auto* c : {&x, &y, &z, &mass, &qxx, &qxy, &qxz, &qyy, &qyz, &qzz}) c->clear();
     moments.clear();
+    x.clear();
+    y.clear();
+    z.clear();
   }
   void push(const Multipole& m, double ox, double oy, double oz) {
     moments.push_back(&m);
     x.push_back(m.centre[0] + ox);
     y.push_back(m.centre[1] + oy);
     z.push_back(m.centre[2] + oz);
-    mass.push_back(m.mass);
-    qxx.push_back(m.quadrupole[0]);
-    qxy.push_back(m.quadrupole[1]);
-    qxz.push_back(m.quadrupole[2]);
-    qyy.push_back(m.quadrupole[3]);
-    qyz.push_back(m.quadrupole[4]);
-    qzz.push_back(m.quadrupole[5]);
   }
 };
-
-inline void add_cells(Acceleration& acc, double tx, double ty, double tz, const CellList& c,
-                      double g, double softening2) {
-  double ax = 0, ay = 0, az = 0, phi = 0;
-  const std::size_t n = c.size();
-  for (std::size_t j = 0; j < n; ++j) {
-    const double rx = tx - c.x[j], ry = ty - c.y[j], rz = tz - c.z[j];
-    const double r2 = rx * rx + ry * ry + rz * rz;
-    const double inv = 1.0 / std::sqrt(r2 + softening2), inv2 = inv * inv;
-    const double inv3 = inv * inv2, inv5 = inv3 * inv2, inv7 = inv5 * inv2;
-    const double qrx = c.qxx[j] * rx + c.qxy[j] * ry + c.qxz[j] * rz;
-    const double qry = c.qxy[j] * rx + c.qyy[j] * ry + c.qyz[j] * rz;
-    const double qrz = c.qxz[j] * rx + c.qyz[j] * ry + c.qzz[j] * rz;
-    const double rqr = rx * qrx + ry * qry + rz * qrz;
-    const double radial = -c.mass[j] * inv3 - 2.5 * rqr * inv7;
-    ax += g * (radial * rx + qrx * inv5);
-    ay += g * (radial * ry + qry * inv5);
-    az += g * (radial * rz + qrz * inv5);
-    phi -= g * (c.mass[j] * inv + 0.5 * rqr * inv5);
-  }
-  acc.x += ax;
-  acc.y += ay;
-  acc.z += az;
-  acc.potential += phi;
-}
-
-// The octupole (order 3) and hexadecapole (order 4) terms of accepted cells, added to what
-// add_cells gives. With symmetric trace-free moments Q_n the expansion is
-//   phi = -G sum_n c_n Q_n[r^n] / r^(2n+1),  c_n = (2n-1)!!/n!  (1, 1, 3/2, 5/2, 35/8),
-//   a = G sum_n c_n [n Q_n[r^(n-1)] / r^(2n+1) - (2n+1) Q_n[r^n] r / r^(2n+3)],
-// (the Legendre expansion of 1/|r - d|), and the trace-free contractions follow from the raw
-// ones: Q_3[r^3] = M_3[r^3] - (3/5) r^2 (t_3 . r),
-//       Q_4[r^4] = M_4[r^4] - (6/7) r^2 T_4[r^2] + (3/35) s_4 r^4.
-inline void add_high_order(Acceleration& acc, double tx, double ty, double tz, const CellList& c,
-                           int order, double g, double softening2) {
-  double ax = 0, ay = 0, az = 0, phi = 0;
-  const std::size_t n = c.size();
-  for (std::size_t j = 0; j < n; ++j) {
-    const Multipole& m = *c.moments[j];
-    const double r[3] = {tx - c.x[j], ty - c.y[j], tz - c.z[j]};
-    const double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    const double inv = 1.0 / std::sqrt(r2 + softening2), inv2 = inv * inv;
-    const double inv7 = inv * inv2 * inv2 * inv2, inv9 = inv7 * inv2, inv11 = inv9 * inv2;
-    double s3, v3[3];
-    contract(octupole_terms, m.octupole, 3, r[0], r[1], r[2], s3, v3);
-    const double* t3 = m.octupole_trace;
-    const double rt = t3[0] * r[0] + t3[1] * r[1] + t3[2] * r[2];
-    const double p3 = s3 - 0.6 * r2 * rt;
-    double p4 = 0, v4[3] = {0, 0, 0};
-    if (order >= 4) {
-      double s4;
-      contract(hexadecapole_terms, m.hexadecapole, 4, r[0], r[1], r[2], s4, v4);
-      const double* t = m.hexadecapole_trace;
-      const double tr[3] = {t[0] * r[0] + t[1] * r[1] + t[2] * r[2],
-                            t[1] * r[0] + t[3] * r[1] + t[4] * r[2],
-                            t[2] * r[0] + t[4] * r[1] + t[5] * r[2]};
-      const double rtr = r[0] * tr[0] + r[1] * tr[1] + r[2] * tr[2];
-      const double s = m.hexadecapole_trace2;
-      p4 = s4 - (6.0 / 7.0) * r2 * rtr + (3.0 / 35.0) * s * r2 * r2;
-      for (int k = 0; k < 3; ++k)
-        v4[k] -= (3.0 / 7.0) * (r[k] * rtr + r2 * tr[k]) - (3.0 / 35.0) * s * r2 * r[k];
-    }
-    double a[3];
-    for (int k = 0; k < 3; ++k) {
-      const double v3k = v3[k] - 0.2 * (2 * r[k] * rt + r2 * t3[k]);
-      a[k] = 2.5 * (3 * v3k * inv7 - 7 * p3 * r[k] * inv9) +
-             4.375 * (4 * v4[k] * inv9 - 9 * p4 * r[k] * inv11);
-    }
-    ax += g * a[0];
-    ay += g * a[1];
-    az += g * a[2];
-    phi -= g * (2.5 * p3 * inv7 + 4.375 * p4 * inv9);
-  }
-  acc.x += ax;
-  acc.y += ay;
-  acc.z += az;
-  acc.potential += phi;
-}
 
 }  // namespace ringpatch::gravity

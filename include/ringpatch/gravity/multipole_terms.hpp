@@ -1,7 +1,8 @@
 // ringpatch/gravity/multipole_terms.hpp — the monomials x^a y^b z^c of the raw octupole (a+b+c
 // = 3) and hexadecapole (= 4) moments, their multinomial weights n!/(a! b! c!), and the
 // contractions M[r^n] (a scalar) and M[r^(n-1)] = grad(M[r^n]) / n (a vector) of a symmetric
-// tensor stored by monomial.
+// tensor stored by monomial. The contractions are unrolled (generated once from the tables by a
+// few lines of Python; regenerate them if a table changes) so the compiler can schedule them.
 #pragma once
 
 #include <array>
@@ -49,28 +50,41 @@ inline double monomial(const Monomial& t, double x, double y, double z) {
   return integer_power(x, t.a) * integer_power(y, t.b) * integer_power(z, t.c);
 }
 
-// M[r^n] and grad(M[r^n]) / n for a tensor of order n given by its monomial components.
-template <std::size_t N>
-inline void contract(const std::array<Monomial, N>& terms, const double* m, int n, double x,
-                     double y, double z, double& scalar, double vector[3]) {
-  double px[5], py[5], pz[5];
-  px[0] = py[0] = pz[0] = 1;
-  for (int i = 1; i < 5; ++i) {
-    px[i] = px[i - 1] * x;
-    py[i] = py[i - 1] * y;
-    pz[i] = pz[i - 1] * z;
-  }
-  scalar = 0;
-  vector[0] = vector[1] = vector[2] = 0;
-  for (std::size_t t = 0; t < N; ++t) {
-    const Monomial& k = terms[t];
-    const double w = k.weight * m[t];
-    scalar += w * px[k.a] * py[k.b] * pz[k.c];
-    if (k.a) vector[0] += w * k.a * px[k.a - 1] * py[k.b] * pz[k.c];
-    if (k.b) vector[1] += w * k.b * px[k.a] * py[k.b - 1] * pz[k.c];
-    if (k.c) vector[2] += w * k.c * px[k.a] * py[k.b] * pz[k.c - 1];
-  }
-  for (int i = 0; i < 3; ++i) vector[i] /= n;
+// Generated: M[r^3] and grad(M[r^3])/3 for the monomial order of multipole_terms.hpp.
+[[gnu::always_inline]] inline void contract_octupole(const double* m, double x, double y, double z,
+                                                     double& s, double v[3]) {
+  const double x2 = x * x, y2 = y * y, z2 = z * z;
+  const double x3 = x2 * x, y3 = y2 * y, z3 = z2 * z;
+  s = 1.0 * m[0] * x3 + 3.0 * m[1] * x2 * y + 3.0 * m[2] * x2 * z + 3.0 * m[3] * x * y2 +
+      6.0 * m[4] * x * y * z + 3.0 * m[5] * x * z2 + 1.0 * m[6] * y3 + 3.0 * m[7] * y2 * z +
+      3.0 * m[8] * y * z2 + 1.0 * m[9] * z3;
+  v[0] = 1.0 * m[0] * x2 + 2.0 * m[1] * x * y + 2.0 * m[2] * x * z + 1.0 * m[3] * y2 +
+         2.0 * m[4] * y * z + 1.0 * m[5] * z2;
+  v[1] = 1.0 * m[1] * x2 + 2.0 * m[3] * x * y + 2.0 * m[4] * x * z + 1.0 * m[6] * y2 +
+         2.0 * m[7] * y * z + 1.0 * m[8] * z2;
+  v[2] = 1.0 * m[2] * x2 + 2.0 * m[4] * x * y + 2.0 * m[5] * x * z + 1.0 * m[7] * y2 +
+         2.0 * m[8] * y * z + 1.0 * m[9] * z2;
+}
+
+// Generated: M[r^4] and grad(M[r^4])/4 for the monomial order of multipole_terms.hpp.
+[[gnu::always_inline]] inline void contract_hexadecapole(const double* m, double x, double y,
+                                                         double z, double& s, double v[3]) {
+  const double x2 = x * x, y2 = y * y, z2 = z * z;
+  const double x3 = x2 * x, y3 = y2 * y, z3 = z2 * z;
+  const double x4 = x2 * x2, y4 = y2 * y2, z4 = z2 * z2;
+  s = 1.0 * m[0] * x4 + 4.0 * m[1] * x3 * y + 4.0 * m[2] * x3 * z + 6.0 * m[3] * x2 * y2 +
+      12.0 * m[4] * x2 * y * z + 6.0 * m[5] * x2 * z2 + 4.0 * m[6] * x * y3 +
+      12.0 * m[7] * x * y2 * z + 12.0 * m[8] * x * y * z2 + 4.0 * m[9] * x * z3 + 1.0 * m[10] * y4 +
+      4.0 * m[11] * y3 * z + 6.0 * m[12] * y2 * z2 + 4.0 * m[13] * y * z3 + 1.0 * m[14] * z4;
+  v[0] = 1.0 * m[0] * x3 + 3.0 * m[1] * x2 * y + 3.0 * m[2] * x2 * z + 3.0 * m[3] * x * y2 +
+         6.0 * m[4] * x * y * z + 3.0 * m[5] * x * z2 + 1.0 * m[6] * y3 + 3.0 * m[7] * y2 * z +
+         3.0 * m[8] * y * z2 + 1.0 * m[9] * z3;
+  v[1] = 1.0 * m[1] * x3 + 3.0 * m[3] * x2 * y + 3.0 * m[4] * x2 * z + 3.0 * m[6] * x * y2 +
+         6.0 * m[7] * x * y * z + 3.0 * m[8] * x * z2 + 1.0 * m[10] * y3 + 3.0 * m[11] * y2 * z +
+         3.0 * m[12] * y * z2 + 1.0 * m[13] * z3;
+  v[2] = 1.0 * m[2] * x3 + 3.0 * m[4] * x2 * y + 3.0 * m[5] * x2 * z + 3.0 * m[7] * x * y2 +
+         6.0 * m[8] * x * y * z + 3.0 * m[9] * x * z2 + 1.0 * m[11] * y3 + 3.0 * m[12] * y2 * z +
+         3.0 * m[13] * y * z2 + 1.0 * m[14] * z3;
 }
 
 }  // namespace ringpatch::gravity

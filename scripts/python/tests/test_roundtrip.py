@@ -159,3 +159,29 @@ def test_aggregate_ids_and_spins_from_the_file_survive_a_run(tmp_path, ringpatch
     np.testing.assert_array_equal(last.spins, spins)
     # The particles did move (the check above is not comparing the initial state with itself).
     assert np.abs(last.coordinates[:, 1] - ic["Coordinates"][:, 1]).max() > 1.0
+
+
+def test_snapshot_accelerations_match_a_direct_sum_done_here(tmp_path, run_ringpatch):
+    """`output.accelerations` lets anyone check the forces from outside: at t = 0 (no shear
+    offset) the sum over the particles and their 8 replica images, done here in numpy, agrees
+    with /PartType1/Accelerations to the tree's accuracy (issue 3: rms 2e-3 at theta = 0.5)."""
+    (tmp_path / "params.toml").write_text(
+        "[patch]\nlx = 40.0\nly = 100.0\nreplicas = 1\n[gravity]\nenabled = true\ntheta = 0.5\n"
+        "[run]\norbits = 0\n[output]\naccelerations = true\n")
+    run_ringpatch(["run", tmp_path / "params.toml", "--output", tmp_path / "out"], cwd=tmp_path)
+    snap = ringpatch.load(tmp_path / "out" / "snapshot_00000.h5").by_id()
+    assert snap.accelerations is not None
+    g = 6.67430e-11
+    lx, ly = snap.patch_size[0], snap.patch_size[1]
+    pos, m = snap.coordinates, snap.masses
+    direct = np.zeros_like(pos)
+    for i in (-1, 0, 1):
+        for j in (-1, 0, 1):
+            d = pos[None, :, :] + np.array([i * lx, j * ly, 0.0]) - pos[:, None, :]
+            r2 = (d ** 2).sum(-1)
+            inv3 = np.zeros_like(r2)
+            np.power(r2, -1.5, out=inv3, where=r2 > 0)
+            direct += g * (m[None, :, None] * d * inv3[:, :, None]).sum(1)
+    relative = np.linalg.norm(snap.accelerations - direct, axis=1) / np.linalg.norm(direct, axis=1)
+    assert len(m) > 900
+    assert np.sqrt((relative ** 2).mean()) < 2e-3
