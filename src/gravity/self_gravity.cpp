@@ -1,6 +1,8 @@
 // src/gravity/self_gravity.cpp — local tree, essential-tree exchange, walks.
 #include "ringpatch/gravity/self_gravity.hpp"
 
+#include <chrono>
+
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/gravity/essential_tree.hpp"
 #include "ringpatch/gravity/replicas.hpp"
@@ -25,13 +27,23 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
   const WalkSettings walk_settings{settings_.theta, settings_.softening,
                                    constants::gravitational_constant, settings_.multipole_order};
   const std::vector<Vec3> offsets = replica_offsets(scene_, time, settings_.replicas);
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  auto start = Clock::now();
   KdTree tree;
   tree.build(p.position[0], p.position[1], p.position[2], p.mass, settings_.bucket_size);
+  timing_ = Timing{};
+  timing_.tree = seconds_since(start);
   std::vector<Acceleration> acc(p.size());
   std::vector<double> cost(p.size(), 0.0);
+  start = Clock::now();
   stats_ = walk(tree, tree, offsets, walk_settings, acc, &cost);
+  timing_.walk = seconds_since(start);
 
   if (comm_.size() > 1) {
+    start = Clock::now();
     const Box3 mine = bounding_box(p.position[0], p.position[1], p.position[2]);
     const auto ranks = static_cast<std::size_t>(comm_.size());
     const std::vector<Box3> boxes = comm_.exchange(std::vector<std::vector<Box3>>(ranks, {mine}));
@@ -39,8 +51,12 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
     for (std::size_t r = 0; r < ranks; ++r)
       if (static_cast<int>(r) != comm_.rank() && !boxes[r].empty)
         serialize(essential_tree(tree, boxes[r], offsets, settings_.theta), outgoing[r]);
-    for (const KdTree& remote : deserialize_all(comm_.exchange(outgoing)))
+    const std::vector<KdTree> remotes = deserialize_all(comm_.exchange(outgoing));
+    timing_.exchange = seconds_since(start);
+    start = Clock::now();
+    for (const KdTree& remote : remotes)
       stats_ += walk(tree, remote, offsets, walk_settings, acc, &cost);
+    timing_.walk += seconds_since(start);
   }
 
   potential_.resize(p.size());

@@ -78,9 +78,15 @@ void evaluate(const TargetBlock& t, const Lists& l, int order, double g, double 
   for (std::size_t j = 0; j < c.size(); ++j) {
     const Multipole& m = *c.moments[j];
     switch (order) {
-      case 2: add_cell<2>(t, m, c.x[j], c.y[j], c.z[j], g, eps2); break;
-      case 3: add_cell<3>(t, m, c.x[j], c.y[j], c.z[j], g, eps2); break;
-      default: add_cell<4>(t, m, c.x[j], c.y[j], c.z[j], g, eps2); break;
+      case 2:
+        add_cell<2>(t, m, c.x[j], c.y[j], c.z[j], g, eps2);
+        break;
+      case 3:
+        add_cell<3>(t, m, c.x[j], c.y[j], c.z[j], g, eps2);
+        break;
+      default:
+        add_cell<4>(t, m, c.x[j], c.y[j], c.z[j], g, eps2);
+        break;
     }
   }
 }

@@ -33,18 +33,22 @@ struct Setup {
 
 struct Row {
   double seconds, particle_interactions, cell_interactions, rms_error;
+  double tree, exchange, walk;  // seconds of the phases, slowest rank
 };
 
 // Direct-sum accelerations of the sampled particles (ids k * N / samples), split over ranks.
-std::vector<double> direct_samples(const parallel::Communicator& comm, const Setup& s, int replicas) {
+std::vector<double> direct_samples(const parallel::Communicator& comm, const Setup& s,
+                                   int replicas) {
   const std::size_t n = s.all.size();
-  const SourceParticles sources{s.all.position[0], s.all.position[1], s.all.position[2], s.all.mass};
+  const SourceParticles sources{s.all.position[0], s.all.position[1], s.all.position[2],
+                                s.all.mass};
   const auto offsets = replica_offsets(s.scene, time_of_forces, replicas);
   std::vector<double> out(3 * samples, 0.0);
   for (int k = comm.rank(); k < samples; k += comm.size()) {
     const std::size_t i = static_cast<std::size_t>(k) * n / samples;
-    const auto a = direct_sum({s.all.position[0][i]}, {s.all.position[1][i]}, {s.all.position[2][i]},
-                              sources, offsets, 0.0, constants::gravitational_constant);
+    const auto a =
+        direct_sum({s.all.position[0][i]}, {s.all.position[1][i]}, {s.all.position[2][i]}, sources,
+                   offsets, 0.0, constants::gravitational_constant);
     out[3 * k] = a[0].x;
     out[3 * k + 1] = a[0].y;
     out[3 * k + 2] = a[0].z;
@@ -62,15 +66,19 @@ Row measure(const parallel::Communicator& comm, const Setup& s, const GravitySet
   sim.add_force(std::move(module));
   sim.rebalance();
   const int repeats = 3;
-  double seconds = 0;
+  double seconds = 0, tree_s = 0, exchange_s = 0, walk_s = 0;
   AccelerationField field;
   for (int r = 0; r < repeats; ++r) {
     field.zero(sim.particles().size());
     comm.barrier();
     const auto start = std::chrono::steady_clock::now();
     gravity->add_accelerations(sim.particles(), time_of_forces, field);
-    const double local = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double local =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     seconds += comm.max(local);
+    tree_s += comm.max(gravity->timing().tree);
+    exchange_s += comm.max(gravity->timing().exchange);
+    walk_s += comm.max(gravity->timing().walk);
   }
   const auto& st = gravity->stats();
   const double per = 1.0 / static_cast<double>(s.all.size());
@@ -95,21 +103,26 @@ Row measure(const parallel::Communicator& comm, const Setup& s, const GravitySet
     }
     sum += e2 / a2;
   }
-  return {seconds / repeats, pp, pc, std::sqrt(sum / samples)};
+  return {seconds / repeats, pp, pc, std::sqrt(sum / samples), tree / repeats, exchange / repeats,
+          walk / repeats};
 }
 
 void header(const parallel::Communicator& comm, const char* knob) {
   if (comm.is_root())
-    std::printf("\n| %s | theta | replicas | bucket | order | ms per force evaluation | "
-                "particle-particle / particle | particle-cell / particle | rms rel. force error |\n"
-                "|---|---|---|---|---|---|---|---|---|\n", knob);
+    std::printf(
+        "\n| %s | theta | replicas | bucket | order | ms per force evaluation | "
+        "particle-particle / particle | particle-cell / particle | rms rel. force error |\n"
+        "|---|---|---|---|---|---|---|---|---|\n",
+        knob);
 }
 
-void row(const parallel::Communicator& comm, const char* knob, const GravitySettings& g, const Row& r) {
+void row(const parallel::Communicator& comm, const char* knob, const GravitySettings& g,
+         const Row& r) {
   if (comm.is_root())
-    std::printf("| %s | %.2f | %d | %d | %d | %.1f | %.0f | %.0f | %.2e |\n", knob, g.theta,
-                g.replicas, g.bucket_size, g.multipole_order, 1e3 * r.seconds,
-                r.particle_interactions, r.cell_interactions, r.rms_error);
+    std::printf("| %s | %.2f | %d | %d | %d | %.1f | %.0f | %.0f | %.2e | %.0f / %.0f / %.0f |\n",
+                knob, g.theta, g.replicas, g.bucket_size, g.multipole_order, 1e3 * r.seconds,
+                r.particle_interactions, r.cell_interactions, r.rms_error, 1e3 * r.tree,
+                1e3 * r.exchange, 1e3 * r.walk);
   std::fflush(stdout);
 }
 
@@ -119,12 +132,14 @@ int main(int argc, char** argv) {
   parallel::MpiSession mpi(argc, argv);
   const parallel::Communicator comm = parallel::Communicator::world();
   const std::string sweep = argc > 1 ? argv[1] : "all";
-  const auto params = config::Params::parse("[patch]\nlx = 354.5\nly = 886.2\n[initial]\nseed = 3\n", "bench");
+  const auto params =
+      config::Params::parse("[patch]\nlx = 354.5\nly = 886.2\n[initial]\nseed = 3\n", "bench");
   Setup s{Scene::from(params), {}};
   s.all = generate_random_ring(s.scene, RandomRingSpec::from(params));
   if (comm.is_root())
-    std::printf("A-ring patch %.1f m x %.1f m, N = %zu, %d rank(s), %s threads per rank\n", s.scene.lx,
-                s.scene.ly, s.all.size(), comm.size(), std::getenv("OMP_NUM_THREADS") ? std::getenv("OMP_NUM_THREADS") : "default");
+    std::printf("A-ring patch %.1f m x %.1f m, N = %zu, %d rank(s), %s threads per rank\n",
+                s.scene.lx, s.scene.ly, s.all.size(), comm.size(),
+                std::getenv("OMP_NUM_THREADS") ? std::getenv("OMP_NUM_THREADS") : "default");
   GravitySettings base;
   base.theta = 0.5;
   base.replicas = 1;

@@ -18,6 +18,16 @@ for case in "1 1" "2 2" "2 1" "1 3"; do
   final=$(ls "$dir"/snapshot_*.h5 | sort | tail -1)
   same_particles "$reference" "$final" "2n steps vs n (np=$1) + restart + n (np=$2)"
 done
+# With self-gravity on one rank the particle order, and so the tree, is the same after a restart:
+# still bit for bit. (On several ranks the domain cuts are not checkpointed; see docs/ARCHITECTURE.md.)
+gravity=(--set gravity.enabled=true --set patch.replicas=1)
+rp 1 run "$tiny" "${gravity[@]}" --set run.t_end=4000.0 --output "$work/g_straight" > /dev/null 2>&1 || fail "gravity run"
+rp 1 run "$tiny" "${gravity[@]}" --set run.t_end=2000.0 --output "$work/g_split" > /dev/null 2>&1 || fail "gravity first half"
+rp 1 run "$tiny" "${gravity[@]}" --set run.t_end=4000.0 --output "$work/g_split" --restart auto > /dev/null 2>&1 ||
+  fail "gravity restart"
+same_particles "$(ls "$work"/g_straight/snapshot_*.h5 | sort | tail -1)" \
+  "$(ls "$work"/g_split/snapshot_*.h5 | sort | tail -1)" "self-gravity: 40 steps vs 20 + restart + 20 (np=1)"
+
 # An explicit checkpoint path works too.
 dir="$work/explicit"
 rp 1 run "$tiny" --set "$half" --output "$dir" > /dev/null 2>&1

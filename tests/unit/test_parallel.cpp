@@ -47,6 +47,26 @@ TEST(Parallel, OrbBalancesCountsAndMigrationDeliversToOwners) {
     EXPECT_EQ(p.velocity[0][i], static_cast<double>(p.id[i]));
 }
 
+TEST(Parallel, CostWeightedOrbBalancesWeightNotCount) {
+  const Communicator comm = Communicator::world();
+  ParticleStore p = scattered(comm, 3000);
+  // Particles at x > 0 cost three times as much (as gravity's interaction counts would say).
+  auto weights_of = [](const ParticleStore& q) {
+    std::vector<double> w(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) w[i] = q.position[0][i] > 0 ? 3.0 : 1.0;
+    return w;
+  };
+  OrbDecomposition orb;
+  orb.build(comm, p, Box2{{-50, -200}, {50, 200}}, weights_of(p));
+  migrate(comm, orb, p);
+  double mine = 0;
+  for (double w : weights_of(p)) mine += w;
+  const double total = comm.sum(mine);
+  // Each rank carries its share of the weight to within one heavy particle per cut level.
+  EXPECT_NEAR(mine, total / comm.size(), 3.0 * 2);
+  EXPECT_EQ(comm.sum(static_cast<std::uint64_t>(p.size())), 3000u);
+}
+
 TEST(Parallel, GatherIdBlockGivesContiguousSortedBlocks) {
   const Communicator comm = Communicator::world();
   const std::uint64_t n = 1001;

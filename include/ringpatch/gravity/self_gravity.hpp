@@ -38,6 +38,11 @@ class SelfGravity : public ForceModule {
   const std::vector<double>& potential() const { return potential_; }
   // Of the last evaluation, this rank.
   const WalkStats& stats() const { return stats_; }
+  // Wall seconds of the last evaluation's phases on this rank.
+  struct Timing {
+    double tree = 0, exchange = 0, walk = 0;
+  };
+  const Timing& timing() const { return timing_; }
 
  private:
   Scene scene_;
@@ -45,6 +50,7 @@ class SelfGravity : public ForceModule {
   const parallel::Communicator& comm_;
   std::vector<double> potential_, cost_;
   WalkStats stats_;
+  Timing timing_;
 };
 
 }  // namespace ringpatch::gravity
