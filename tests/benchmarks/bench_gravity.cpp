@@ -103,8 +103,9 @@ Row measure(const parallel::Communicator& comm, const Setup& s, const GravitySet
     }
     sum += e2 / a2;
   }
-  return {seconds / repeats, pp, pc, std::sqrt(sum / samples), tree / repeats, exchange / repeats,
-          walk / repeats};
+  return {
+      seconds / repeats, pp, pc, std::sqrt(sum / samples), tree_s / repeats, exchange_s / repeats,
+      walk_s / repeats};
 }
 
 void header(const parallel::Communicator& comm, const char* knob) {

@@ -1,7 +1,8 @@
 // tests/benchmarks/bench_gravity_kernels.cpp — the peak of the two gravity kernels as plain SoA
 // loops, without any tree: what the walk's interaction rate (bench_gravity) is measured against.
 //   BM_ParticleParticle/S   16 targets x S sources, items/s = particle-particle interactions/s
-//   BM_ParticleCell/O       16 targets x 200 cells of multipole order O, items/s = p-c interactions/s
+//   BM_ParticleCell/O       16 targets x 200 cells of multipole order O, items/s = p-c
+//   interactions/s
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -54,7 +55,8 @@ void BM_ParticleCell(benchmark::State& state) {
   double ax[16] = {}, ay[16] = {}, az[16] = {}, phi[16] = {};
   const TargetBlock block{t.x.data(), t.y.data(), t.z.data(), 16, ax, ay, az, phi};
   for (auto _ : state) {
-    for (std::size_t j = 0; j < cells.size(); ++j) add_cell<Order>(block, cells[j], c.x[j], c.y[j], c.z[j], 1.0, 0.0);
+    for (std::size_t j = 0; j < cells.size(); ++j)
+      add_cell<Order>(block, cells[j], c.x[j], c.y[j], c.z[j], 1.0, 0.0);
     benchmark::DoNotOptimize(ax);
   }
   state.SetItemsProcessed(state.iterations() * 16 * 200);
