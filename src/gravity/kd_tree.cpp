@@ -23,10 +23,17 @@ void add_moments(Multipole& M, double m, double dx, double dy, double dz) {
   }
   for (int k = 0; k < 3; ++k) M.octupole_trace[k] += m * d2 * d[k];
   M.hexadecapole_trace2 += m * d2 * d2;
-  for (std::size_t t = 0; t < octupole_terms.size(); ++t)
-    M.octupole[t] += m * monomial(octupole_terms[t], dx, dy, dz);
-  for (std::size_t t = 0; t < hexadecapole_terms.size(); ++t)
-    M.hexadecapole[t] += m * monomial(hexadecapole_terms[t], dx, dy, dz);
+  double px[5] = {1, dx, dx * dx, dx * dx * dx, dx * dx * dx * dx};
+  double py[5] = {1, dy, dy * dy, dy * dy * dy, dy * dy * dy * dy};
+  double pz[5] = {1, dz, dz * dz, dz * dz * dz, dz * dz * dz * dz};
+  for (std::size_t t = 0; t < octupole_terms.size(); ++t) {
+    const Monomial& k = octupole_terms[t];
+    M.octupole[t] += m * px[k.a] * py[k.b] * pz[k.c];
+  }
+  for (std::size_t t = 0; t < hexadecapole_terms.size(); ++t) {
+    const Monomial& k = hexadecapole_terms[t];
+    M.hexadecapole[t] += m * px[k.a] * py[k.b] * pz[k.c];
+  }
 }
 
 }  // namespace

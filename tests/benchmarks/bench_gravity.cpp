@@ -111,9 +111,9 @@ Row measure(const parallel::Communicator& comm, const Setup& s, const GravitySet
 void header(const parallel::Communicator& comm, const char* knob) {
   if (comm.is_root())
     std::printf(
-        "\n| %s | theta | replicas | bucket | order | ms per force evaluation | "
-        "particle-particle / particle | particle-cell / particle | rms rel. force error |\n"
-        "|---|---|---|---|---|---|---|---|---|\n",
+        "\n| %s | theta | replicas | bucket | order | ms per force evaluation | particle-particle "
+        "/ particle | particle-cell / particle | rms rel. force error | tree / exchange / walk ms "
+        "|\n|---|---|---|---|---|---|---|---|---|---|\n",
         knob);
 }
 

@@ -40,16 +40,6 @@ inline constexpr std::array<Monomial, 15> hexadecapole_terms{{{4, 0, 0, 1},
                                                               {0, 1, 3, 4},
                                                               {0, 0, 4, 1}}};
 
-inline double integer_power(double v, int n) {
-  double r = 1;
-  for (int i = 0; i < n; ++i) r *= v;
-  return r;
-}
-
-inline double monomial(const Monomial& t, double x, double y, double z) {
-  return integer_power(x, t.a) * integer_power(y, t.b) * integer_power(z, t.c);
-}
-
 // Generated: M[r^3] and grad(M[r^3])/3 for the monomial order of multipole_terms.hpp.
 [[gnu::always_inline]] inline void contract_octupole(const double* m, double x, double y, double z,
                                                      double& s, double v[3]) {
