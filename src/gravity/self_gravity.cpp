@@ -1,7 +1,9 @@
 // src/gravity/self_gravity.cpp — local tree, essential-tree exchange, walks.
 #include "ringpatch/gravity/self_gravity.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/gravity/essential_tree.hpp"
@@ -32,8 +34,21 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
   auto start = Clock::now();
+  // The tree is built from the particles in id order, so that forces do not depend on the order
+  // migrations left them in (and a restart, which reads them in id order, continues bit for bit).
+  std::vector<std::size_t> by_id(p.size());
+  std::iota(by_id.begin(), by_id.end(), std::size_t{0});
+  std::sort(by_id.begin(), by_id.end(),
+            [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  std::vector<double> x(p.size()), y(p.size()), z(p.size()), m(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    x[i] = p.position[0][by_id[i]];
+    y[i] = p.position[1][by_id[i]];
+    z[i] = p.position[2][by_id[i]];
+    m[i] = p.mass[by_id[i]];
+  }
   KdTree tree;
-  tree.build(p.position[0], p.position[1], p.position[2], p.mass, settings_.bucket_size);
+  tree.build(x, y, z, m, settings_.bucket_size);
   timing_ = Timing{};
   timing_.tree = seconds_since(start);
   std::vector<Acceleration> acc(p.size());
@@ -44,7 +59,7 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
 
   if (comm_.size() > 1) {
     start = Clock::now();
-    const Box3 mine = bounding_box(p.position[0], p.position[1], p.position[2]);
+    const Box3 mine = bounding_box(x, y, z);
     const auto ranks = static_cast<std::size_t>(comm_.size());
     const std::vector<Box3> boxes = comm_.exchange(std::vector<std::vector<Box3>>(ranks, {mine}));
     std::vector<std::vector<std::byte>> outgoing(ranks);
@@ -63,7 +78,7 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
   cost_.resize(p.size());
   const auto& order = tree.order();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const auto k = static_cast<std::size_t>(order[i]);
+    const std::size_t k = by_id[static_cast<std::size_t>(order[i])];
     field.a[0][k] += acc[i].x;
     field.a[1][k] += acc[i].y;
     field.a[2][k] += acc[i].z;

@@ -52,6 +52,12 @@ void Simulation::rebalance() {
   forces_current_ = false;
 }
 
+void Simulation::adopt_decomposition(const parallel::OrbDecomposition& domains) {
+  domains_ = domains;
+  parallel::migrate(comm_, domains_, particles_);
+  forces_current_ = false;
+}
+
 std::vector<double> Simulation::cost_weights() const {
   std::vector<double> weights;
   for (const auto& f : forces_) {

@@ -126,8 +126,12 @@ void write_code(hid_t file, int ranks) {
   write_attribute(g.get(), "ranks", std::int64_t{ranks});
 }
 
-void write_progress(hid_t file, const RunProgress& r) {
+void write_progress(hid_t file, const RunProgress& r, bool root, hid_t xfer) {
   auto g = make_group(file, "/Checkpoint");
+  // Domain cuts: rank 0 writes the rows, the others take part in the collective write.
+  const std::uint64_t rows = r.domain_rows.size() / 5;
+  write_rows(g.get(), "DomainCuts", rows, 5, 0, root ? r.domain_rows : std::vector<double>{}, xfer);
+  write_attribute(g.get(), "domain_ranks", r.domain_ranks);
   write_attribute(g.get(), "start_time", r.start_time);
   write_attribute(g.get(), "next_snapshot_index", r.next_snapshot_index);
   write_attribute(g.get(), "next_snapshot_time", r.next_snapshot_time);
@@ -184,7 +188,7 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
       write_aggregates(file.get(), xfer.get());
       write_parameters(file.get(), params);
       write_code(file.get(), comm.size());
-      if (checkpoint) write_progress(file.get(), *checkpoint);
+      if (checkpoint) write_progress(file.get(), *checkpoint, comm.is_root(), xfer.get());
       // Closing flushes the data: its failure (disk full) is a failed write.
       if (H5Fclose(file.release()) < 0) throw std::runtime_error("cannot close the file");
     } catch (const std::runtime_error& e) {
@@ -274,6 +278,11 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
         r.next_snapshot_time = read_attribute_double(c.get(), "next_snapshot_time");
         r.next_checkpoint_index = read_attribute_int(c.get(), "next_checkpoint_index");
         r.next_checkpoint_time = read_attribute_double(c.get(), "next_checkpoint_time");
+        if (H5Aexists(c.get(), "domain_ranks") > 0) {
+          r.domain_ranks = read_attribute_int(c.get(), "domain_ranks");
+          const std::uint64_t cuts = dataset_rows(c.get(), "DomainCuts");
+          r.domain_rows = read_rows<double>(c.get(), "DomainCuts", 5, 0, cuts, xfer.get());
+        }
         out.progress = r;
       }
       if (has_link(file.get(), "/RunParameters")) {

@@ -100,4 +100,27 @@ int OrbDecomposition::owner(double x, double y) const {
   return node->rank;
 }
 
+std::vector<double> OrbDecomposition::to_rows() const {
+  std::vector<double> rows;
+  for (const Node& n : nodes_)
+    rows.insert(rows.end(), {static_cast<double>(n.axis), n.cut, static_cast<double>(n.below),
+                             static_cast<double>(n.above), static_cast<double>(n.rank)});
+  return rows;
+}
+
+void OrbDecomposition::from_rows(const std::vector<double>& rows, int ranks) {
+  nodes_.clear();
+  for (std::size_t i = 0; i + row_width <= rows.size(); i += row_width) {
+    Node n;
+    n.axis = static_cast<int>(rows[i]);
+    n.cut = rows[i + 1];
+    n.below = static_cast<int>(rows[i + 2]);
+    n.above = static_cast<int>(rows[i + 3]);
+    n.rank = static_cast<int>(rows[i + 4]);
+    nodes_.push_back(n);
+  }
+  if (nodes_.empty()) nodes_.push_back(Node{});
+  ranks_ = ranks;
+}
+
 }  // namespace ringpatch::parallel

@@ -63,6 +63,8 @@ class OutputWriter {
   std::string checkpoint(const Simulation& sim) {
     const std::string path = (dir_ / io::checkpoint_name(progress.next_checkpoint_index)).string();
     io::RunProgress stored = progress;
+    stored.domain_rows = sim.decomposition().to_rows();
+    stored.domain_ranks = comm_.size();
     ++stored.next_checkpoint_index;  // the restarted run must not overwrite this checkpoint
     io::write_state_file(comm_, path, header(sim), sim.particles(), params_, &stored);
     progress = stored;
@@ -164,7 +166,15 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   if (scene.enabled.gravity)
     sim.add_force(std::make_unique<gravity::SelfGravity>(
         scene, gravity::GravitySettings::from(params), comm));
-  sim.rebalance();
+  // The same rank count continues in the checkpoint's domains, so that forces (which depend on
+  // the per-rank trees) continue bit for bit; another rank count starts new domains.
+  if (!fresh && initial.progress->domain_ranks == comm.size()) {
+    parallel::OrbDecomposition domains;
+    domains.from_rows(initial.progress->domain_rows, comm.size());
+    sim.adopt_decomposition(domains);
+  } else {
+    sim.rebalance();
+  }
 
   const std::int64_t last_step = final_step(params, scene, sim.start_time());
   say(comm, "ringpatch " +

@@ -18,15 +18,20 @@ for case in "1 1" "2 2" "2 1" "1 3"; do
   final=$(ls "$dir"/snapshot_*.h5 | sort | tail -1)
   same_particles "$reference" "$final" "2n steps vs n (np=$1) + restart + n (np=$2)"
 done
-# With self-gravity on one rank the particle order, and so the tree, is the same after a restart:
-# still bit for bit. (On several ranks the domain cuts are not checkpointed; see docs/ARCHITECTURE.md.)
+# With self-gravity the tree is built in particle-id order and a restart on the same rank count
+# adopts the checkpoint's domain cuts: still bit for bit, on 1 and on 2 ranks (48 steps, so the
+# cost-balance checks at steps 16, 32 and 48 happen on both sides of the checkpoint).
 gravity=(--set gravity.enabled=true --set patch.replicas=1)
-rp 1 run "$tiny" "${gravity[@]}" --set run.t_end=4000.0 --output "$work/g_straight" > /dev/null 2>&1 || fail "gravity run"
-rp 1 run "$tiny" "${gravity[@]}" --set run.t_end=2000.0 --output "$work/g_split" > /dev/null 2>&1 || fail "gravity first half"
-rp 1 run "$tiny" "${gravity[@]}" --set run.t_end=4000.0 --output "$work/g_split" --restart auto > /dev/null 2>&1 ||
-  fail "gravity restart"
-same_particles "$(ls "$work"/g_straight/snapshot_*.h5 | sort | tail -1)" \
-  "$(ls "$work"/g_split/snapshot_*.h5 | sort | tail -1)" "self-gravity: 40 steps vs 20 + restart + 20 (np=1)"
+for np in 1 2; do
+  rp "$np" run "$tiny" "${gravity[@]}" --set run.t_end=4800.0 --output "$work/g_straight$np" > /dev/null 2>&1 ||
+    fail "gravity run ($np ranks)"
+  rp "$np" run "$tiny" "${gravity[@]}" --set run.t_end=2500.0 --output "$work/g_split$np" > /dev/null 2>&1 ||
+    fail "gravity first part ($np ranks)"
+  rp "$np" run "$tiny" "${gravity[@]}" --set run.t_end=4800.0 --output "$work/g_split$np" --restart auto > /dev/null 2>&1 ||
+    fail "gravity restart ($np ranks)"
+  same_particles "$(ls "$work"/g_straight$np/snapshot_*.h5 | sort | tail -1)" \
+    "$(ls "$work"/g_split$np/snapshot_*.h5 | sort | tail -1)" "self-gravity: 48 steps vs 25 + restart + 23 (np=$np)"
+done
 
 # An explicit checkpoint path works too.
 dir="$work/explicit"

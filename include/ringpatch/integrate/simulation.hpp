@@ -33,6 +33,9 @@ class Simulation {
 
   // Rebuilds the domain decomposition and sends particles to their owners (collective).
   void rebalance();
+  // Adopts a stored decomposition (a checkpoint's, same rank count) and migrates (collective).
+  void adopt_decomposition(const parallel::OrbDecomposition& domains);
+  const parallel::OrbDecomposition& decomposition() const { return domains_; }
   // One leapfrog step (collective).
   StepStats advance();
   // Evaluates the forces at the current positions if they are not current (collective).

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/particle_store.hpp"
@@ -28,6 +29,9 @@ struct StateHeader {
 // Where a run stands in its output schedule; stored in checkpoints.
 struct RunProgress {
   double start_time = 0;  // time of the initial state; run time t = start_time + step * dt
+  // The domain cuts (OrbDecomposition::to_rows) and the rank count they are for.
+  std::vector<double> domain_rows;
+  std::int64_t domain_ranks = 0;
   std::int64_t next_snapshot_index = 0;
   double next_snapshot_time = 0;
   std::int64_t next_checkpoint_index = 0;

@@ -28,6 +28,13 @@ class OrbDecomposition {
   int owner(double x, double y) const;
   int ranks() const { return ranks_; }
 
+  // The cut tree as flat rows (axis, cut, below, above, rank), for checkpoints: a restart on the
+  // same rank count adopts the same domains, which keeps runs with gravity bit for bit.
+  std::vector<double> to_rows() const;
+  static constexpr int row_width = 5;
+  // Adopts rows written by to_rows() for `ranks` ranks.
+  void from_rows(const std::vector<double>& rows, int ranks);
+
  private:
   struct Node {
     int axis = -1;  // -1: leaf
