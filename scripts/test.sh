@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # scripts/test.sh — the whole default test suite, as CI runs it:
 #   setup if needed; clang-format check; Release build (warnings are errors); ctest with labels
-#   unit, physics, mpi, regression (not `validation`); the Python tests; the unit tests again
-#   under AddressSanitizer + UndefinedBehaviorSanitizer (skip with RINGPATCH_SKIP_ASAN=1).
+#   unit, physics, mpi, regression (not `validation`); the Python tests; the unit and physics
+#   tests again under AddressSanitizer + UndefinedBehaviorSanitizer (skip with RINGPATCH_SKIP_ASAN=1).
 # Exits non-zero on any failure.
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -34,11 +34,11 @@ step "python tests"
 RINGPATCH_EXE="$root/build/release/bin/ringpatch" .venv/bin/python -m pytest -q scripts/python/tests || status=1
 
 if [ "${RINGPATCH_SKIP_ASAN:-0}" != 1 ]; then
-  step "unit tests under ASan + UBSan"
+  step "unit and physics tests under ASan + UBSan"
   # Open MPI's own allocations are not ours to judge: leak checking off, everything else on.
   if bash scripts/build.sh asan; then
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-      ctest --test-dir build/asan -L unit -j 2 --output-on-failure || status=1
+      ctest --test-dir build/asan -L 'unit|physics' -j 2 --output-on-failure || status=1
   else
     status=1
   fi

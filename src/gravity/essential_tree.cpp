@@ -77,6 +77,7 @@ namespace {
 
 template <class T>
 void append(std::vector<std::byte>& out, const T* data, std::size_t n) {
+  if (n == 0) return;
   const auto* bytes = reinterpret_cast<const std::byte*>(data);
   out.insert(out.end(), bytes, bytes + n * sizeof(T));
 }
@@ -84,7 +85,7 @@ void append(std::vector<std::byte>& out, const T* data, std::size_t n) {
 template <class T>
 void take(const std::vector<std::byte>& in, std::size_t& at, T* data, std::size_t n) {
   if (at + n * sizeof(T) > in.size()) throw std::runtime_error("truncated essential tree");
-  std::memcpy(data, in.data() + at, n * sizeof(T));
+  if (n) std::memcpy(data, in.data() + at, n * sizeof(T));  // an empty vector's data() may be null
   at += n * sizeof(T);
 }
 
