@@ -4,6 +4,8 @@ add_library(ringpatch
   core/progress.cpp
   core/random.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp
+  collide/hard_sphere.cpp
+  collide/restitution.cpp
   config/params.cpp
   config/schema.cpp
   scene/random_ring.cpp

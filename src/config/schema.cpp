@@ -136,6 +136,8 @@ std::vector<ParamSpec> build_schema() {
       real("collisions", "eps_n", 0.5, "", 0, 1, open, "Normal restitution for the constant law."),
       real("collisions", "v_star", 1.0e-5, "m/s", 0, inf, exclusive,
            "Velocity scale v* of the Borderies et al. (1984) law (Perrine (2011): 0.001 cm/s)."),
+      real("collisions", "restitution_floor", 0.0, "", 0, 1, open,
+           "No restitution law returns less than this."),
       real("collisions", "eps_t", 1.0, "", -1, 1, open,
            "Tangential restitution (1 = smooth, no surface friction; -1 = perfectly rough)."),
       choice("collisions", "overlap", "repel", {"repel", "backstep", "adjust"},

@@ -1,0 +1,136 @@
+// tests/unit/test_collide.cpp — the first pieces of the collision module (issue 4): restitution
+// laws against hand values, the Richardson (1994) bounce against analytic post-collision states
+// and conservation laws, and the straight-line contact time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "ringpatch/collide/hard_sphere.hpp"
+#include "ringpatch/collide/restitution.hpp"
+
+namespace ringpatch::collide {
+namespace {
+
+constexpr double eps = std::numeric_limits<double>::epsilon();
+
+TEST(Restitution, BorderiesLawAsPerrineQuotesIt) {
+  const double v_star = 1e-5;  // Perrine (2011) §3.1: 0.001 cm/s
+  // Hand values of eq. (3.1): x = v*/v.
+  const double x = v_star / 5e-4;
+  const double at_half_mm =
+      std::sqrt(-2.0 / 3.0 * x * x + std::sqrt(10.0 / 3.0 * x * x - 5.0 / 9.0 * std::pow(x, 4)));
+  EXPECT_DOUBLE_EQ(borderies_restitution(5e-4, v_star), at_half_mm);
+  EXPECT_NEAR(at_half_mm, 0.1904, 1e-4);            // "approximately 0.2" at 0.5 mm/s
+  EXPECT_LT(borderies_restitution(2e-3, v_star), 0.1);  // "below 0.1 above 2 mm/s"
+  EXPECT_LT(borderies_restitution(1e-2, v_star), borderies_restitution(2e-3, v_star));
+  EXPECT_EQ(borderies_restitution(v_star, v_star), 1.0);
+  EXPECT_EQ(borderies_restitution(0.5 * v_star, v_star), 1.0);
+  // Continuous at v*: the formula itself reaches 1 there.
+  EXPECT_NEAR(borderies_restitution(v_star * (1 + 1e-9), v_star), 1.0, 1e-6);
+}
+
+TEST(Restitution, BridgesLawAndFloor) {
+  // (v / 0.0077 cm/s)^-0.234 = 0.32 (v / 1 cm/s)^-0.234: at 1 cm/s, 0.3202.
+  EXPECT_NEAR(bridges_restitution(0.01), std::pow(0.01 / 7.7e-5, -0.234), 1e-15);
+  EXPECT_NEAR(bridges_restitution(0.01), 0.3202, 1e-4);
+  EXPECT_EQ(bridges_restitution(7.7e-5), 1.0);
+  EXPECT_EQ(bridges_restitution(1e-6), 1.0);
+  Restitution law;
+  law.law = RestitutionLaw::bridges;
+  law.floor = 0.5;
+  EXPECT_EQ(law(0.01), 0.5);
+  law.law = RestitutionLaw::constant;
+  law.eps_n = 0.8;
+  EXPECT_EQ(law(123.0), 0.8);
+  const auto p = config::Params::parse("[collisions]\nrestitution = \"bridges\"\nrestitution_floor = 0.1\n", "t");
+  EXPECT_EQ(Restitution::from(p).law, RestitutionLaw::bridges);
+  EXPECT_EQ(Restitution::from(p).floor, 0.1);
+}
+
+Sphere sphere(double m, double r, Vec3 v, Vec3 w) { return {m, r, v, w}; }
+
+TEST(HardSphere, HeadOnImpactReversesAndScalesTheRelativeSpeed) {
+  // Masses 2 and 3 kg, head on along x at 1 m/s and -0.5 m/s, eps_n = 0.6, smooth.
+  const Sphere a = sphere(2, 0.5, {1, 0, 0}, {0, 0, 0}), b = sphere(3, 0.7, {-0.5, 0, 0}, {0, 0, 0});
+  const Vec3 n(1, 0, 0);
+  const Bounce r = bounce(a, b, n, 0.6, 1.0);
+  // Analytic: v1' = (m1 v1 + m2 v2 - m2 e (v1 - v2)) / M, v2' = (m1 v1 + m2 v2 + m1 e (v1 - v2)) / M.
+  const double P = 2 * 1 + 3 * -0.5, rel = 1.5;
+  EXPECT_NEAR(a.velocity.x() + r.dv1.x(), (P - 3 * 0.6 * rel) / 5, 1e-15);
+  EXPECT_NEAR(b.velocity.x() + r.dv2.x(), (P + 2 * 0.6 * rel) / 5, 1e-15);
+  EXPECT_NEAR(r.energy_lost, 0.5 * (6.0 / 5) * (1 - 0.36) * rel * rel, 1e-15);
+  EXPECT_EQ(r.dspin1.norm(), 0.0);
+  EXPECT_NEAR(r.normal_speed, 1.5, 1e-15);
+}
+
+TEST(HardSphere, ObliqueRoughImpactConservesMomentaAndGivesTheAnalyticState) {
+  const Sphere a = sphere(1.3, 0.9, {0.2, -0.1, 0.05}, {0.01, -0.03, 0.02});
+  const Sphere b = sphere(0.7, 0.4, {-0.3, 0.25, 0.0}, {-0.02, 0.0, 0.05});
+  const Vec3 n = Vec3(1, 0.4, -0.2).normalized();
+  const double eps_n = 0.4, eps_t = 0.3;
+  const Vec3 ra(1.0, 2.0, 3.0), rb = ra + (a.radius + b.radius) * n;
+  const Bounce r = bounce(a, b, n, eps_n, eps_t);
+  Sphere a2 = a, b2 = b;
+  a2.velocity += r.dv1;
+  b2.velocity += r.dv2;
+  a2.spin += r.dspin1;
+  b2.spin += r.dspin2;
+  // Contact-point velocity: normal part -eps_n times, tangential eps_t times (Richardson 1994).
+  const Vec3 u = contact_velocity(a, b, n, Vec3::Zero()), u2 = contact_velocity(a2, b2, n, Vec3::Zero());
+  const Vec3 un = u.dot(n) * n, ut = u - un;
+  EXPECT_LT((u2.dot(n) * n + eps_n * un).norm(), 1e-15);
+  EXPECT_LT(((u2 - u2.dot(n) * n) - eps_t * ut).norm(), 1e-15);
+  // Linear and total (orbital about the origin + spin) angular momentum, to round-off.
+  const Vec3 p0 = a.mass * a.velocity + b.mass * b.velocity, p1 = a2.mass * a2.velocity + b2.mass * b2.velocity;
+  EXPECT_LT((p1 - p0).norm(), 1e-14 * p0.norm());
+  auto angular = [&](const Sphere& x, const Sphere& y) {
+    return Vec3(x.mass * ra.cross(x.velocity) + y.mass * rb.cross(y.velocity) +
+                0.4 * x.mass * x.radius * x.radius * x.spin + 0.4 * y.mass * y.radius * y.radius * y.spin);
+  };
+  const Vec3 l0 = angular(a, b), l1 = angular(a2, b2);
+  EXPECT_LT((l1 - l0).norm(), 1e-14 * l0.norm());
+  // Kinetic energy (translation + rotation) lost equals the analytic value.
+  auto energy = [](const Sphere& s) {
+    return 0.5 * s.mass * s.velocity.squaredNorm() + 0.2 * s.mass * s.radius * s.radius * s.spin.squaredNorm();
+  };
+  EXPECT_NEAR(energy(a) + energy(b) - energy(a2) - energy(b2), r.energy_lost, 1e-14 * (energy(a) + energy(b)));
+  EXPECT_GT(r.energy_lost, 0.0);
+}
+
+TEST(HardSphere, SmoothPerfectlyElasticImpactKeepsEnergyAndSpin) {
+  const Sphere a = sphere(1, 1, {1, 0.3, 0}, {0, 0, 0.2}), b = sphere(1, 1, {0, 0, 0}, {0, 0, -0.1});
+  const Bounce r = bounce(a, b, Vec3(1, 0, 0), 1.0, 1.0);
+  EXPECT_EQ(r.energy_lost, 0.0);
+  EXPECT_EQ(r.dspin1.norm(), 0.0);
+  EXPECT_NEAR(r.dv1.x(), -1.0, 1e-15);  // equal masses swap the normal velocity
+  EXPECT_NEAR(r.dv2.x(), 1.0, 1e-15);
+}
+
+TEST(HardSphere, InThePatchFrameNonRotatingBodiesSlideAtTheirContact) {
+  // Two bodies with zero inertial spin and equal velocities seen from a frame rotating at Omega:
+  // their surfaces move at -Omega z x rho relative to the frame: -Omega y at body 1's contact point
+  // (rho = +x), +Omega y at body 2's (rho = -x), a relative 2 Omega y.
+  const double omega = 1.2e-4;
+  const Sphere a = sphere(1, 1, {0, 0, 0}, {0, 0, 0}), b = sphere(1, 1, {0, 0, 0}, {0, 0, 0});
+  const Vec3 n(1, 0, 0), frame(0, 0, omega);
+  EXPECT_NEAR(contact_velocity(a, b, n, frame).y(), 2 * omega, 1e-18);
+  EXPECT_EQ(contact_velocity(a, b, n, Vec3::Zero()).norm(), 0.0);  // no slip seen inertially
+  // Spinning at Omega in space (co-rotating), the surfaces are at rest in the frame.
+  const Sphere ca = sphere(1, 1, {0, 0, 0}, frame), cb = sphere(1, 1, {0, 0, 0}, frame);
+  EXPECT_EQ(contact_velocity(ca, cb, n, frame).norm(), 0.0);
+}
+
+TEST(ContactTime, StraightPathsMeetWhenTheyShould) {
+  EXPECT_NEAR(*contact_time({10, 0, 0}, {-1, 0, 0}, 2.0), 8.0, 8 * eps);
+  EXPECT_NEAR(*contact_time({10, 1, 0}, {-1, 0, 0}, 2.0), 10 - std::sqrt(3.0), 16 * eps);
+  EXPECT_FALSE(contact_time({10, 0, 0}, {1, 0, 0}, 2.0));   // receding
+  EXPECT_FALSE(contact_time({10, 3, 0}, {-1, 0, 0}, 2.0));  // passes by
+  EXPECT_FALSE(contact_time({1, 0, 0}, {-1, 0, 0}, 2.0));   // already overlapping
+  EXPECT_NEAR(*contact_time({2, 0, 0}, {-1, 0, 0}, 2.0), 0.0, 0.0);  // touching now
+  // Grazing: distance of closest approach exactly the reach.
+  EXPECT_NEAR(*contact_time({10, 2, 0}, {-1, 0, 0}, 2.0), 10.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace ringpatch::collide
