@@ -2,4 +2,4 @@
 # scripts/format.sh — apply .clang-format to every tracked C++ file (test.sh checks it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' | xargs clang-format -i

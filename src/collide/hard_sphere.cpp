@@ -6,7 +6,9 @@
 namespace ringpatch::collide {
 namespace {
 
-double moment_of_inertia(const Sphere& s) { return 0.4 * s.mass * s.radius * s.radius; }
+double moment_of_inertia(const Sphere& s) {
+  return 0.4 * s.mass * s.radius * s.radius;
+}
 
 }  // namespace
 
@@ -31,8 +33,9 @@ Bounce bounce(const Sphere& a, const Sphere& b, const Vec3& n, double eps_n, dou
   r.dspin1 = (a.radius / ia) * q;
   r.dspin2 = (b.radius / ib) * q;
   r.normal_speed = std::abs(u.dot(n));
-  r.energy_lost = 0.5 * mu * ((1 - eps_n * eps_n) * un.squaredNorm() +
-                              beta * (1 - eps_t * eps_t) * ut.squaredNorm());
+  r.energy_lost =
+      0.5 * mu *
+      ((1 - eps_n * eps_n) * un.squaredNorm() + beta * (1 - eps_t * eps_t) * ut.squaredNorm());
   return r;
 }
 

@@ -27,7 +27,7 @@ double Restitution::operator()(double v) const {
 Restitution Restitution::from(const config::Params& p) {
   Restitution r;
   const std::string& law = p.text("collisions.restitution");
-  r.law = law == "constant" ? RestitutionLaw::constant
+  r.law = law == "constant"  ? RestitutionLaw::constant
           : law == "bridges" ? RestitutionLaw::bridges
                              : RestitutionLaw::borderies;
   r.eps_n = p.real("collisions.eps_n");

@@ -21,7 +21,7 @@ TEST(Restitution, BorderiesLawAsPerrineQuotesIt) {
   const double at_half_mm =
       std::sqrt(-2.0 / 3.0 * x * x + std::sqrt(10.0 / 3.0 * x * x - 5.0 / 9.0 * std::pow(x, 4)));
   EXPECT_DOUBLE_EQ(borderies_restitution(5e-4, v_star), at_half_mm);
-  EXPECT_NEAR(at_half_mm, 0.1904, 1e-4);            // "approximately 0.2" at 0.5 mm/s
+  EXPECT_NEAR(at_half_mm, 0.1904, 1e-4);                // "approximately 0.2" at 0.5 mm/s
   EXPECT_LT(borderies_restitution(2e-3, v_star), 0.1);  // "below 0.1 above 2 mm/s"
   EXPECT_LT(borderies_restitution(1e-2, v_star), borderies_restitution(2e-3, v_star));
   EXPECT_EQ(borderies_restitution(v_star, v_star), 1.0);
@@ -43,19 +43,24 @@ TEST(Restitution, BridgesLawAndFloor) {
   law.law = RestitutionLaw::constant;
   law.eps_n = 0.8;
   EXPECT_EQ(law(123.0), 0.8);
-  const auto p = config::Params::parse("[collisions]\nrestitution = \"bridges\"\nrestitution_floor = 0.1\n", "t");
+  const auto p = config::Params::parse(
+      "[collisions]\nrestitution = \"bridges\"\nrestitution_floor = 0.1\n", "t");
   EXPECT_EQ(Restitution::from(p).law, RestitutionLaw::bridges);
   EXPECT_EQ(Restitution::from(p).floor, 0.1);
 }
 
-Sphere sphere(double m, double r, Vec3 v, Vec3 w) { return {m, r, v, w}; }
+Sphere sphere(double m, double r, Vec3 v, Vec3 w) {
+  return {m, r, v, w};
+}
 
 TEST(HardSphere, HeadOnImpactReversesAndScalesTheRelativeSpeed) {
   // Masses 2 and 3 kg, head on along x at 1 m/s and -0.5 m/s, eps_n = 0.6, smooth.
-  const Sphere a = sphere(2, 0.5, {1, 0, 0}, {0, 0, 0}), b = sphere(3, 0.7, {-0.5, 0, 0}, {0, 0, 0});
+  const Sphere a = sphere(2, 0.5, {1, 0, 0}, {0, 0, 0}),
+               b = sphere(3, 0.7, {-0.5, 0, 0}, {0, 0, 0});
   const Vec3 n(1, 0, 0);
   const Bounce r = bounce(a, b, n, 0.6, 1.0);
-  // Analytic: v1' = (m1 v1 + m2 v2 - m2 e (v1 - v2)) / M, v2' = (m1 v1 + m2 v2 + m1 e (v1 - v2)) / M.
+  // Analytic: v1' = (m1 v1 + m2 v2 - m2 e (v1 - v2)) / M, v2' = (m1 v1 + m2 v2 + m1 e (v1 - v2)) /
+  // M.
   const double P = 2 * 1 + 3 * -0.5, rel = 1.5;
   EXPECT_NEAR(a.velocity.x() + r.dv1.x(), (P - 3 * 0.6 * rel) / 5, 1e-15);
   EXPECT_NEAR(b.velocity.x() + r.dv2.x(), (P + 2 * 0.6 * rel) / 5, 1e-15);
@@ -77,29 +82,35 @@ TEST(HardSphere, ObliqueRoughImpactConservesMomentaAndGivesTheAnalyticState) {
   a2.spin += r.dspin1;
   b2.spin += r.dspin2;
   // Contact-point velocity: normal part -eps_n times, tangential eps_t times (Richardson 1994).
-  const Vec3 u = contact_velocity(a, b, n, Vec3::Zero()), u2 = contact_velocity(a2, b2, n, Vec3::Zero());
+  const Vec3 u = contact_velocity(a, b, n, Vec3::Zero()),
+             u2 = contact_velocity(a2, b2, n, Vec3::Zero());
   const Vec3 un = u.dot(n) * n, ut = u - un;
   EXPECT_LT((u2.dot(n) * n + eps_n * un).norm(), 1e-15);
   EXPECT_LT(((u2 - u2.dot(n) * n) - eps_t * ut).norm(), 1e-15);
   // Linear and total (orbital about the origin + spin) angular momentum, to round-off.
-  const Vec3 p0 = a.mass * a.velocity + b.mass * b.velocity, p1 = a2.mass * a2.velocity + b2.mass * b2.velocity;
+  const Vec3 p0 = a.mass * a.velocity + b.mass * b.velocity,
+             p1 = a2.mass * a2.velocity + b2.mass * b2.velocity;
   EXPECT_LT((p1 - p0).norm(), 1e-14 * p0.norm());
   auto angular = [&](const Sphere& x, const Sphere& y) {
     return Vec3(x.mass * ra.cross(x.velocity) + y.mass * rb.cross(y.velocity) +
-                0.4 * x.mass * x.radius * x.radius * x.spin + 0.4 * y.mass * y.radius * y.radius * y.spin);
+                0.4 * x.mass * x.radius * x.radius * x.spin +
+                0.4 * y.mass * y.radius * y.radius * y.spin);
   };
   const Vec3 l0 = angular(a, b), l1 = angular(a2, b2);
   EXPECT_LT((l1 - l0).norm(), 1e-14 * l0.norm());
   // Kinetic energy (translation + rotation) lost equals the analytic value.
   auto energy = [](const Sphere& s) {
-    return 0.5 * s.mass * s.velocity.squaredNorm() + 0.2 * s.mass * s.radius * s.radius * s.spin.squaredNorm();
+    return 0.5 * s.mass * s.velocity.squaredNorm() +
+           0.2 * s.mass * s.radius * s.radius * s.spin.squaredNorm();
   };
-  EXPECT_NEAR(energy(a) + energy(b) - energy(a2) - energy(b2), r.energy_lost, 1e-14 * (energy(a) + energy(b)));
+  EXPECT_NEAR(energy(a) + energy(b) - energy(a2) - energy(b2), r.energy_lost,
+              1e-14 * (energy(a) + energy(b)));
   EXPECT_GT(r.energy_lost, 0.0);
 }
 
 TEST(HardSphere, SmoothPerfectlyElasticImpactKeepsEnergyAndSpin) {
-  const Sphere a = sphere(1, 1, {1, 0.3, 0}, {0, 0, 0.2}), b = sphere(1, 1, {0, 0, 0}, {0, 0, -0.1});
+  const Sphere a = sphere(1, 1, {1, 0.3, 0}, {0, 0, 0.2}),
+               b = sphere(1, 1, {0, 0, 0}, {0, 0, -0.1});
   const Bounce r = bounce(a, b, Vec3(1, 0, 0), 1.0, 1.0);
   EXPECT_EQ(r.energy_lost, 0.0);
   EXPECT_EQ(r.dspin1.norm(), 0.0);
@@ -124,9 +135,9 @@ TEST(HardSphere, InThePatchFrameNonRotatingBodiesSlideAtTheirContact) {
 TEST(ContactTime, StraightPathsMeetWhenTheyShould) {
   EXPECT_NEAR(*contact_time({10, 0, 0}, {-1, 0, 0}, 2.0), 8.0, 8 * eps);
   EXPECT_NEAR(*contact_time({10, 1, 0}, {-1, 0, 0}, 2.0), 10 - std::sqrt(3.0), 16 * eps);
-  EXPECT_FALSE(contact_time({10, 0, 0}, {1, 0, 0}, 2.0));   // receding
-  EXPECT_FALSE(contact_time({10, 3, 0}, {-1, 0, 0}, 2.0));  // passes by
-  EXPECT_FALSE(contact_time({1, 0, 0}, {-1, 0, 0}, 2.0));   // already overlapping
+  EXPECT_FALSE(contact_time({10, 0, 0}, {1, 0, 0}, 2.0));            // receding
+  EXPECT_FALSE(contact_time({10, 3, 0}, {-1, 0, 0}, 2.0));           // passes by
+  EXPECT_FALSE(contact_time({1, 0, 0}, {-1, 0, 0}, 2.0));            // already overlapping
   EXPECT_NEAR(*contact_time({2, 0, 0}, {-1, 0, 0}, 2.0), 0.0, 0.0);  // touching now
   // Grazing: distance of closest approach exactly the reach.
   EXPECT_NEAR(*contact_time({10, 2, 0}, {-1, 0, 0}, 2.0), 10.0, 1e-6);

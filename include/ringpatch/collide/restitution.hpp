@@ -21,9 +21,9 @@ enum class RestitutionLaw { constant, borderies, bridges };
 
 struct Restitution {
   RestitutionLaw law = RestitutionLaw::borderies;
-  double eps_n = 0.5;   // the constant law's value
-  double v_star = 1e-5; // m/s, Borderies
-  double floor = 0;     // no law returns less
+  double eps_n = 0.5;    // the constant law's value
+  double v_star = 1e-5;  // m/s, Borderies
+  double floor = 0;      // no law returns less
 
   // eps for a normal impact speed |u . n| (m/s).
   double operator()(double normal_speed) const;
