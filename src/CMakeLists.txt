@@ -4,6 +4,7 @@ add_library(ringpatch
   core/progress.cpp
   core/random.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp
+  collide/brute_force.cpp
   collide/hard_sphere.cpp
   collide/restitution.cpp
   config/params.cpp

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <limits>
 
+#include "ringpatch/collide/brute_force.hpp"
 #include "ringpatch/collide/hard_sphere.hpp"
 #include "ringpatch/collide/restitution.hpp"
+#include "ringpatch/scene/sheared_boundary.hpp"
 
 namespace ringpatch::collide {
 namespace {
@@ -141,6 +143,51 @@ TEST(ContactTime, StraightPathsMeetWhenTheyShould) {
   EXPECT_NEAR(*contact_time({2, 0, 0}, {-1, 0, 0}, 2.0), 0.0, 0.0);  // touching now
   // Grazing: distance of closest approach exactly the reach.
   EXPECT_NEAR(*contact_time({10, 2, 0}, {-1, 0, 0}, 2.0), 10.0, 1e-6);
+}
+
+ParticleStore two(const Vec3& r1, const Vec3& v1, const Vec3& r2, const Vec3& v2) {
+  ParticleStore p;
+  for (int k = 0; k < 2; ++k) {
+    ParticleRecord rec{};
+    rec.id = static_cast<std::uint64_t>(k);
+    rec.aggregate_id = -1;
+    rec.mass = rec.radius = 1;
+    const Vec3& r = k ? r2 : r1;
+    const Vec3& v = k ? v2 : v1;
+    for (int c = 0; c < 3; ++c) {
+      rec.position[c] = r[c];
+      rec.velocity[c] = v[c];
+    }
+    p.append(rec);
+  }
+  return p;
+}
+
+TEST(BruteForce, PairMeetingAcrossTheShearedRadialBoundary) {
+  const Scene scene = Scene::from(config::Params::parse("[patch]\nlx = 100.0\nly = 300.0\n", "t"));
+  const double time = 5000.0, s = ShearedBoundary(scene).shear_offset(time);
+  const double shear = 1.5 * scene.omega * scene.lx;
+  // B (id 1) sits 3 m inside -lx/2, azimuthally shifted by s(t); its image in the outer box
+  // (x + lx, y - s) is 6 m from A (id 0), which sits 3 m inside +lx/2: 4 m of gap for a 2 m
+  // reach, closed at 0.01 m/s. The image moves at v_y - (3/2) Omega lx, so B's v_y = +(3/2) Omega
+  // lx keeps it azimuthally at rest next to A.
+  const ParticleStore p = two({47.0, 10.0, 0.0}, {0.005, 0.0, 0.0},
+                              {-47.0, std::remainder(10.0 + s, 300.0), 0.0}, {-0.005, shear, 0.0});
+  const auto contacts = brute_force_contacts(p, scene, time, 500.0);
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_NEAR(contacts[0].time, 400.0, 1e-9);  // (6 m - 2 m) / 0.01 m/s
+  EXPECT_EQ(contacts[0].first_id, 0u);
+  EXPECT_EQ(contacts[0].image_x, 1);  // B's image in the outer radial neighbour (x + lx)
+}
+
+TEST(BruteForce, NoContactWithoutTheShear) {
+  // The same pair without B's compensating shear speed: the image slides past at (3/2) Omega lx
+  // and misses A (azimuthal drift 0.0183 m/s x 400 s = 7 m > 2 m reach).
+  const Scene scene = Scene::from(config::Params::parse("[patch]\nlx = 100.0\nly = 300.0\n", "t"));
+  const double time = 5000.0, s = ShearedBoundary(scene).shear_offset(time);
+  const ParticleStore p = two({47.0, 10.0, 0.0}, {0.005, 0.0, 0.0},
+                              {-47.0, std::remainder(10.0 + s, 300.0), 0.0}, {-0.005, 0.0, 0.0});
+  EXPECT_TRUE(brute_force_contacts(p, scene, time, 500.0).empty());
 }
 
 }  // namespace
