@@ -26,10 +26,10 @@ double Restitution::operator()(double v) const {
 
 Restitution Restitution::from(const config::Params& p) {
   Restitution r;
-  const std::string& law = p.text("collisions.restitution");
-  r.law = law == "constant"  ? RestitutionLaw::constant
-          : law == "bridges" ? RestitutionLaw::bridges
-                             : RestitutionLaw::borderies;
+  r.law =
+      p.choice<RestitutionLaw>("collisions.restitution", {{"constant", RestitutionLaw::constant},
+                                                          {"borderies", RestitutionLaw::borderies},
+                                                          {"bridges", RestitutionLaw::bridges}});
   r.eps_n = p.real("collisions.eps_n");
   r.v_star = p.real("collisions.v_star");
   r.floor = p.real("collisions.restitution_floor");

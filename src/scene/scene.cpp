@@ -24,10 +24,9 @@ double Scene::orbital_period() const {
 
 Scene Scene::from(const config::Params& p) {
   Scene s;
-  const std::string& frame = p.text("scene.frame");
-  s.frame = frame == "patch"      ? Frame::patch
-            : frame == "inertial" ? Frame::inertial
-                                  : Frame::periodic;
+  s.frame = p.choice<Frame>(
+      "scene.frame",
+      {{"patch", Frame::patch}, {"inertial", Frame::inertial}, {"periodic", Frame::periodic}});
   s.central_gm = p.real("scene.central_gm");
   s.orbit_radius = p.real("scene.orbit_radius");
   s.omega = std::sqrt(s.central_gm / (s.orbit_radius * s.orbit_radius * s.orbit_radius));

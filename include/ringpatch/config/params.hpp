@@ -3,12 +3,14 @@
 // `--set section.key=value` overrides; every error names the file, line and key.
 #pragma once
 
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "ringpatch/config/schema.hpp"
+#include "ringpatch/core/error.hpp"
 
 namespace ringpatch::config {
 
@@ -29,6 +31,17 @@ class Params {
   std::int64_t integer(std::string_view name) const;
   double real(std::string_view name) const;
   const std::string& text(std::string_view name) const;  // text and choice keys
+  // The enumerator that a choice key's value names, e.g.
+  // p.choice<Frame>("scene.frame", {{"patch", Frame::patch}, {"inertial", Frame::inertial}}).
+  template <class Enum>
+  Enum choice(std::string_view name,
+              std::initializer_list<std::pair<std::string_view, Enum>> options) const {
+    const std::string& value = text(name);
+    for (const auto& [word, e] : options)
+      if (word == value) return e;
+    throw internal_error("parameter '" + std::string(name) + "' = \"" + value +
+                         "\" has no enumerator");
+  }
 
   // "section.key" -> value, for /RunParameters; unset keys are left out.
   std::vector<std::pair<std::string, Value>> values() const;
