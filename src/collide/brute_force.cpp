@@ -17,12 +17,10 @@ std::vector<PredictedContact> brute_force_contacts(const ParticleStore& p, const
   std::vector<PredictedContact> out;
   for (std::size_t a = 0; a < p.size(); ++a) {
     for (std::size_t b = 0; b < p.size(); ++b) {
-      if (a == b) continue;
+      // (a, b, box) and (b, a, -box) are the same contact: keep the one with the smaller id first.
+      if (a == b || p.id[a] > p.id[b]) continue;
       for (int i = -reach; i <= reach; ++i) {
         for (int j = -reach; j <= reach; ++j) {
-          // Each unordered pair once in the patch itself; with images, (a, b, box) and
-          // (b, a, -box) are the same contact: keep the one with the smaller id first.
-          if (p.id[a] > p.id[b]) continue;
           const Vec3 offset(i * scene.lx, j * scene.ly - i * s, 0.0);
           const Vec3 shift(0.0, -i * boundary.shear_speed(), 0.0);
           const Vec3 r = p.position_of(b) + offset - p.position_of(a);

@@ -11,6 +11,7 @@
 #include "ringpatch/io/hdf5_handle.hpp"
 #include "ringpatch/parallel/hdf5_access.hpp"
 #include "ringpatch/parallel/migration.hpp"
+#include "ringpatch/parallel/orb_decomposition.hpp"
 
 namespace ringpatch::io {
 namespace {
@@ -129,8 +130,10 @@ void write_code(hid_t file, int ranks) {
 void write_progress(hid_t file, const RunProgress& r, bool root, hid_t xfer) {
   auto g = make_group(file, "/Checkpoint");
   // Domain cuts: rank 0 writes the rows, the others take part in the collective write.
-  const std::uint64_t rows = r.domain_rows.size() / 5;
-  write_rows(g.get(), "DomainCuts", rows, 5, 0, root ? r.domain_rows : std::vector<double>{}, xfer);
+  constexpr int width = parallel::OrbDecomposition::row_width;
+  const std::uint64_t rows = r.domain_rows.size() / width;
+  write_rows(g.get(), "DomainCuts", rows, width, 0, root ? r.domain_rows : std::vector<double>{},
+             xfer);
   write_attribute(g.get(), "domain_ranks", r.domain_ranks);
   write_attribute(g.get(), "start_time", r.start_time);
   write_attribute(g.get(), "next_snapshot_index", r.next_snapshot_index);
@@ -281,7 +284,8 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
         if (H5Aexists(c.get(), "domain_ranks") > 0) {
           r.domain_ranks = read_attribute_int(c.get(), "domain_ranks");
           const std::uint64_t cuts = dataset_rows(c.get(), "DomainCuts");
-          r.domain_rows = read_rows<double>(c.get(), "DomainCuts", 5, 0, cuts, xfer.get());
+          r.domain_rows = read_rows<double>(
+              c.get(), "DomainCuts", parallel::OrbDecomposition::row_width, 0, cuts, xfer.get());
         }
         out.progress = r;
       }

@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/core/progress.hpp"
 #include "ringpatch/gravity/self_gravity.hpp"
@@ -267,7 +268,7 @@ int info(const parallel::Communicator& comm, const std::string& snapshot) {
   });
   std::ostringstream s;
   s << snapshot << ": " << h.particle_count << " particles, t = " << h.time << " s";
-  if (h.omega > 0) s << " (" << h.time * h.omega / (2 * 3.141592653589793) << " orbits)";
+  if (h.omega > 0) s << " (" << h.time * h.omega / constants::two_pi << " orbits)";
   s << ", step " << h.step << ", patch " << h.lx << " x " << h.ly << " m, Omega " << h.omega
     << " 1/s";
   say(comm, s.str());

@@ -56,7 +56,7 @@ struct Field {
   std::vector<double> ax, ay, az, potential;
 };
 Field tree_field(const Scene& scene, const ParticleStore& all, const GravitySettings& s,
-                 double time, SelfGravity** module_out = nullptr) {
+                 double time) {
   ParticleStore mine = world().is_root() ? all : ParticleStore{};
   Simulation sim(scene, world(), std::move(mine), all.size(), time, 0);
   auto module = std::make_unique<SelfGravity>(scene, s, world());
@@ -76,7 +76,6 @@ Field tree_field(const Scene& scene, const ParticleStore& all, const GravitySett
   }
   // Every rank ends with the whole field (each entry is non-zero on one rank only).
   for (auto* c : {&f.ax, &f.ay, &f.az, &f.potential}) world().sum_in_place(*c);
-  if (module_out) *module_out = nullptr;  // the module dies with the simulation
   return f;
 }
 
