@@ -5,7 +5,13 @@ add_library(ringpatch
   core/random.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp
   collide/brute_force.cpp
+  collide/cell_grid.cpp
+  collide/collisions.cpp
+  collide/event_drift.cpp
   collide/hard_sphere.cpp
+  collide/known_set.cpp
+  collide/overlap_repulsion.cpp
+  collide/overlaps.cpp
   collide/restitution.cpp
   config/params.cpp
   config/schema.cpp
@@ -24,6 +30,7 @@ add_library(ringpatch
   parallel/hdf5_access.cpp
   parallel/migration.cpp
   parallel/orb_decomposition.cpp
+  io/collision_log.cpp
   io/hdf5_handle.cpp
   io/run_directory.cpp
   io/state_file.cpp

@@ -25,6 +25,8 @@ ringpatch_gtest(test_params unit SOURCES unit/test_params.cpp)
 ringpatch_gtest(test_random_ring unit SOURCES unit/test_random_ring.cpp)
 ringpatch_gtest(test_boundary unit SOURCES unit/test_boundary.cpp)
 ringpatch_gtest(test_collide unit SOURCES unit/test_collide.cpp)
+ringpatch_gtest(test_collisions physics SOURCES physics/test_collisions.cpp RANKS 2 3)
+ringpatch_gtest(test_granular physics SOURCES physics/test_granular.cpp RANKS 2)
 ringpatch_gtest(test_parallel unit SOURCES unit/test_parallel.cpp RANKS 2 3)
 
 # Command-line regression tests (bash + h5diff from hdf5-tools).

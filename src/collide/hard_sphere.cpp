@@ -41,7 +41,7 @@ Bounce bounce(const Sphere& a, const Sphere& b, const Vec3& n, double eps_n, dou
 
 std::optional<double> contact_time(const Vec3& r, const Vec3& v, double reach) {
   const double rv = r.dot(v), v2 = v.squaredNorm(), gap = r.squaredNorm() - reach * reach;
-  if (!(rv < 0) || gap < 0 || v2 == 0) return std::nullopt;
+  if (!approaching(r, v) || gap < 0 || v2 == 0) return std::nullopt;
   const double discriminant = rv * rv - v2 * gap;
   if (discriminant < 0) return std::nullopt;
   // The smaller root in the cancellation-free form gap / (-rv + sqrt(disc)).

@@ -130,7 +130,7 @@ std::vector<ParamSpec> build_schema() {
               "Most particles in a leaf of the tree (they share one interaction list)."),
       // [collisions]
       boolean("collisions", "enabled", false,
-              "Hard-sphere collisions predicted during the drift (issue 4; not yet available)."),
+              "Hard-sphere collisions predicted during the drift (Perrine (2011) §2.1)."),
       choice("collisions", "restitution", "borderies", {"constant", "borderies", "bridges"},
              "Normal coefficient of restitution law (Perrine (2011) eq. (3.1) is \"borderies\")."),
       real("collisions", "eps_n", 0.5, "", 0, 1, open, "Normal restitution for the constant law."),
@@ -143,7 +143,11 @@ std::vector<ParamSpec> build_schema() {
       choice("collisions", "overlap", "repel", {"repel", "backstep", "adjust"},
              "How overlapping pairs are handled (Perrine (2011) §2.3.6)."),
       real("collisions", "repel_factor", 1.0, "", 0, inf, open,
-           "Strength of the repulsion used by overlap = \"repel\"."),
+           "Repulsion of overlap = \"repel\": relative acceleration at full overlap in units of "
+           "the pair's contact gravity G (m1 + m2) / (R1 + R2)^2; linear in the depth."),
+      real("collisions", "search_margin", 0.5, "radii", 0, inf, open,
+           "Envelope of a particle's drift beyond its swept sphere, in radii: wider envelopes "
+           "bring more ghosts, narrower ones more re-done drifts (never a missed collision)."),
       // [aggregates]
       boolean("aggregates", "enabled", false,
               "Cohesive rigid aggregates (issue 5; not yet available)."),

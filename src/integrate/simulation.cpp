@@ -25,6 +25,11 @@ void Simulation::add_force(std::unique_ptr<ForceModule> module) {
   forces_current_ = false;
 }
 
+void Simulation::set_drift(std::unique_ptr<DriftModule> module) {
+  drift_ = std::move(module);
+  forces_current_ = false;
+}
+
 parallel::Box2 Simulation::domain_box() const {
   if (scene_.has_boundaries())
     return {{-0.5 * scene_.lx, -0.5 * scene_.ly}, {0.5 * scene_.lx, 0.5 * scene_.ly}};
@@ -81,10 +86,14 @@ void Simulation::rebalance_if_uneven() {
 }
 
 void Simulation::compute_forces() {
+  if (drift_) {
+    current_stats_ = StepStats{};
+    drift_->inspect(particles_, time(), current_stats_);
+  }
+  forces_current_ = true;
   if (forces_.empty()) return;  // no acceleration array at all: a force-free scene pays nothing
   accelerations_.zero(particles_.size());
   for (auto& f : forces_) f->add_accelerations(particles_, time(), accelerations_);
-  forces_current_ = true;
 }
 
 void Simulation::ensure_forces() {
@@ -95,7 +104,10 @@ StepStats Simulation::advance() {
   StepStats stats;
   ensure_forces();
   opening_kick(particles_, scene_, accelerations_);
-  drift(particles_, scene_.dt);
+  if (drift_)
+    drift_->drift(particles_, time(), scene_.dt, stats);
+  else
+    drift(particles_, scene_.dt);
   ++step_;
   if (scene_.has_boundaries()) stats.wraps = boundary_.wrap(particles_, time());
   rebalance_if_uneven();  // costs still match the particle order: nothing has moved between ranks
@@ -103,6 +115,10 @@ StepStats Simulation::advance() {
   forces_current_ = false;
   compute_forces();
   closing_kick(particles_, scene_, accelerations_);
+  stats.overlaps = current_stats_.overlaps;
+  stats.deepest_overlap = current_stats_.deepest_overlap;
+  stats.overlap_volume_fraction = current_stats_.overlap_volume_fraction;
+  stats.has_collisions = current_stats_.has_collisions;
   return stats;
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 
 #include "ringpatch/core/build_info.hpp"
@@ -64,6 +65,17 @@ void write_header(hid_t file, const StateHeader& h) {
   for (const char* flag :
        {"Flag_Sfr", "Flag_Cooling", "Flag_Feedback", "Flag_StellarAge", "Flag_Metals"})
     write_attribute(g.get(), flag, std::int64_t{0});
+  if (h.collisions) {
+    // Perrine (2011) §2.3.6: the overlap census of this state, and the collision counts.
+    auto c = make_group(file, "/Collisions");
+    write_attribute(c.get(), "OverlapCount", static_cast<std::int64_t>(h.collisions->overlaps));
+    write_attribute(c.get(), "DeepestOverlap", h.collisions->deepest_overlap);
+    write_attribute(c.get(), "OverlapVolumeFraction", h.collisions->overlap_volume_fraction);
+    write_attribute(c.get(), "CollisionsLastStep",
+                    static_cast<std::int64_t>(h.collisions->collisions_last_step));
+    write_attribute(c.get(), "CollisionsTotal",
+                    static_cast<std::int64_t>(h.collisions->collisions_total));
+  }
 }
 
 void write_units(hid_t file) {
@@ -172,6 +184,25 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
       accelerations ? acceleration_block(comm, local, *accelerations, header.particle_count)
                     : std::vector<double>{};
   const auto first = parallel::id_block(header.particle_count, comm.rank(), comm.size()).first;
+  write_hdf5_atomically(comm, path, [&](hid_t file, hid_t xfer) {
+    write_header(file, header);
+    write_units(file);
+    write_particles(file, block, header.particle_count, first, xfer);
+    if (accelerations) {
+      Hdf5Handle g(H5Gopen2(file, "/PartType1", H5P_DEFAULT), H5Gclose);
+      write_rows(g.get(), "Accelerations", header.particle_count, 3, first, acceleration_rows,
+                 xfer);
+    }
+    write_aggregates(file, xfer);
+    write_parameters(file, params);
+    write_code(file, comm.size());
+    if (checkpoint) write_progress(file, *checkpoint, comm.is_root(), xfer);
+  });
+}
+
+void write_hdf5_atomically(const parallel::Communicator& comm, const std::string& path,
+                           const std::function<void(hid_t file, hid_t transfer)>& body) {
+  silence_hdf5_errors();
   const std::string temporary = path + ".tmp";
   parallel::collective(comm, [&] {
     try {
@@ -180,18 +211,7 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
       Hdf5Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
                       H5Fclose);
       if (!file.valid()) throw std::runtime_error("cannot create the file");
-      write_header(file.get(), header);
-      write_units(file.get());
-      write_particles(file.get(), block, header.particle_count, first, xfer.get());
-      if (accelerations) {
-        Hdf5Handle g(H5Gopen2(file.get(), "/PartType1", H5P_DEFAULT), H5Gclose);
-        write_rows(g.get(), "Accelerations", header.particle_count, 3, first, acceleration_rows,
-                   xfer.get());
-      }
-      write_aggregates(file.get(), xfer.get());
-      write_parameters(file.get(), params);
-      write_code(file.get(), comm.size());
-      if (checkpoint) write_progress(file.get(), *checkpoint, comm.is_root(), xfer.get());
+      body(file.get(), xfer.get());
       // Closing flushes the data: its failure (disk full) is a failed write.
       if (H5Fclose(file.release()) < 0) throw std::runtime_error("cannot close the file");
     } catch (const std::runtime_error& e) {

@@ -10,11 +10,14 @@
 #include <limits>
 #include <sstream>
 
+#include "ringpatch/collide/collisions.hpp"
+#include "ringpatch/collide/overlap_repulsion.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/core/progress.hpp"
 #include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
+#include "ringpatch/io/collision_log.hpp"
 #include "ringpatch/io/run_directory.hpp"
 #include "ringpatch/io/state_file.hpp"
 #include "ringpatch/run/initial_state.hpp"
@@ -25,6 +28,32 @@ namespace ringpatch::run {
 namespace fs = std::filesystem;
 
 namespace {
+
+// The overlap census on the progress line (Perrine (2011) §2.3.6).
+std::string overlap_note(const StepStats& s) {
+  char buffer[128];
+  std::snprintf(buffer, sizeof buffer, "  overlaps %llu (deepest %.2g R, volume %.2g)",
+                static_cast<unsigned long long>(s.overlaps), s.deepest_overlap,
+                s.overlap_volume_fraction);
+  return buffer;
+}
+
+// What the collision module did over the run, for benchmarks and the curious.
+std::string collision_summary(const parallel::Communicator& comm,
+                              const collide::CollisionTotals& t) {
+  const double seconds = comm.max(t.seconds);
+  const double steps = static_cast<double>(std::max<std::uint64_t>(t.steps, 1));
+  const double ghosts = static_cast<double>(comm.sum(t.ghosts)) / steps;
+  const double candidates = static_cast<double>(comm.sum(t.candidates)) / steps;
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "collisions: %llu in %llu steps; %.3f ms/step in the collision module (slowest "
+                "rank); %.0f candidate pairs and %.0f ghosts per step; %llu re-done drifts",
+                static_cast<unsigned long long>(t.collisions),
+                static_cast<unsigned long long>(t.steps), 1e3 * seconds / steps, candidates, ghosts,
+                static_cast<unsigned long long>(t.retries));
+  return buffer;
+}
 
 constexpr double never = std::numeric_limits<double>::infinity();
 
@@ -44,30 +73,52 @@ double next_due(double previous_due, double every, double time) {
 class OutputWriter {
  public:
   OutputWriter(const parallel::Communicator& comm, fs::path dir, const config::Params& params,
-               const Scene& scene)
-      : comm_(comm), dir_(std::move(dir)), params_(params), scene_(scene) {}
+               const Scene& scene, collide::Collisions* collisions)
+      : comm_(comm),
+        dir_(std::move(dir)),
+        params_(params),
+        scene_(scene),
+        collisions_(collisions),
+        log_collisions_(collisions && params.boolean("output.collision_log")) {}
 
   io::RunProgress progress;
+
+  // Writes the collisions logged since the last output (with every snapshot and checkpoint, so a
+  // stopped run loses none).
+  void flush_collision_log(const Simulation& sim) {
+    if (!log_collisions_ || sim.step() == log_step_) return;
+    io::write_collision_log(comm_, (dir_ / io::collision_log_name(sim.step())).string(),
+                            collisions_->take_log(), log_time_, sim.time());
+    log_step_ = sim.step();
+    log_time_ = sim.time();
+  }
+  void start_collision_log(const Simulation& sim) {
+    log_step_ = sim.step();
+    log_time_ = sim.time();
+  }
 
   void snapshot(Simulation& sim) {
     const std::string path = (dir_ / io::snapshot_name(progress.next_snapshot_index)).string();
     const bool accelerations = params_.boolean("output.accelerations");
     if (accelerations) sim.ensure_forces();  // the initial snapshot comes before any step
+    sim.ensure_forces();  // the census of the initial state (no work after a step)
     io::write_state_file(comm_, path, header(sim), sim.particles(), params_, nullptr,
                          accelerations ? &sim.accelerations().a : nullptr);
+    flush_collision_log(sim);
     ++progress.next_snapshot_index;
     last_snapshot_step_ = sim.step();
     parallel::collective(comm_, [&] {
       if (comm_.is_root()) io::write_xdmf_index(dir_);
     });
   }
-  std::string checkpoint(const Simulation& sim) {
+  std::string checkpoint(Simulation& sim) {
     const std::string path = (dir_ / io::checkpoint_name(progress.next_checkpoint_index)).string();
     io::RunProgress stored = progress;
     stored.domain_rows = sim.decomposition().to_rows();
     stored.domain_ranks = comm_.size();
     ++stored.next_checkpoint_index;  // the restarted run must not overwrite this checkpoint
     io::write_state_file(comm_, path, header(sim), sim.particles(), params_, &stored);
+    flush_collision_log(sim);
     progress = stored;
     last_checkpoint_step_ = sim.step();
     return path;
@@ -91,12 +142,28 @@ class OutputWriter {
 
  private:
   io::StateHeader header(const Simulation& sim) const {
-    return {sim.time(), sim.step(), sim.particle_count(), scene_.omega, scene_.lx, scene_.ly};
+    io::StateHeader h{sim.time(), sim.step(), sim.particle_count(), scene_.omega,
+                      scene_.lx,  scene_.ly,  std::nullopt};
+    if (collisions_) {
+      const StepStats& s = sim.current_stats();
+      h.collisions = io::CollisionCensus{s.overlaps, s.deepest_overlap, s.overlap_volume_fraction,
+                                         last_step_collisions, collisions_->totals().collisions};
+    }
+    return h;
   }
+
+ public:
+  std::uint64_t last_step_collisions = 0;
+
+ private:
   const parallel::Communicator& comm_;
   fs::path dir_;
   const config::Params& params_;
   const Scene& scene_;
+  collide::Collisions* collisions_;
+  bool log_collisions_;
+  std::int64_t log_step_ = 0;
+  double log_time_ = 0;
   std::int64_t last_snapshot_step_ = -1, last_checkpoint_step_ = -1;
 };
 
@@ -167,6 +234,16 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   if (scene.enabled.gravity)
     sim.add_force(std::make_unique<gravity::SelfGravity>(
         scene, gravity::GravitySettings::from(params), comm));
+  collide::Collisions* collisions = nullptr;
+  if (scene.enabled.collisions) {
+    auto module = std::make_unique<collide::Collisions>(scene, comm, params);
+    collisions = module.get();
+    sim.set_drift(std::move(module));
+    if (params.text("collisions.overlap") == "repel")
+      sim.add_force(std::make_unique<collide::OverlapRepulsion>(
+          *collisions, params.real("collisions.repel_factor"), scene.enabled.gravity,
+          params.real("gravity.softening")));
+  }
   // The same rank count continues in the checkpoint's domains, so that forces (which depend on
   // the per-rank trees) continue bit for bit; another rank count starts new domains.
   if (!fresh && initial.progress->domain_ranks == comm.size()) {
@@ -187,7 +264,8 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
                 std::to_string(sim.step()) + " -> " + std::to_string(last_step) + ", output " +
                 dir.string());
 
-  OutputWriter out(comm, dir, params, scene);
+  OutputWriter out(comm, dir, params, scene, collisions);
+  out.start_collision_log(sim);
   if (fresh) {
     out.progress.start_time = sim.start_time();
     out.progress.next_snapshot_time =
@@ -205,9 +283,11 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   const std::int64_t log_every = params.integer("output.log_every");
   while (sim.step() < last_step) {
     const StepStats stats = sim.advance();
+    out.last_step_collisions = stats.collisions;
     out.scheduled(sim);
     if (sim.step() % log_every == 0 || sim.step() == last_step)
-      say(comm, meter.line(sim.step(), sim.time(), stats.collisions, stats.aggregates));
+      say(comm, meter.line(sim.step(), sim.time(), stats.collisions, stats.aggregates) +
+                    (stats.has_collisions ? overlap_note(stats) : ""));
     const StopReason reason = monitor.poll(comm);
     if (reason != StopReason::none && sim.step() < last_step) {
       const std::string path =
@@ -226,6 +306,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   if (last_step > 0 && out.last_checkpoint_step() != sim.step()) out.checkpoint(sim);
   say(comm, "done: " + timing + "; " + std::to_string(out.progress.next_snapshot_index) +
                 " snapshot(s) in " + dir.string());
+  if (collisions) say(comm, collision_summary(comm, collisions->totals()));
   return 0;
 }
 

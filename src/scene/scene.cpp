@@ -37,7 +37,7 @@ Scene Scene::from(const config::Params& p) {
   s.dt = p.real("run.dt");
   s.enabled.gravity = p.boolean("gravity.enabled");
 
-  reject_unavailable(p, "collisions.enabled", "issue 4");
+  s.enabled.collisions = p.boolean("collisions.enabled");
   reject_unavailable(p, "aggregates.enabled", "issue 5");
   reject_unavailable(p, "perturber.enabled", "issue 7");
 

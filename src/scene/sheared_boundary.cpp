@@ -32,6 +32,10 @@ double ShearedBoundary::shear_offset(double time) const {
   return std::fmod(shear_speed_ * time, ly_);
 }
 
+Vec3 ShearedBoundary::image_offset(int i, int j, double time) const {
+  return {i * lx_, j * ly_ - i * shear_offset(time), 0.0};
+}
+
 std::size_t ShearedBoundary::wrap(ParticleStore& p, double time) const {
   const double offset = shear_offset(time);
   std::size_t wraps = 0;

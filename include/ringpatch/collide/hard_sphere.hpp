@@ -9,6 +9,7 @@
 // themselves do not depend on the frame.
 #pragma once
 
+#include <cmath>
 #include <optional>
 
 #include "ringpatch/core/vector.hpp"
@@ -36,6 +37,13 @@ Vec3 contact_velocity(const Sphere& a, const Sphere& b, const Vec3& n, const Vec
 // -1 perfectly rough). Linear and total angular momentum are conserved exactly.
 Bounce bounce(const Sphere& a, const Sphere& b, const Vec3& n, double eps_n, double eps_t,
               const Vec3& frame_spin = Vec3::Zero());
+
+// Whether spheres at relative position r with relative velocity v (both 2 minus 1) approach:
+// r . v < 0 beyond round-off. A pair left touching by a bounce slides past with r . v ~ 1e-17 of
+// |r||v| either side of 0; counting that as an approach would bounce it again without end.
+inline bool approaching(const Vec3& r, const Vec3& v) {
+  return r.dot(v) < -1e-12 * std::sqrt(r.squaredNorm() * v.squaredNorm());
+}
 
 // The smallest t >= 0 at which spheres with relative position r and relative velocity v (both 2
 // minus 1) on straight paths touch (|r + v t| = reach), when they approach; nothing if they

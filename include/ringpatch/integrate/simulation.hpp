@@ -1,6 +1,7 @@
 // ringpatch/integrate/simulation.hpp — the state of a run on one rank (its particles, step, time)
 // and the step pipeline of the enabled modules:
-//   opening kick -> drift -> boundaries (wrap, shear) -> migrate -> forces -> closing kick.
+//   opening kick -> drift (with collisions) -> boundaries (wrap, shear) -> migrate
+//   -> inspection (overlaps) -> forces -> closing kick.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/force_module.hpp"
 #include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/parallel/orb_decomposition.hpp"
@@ -16,13 +18,6 @@
 
 namespace ringpatch {
 
-struct StepStats {
-  std::uint64_t collisions = 0;  // filled by the collision module (issue 4)
-  std::uint64_t aggregates = 0;  // filled by the aggregate module (issue 5)
-  std::size_t wraps = 0;         // on this rank
-  std::size_t migrated = 0;      // sent by this rank
-};
-
 class Simulation {
  public:
   // `particles` are this rank's share (any distribution); `start_time` is the time of step 0.
@@ -30,6 +25,8 @@ class Simulation {
              std::uint64_t particle_count, double start_time, std::int64_t step);
 
   void add_force(std::unique_ptr<ForceModule> module);
+  // Replaces the plain drift (at most one such module: collisions).
+  void set_drift(std::unique_ptr<DriftModule> module);
 
   // Rebuilds the domain decomposition and sends particles to their owners (collective).
   void rebalance();
@@ -41,6 +38,8 @@ class Simulation {
   // Evaluates the forces at the current positions if they are not current (collective).
   void ensure_forces();
 
+  // What the drift module saw at the current positions (overlaps), for outputs.
+  const StepStats& current_stats() const { return current_stats_; }
   // Accelerations of the force modules at the current positions (empty without modules).
   const AccelerationField& accelerations() const { return accelerations_; }
   // Steps between checks of the cost balance of the domains (cost-weighted ORB).
@@ -57,6 +56,7 @@ class Simulation {
   ParticleStore& particles() { return particles_; }
 
  private:
+  // Inspection by the drift module, then the forces (positions have changed).
   void compute_forces();
   parallel::Box2 domain_box() const;
   // Cost weights of the particles (sum over modules), or empty when no module reports costs.
@@ -72,6 +72,8 @@ class Simulation {
   ShearedBoundary boundary_;
   parallel::OrbDecomposition domains_;
   std::vector<std::unique_ptr<ForceModule>> forces_;
+  std::unique_ptr<DriftModule> drift_;
+  StepStats current_stats_;
   AccelerationField accelerations_;
   bool forces_current_ = false;
 };

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,12 +19,21 @@ namespace ringpatch::io {
 
 inline constexpr std::int64_t format_version = 1;
 
+// The overlap census and collision counts of a state (written as /Collisions when present).
+struct CollisionCensus {
+  std::uint64_t overlaps = 0;
+  double deepest_overlap = 0;          // (R1 + R2 - d) / min(R1, R2)
+  double overlap_volume_fraction = 0;  // overlapped / particle volume
+  std::uint64_t collisions_last_step = 0, collisions_total = 0;
+};
+
 struct StateHeader {
   double time = 0;
   std::int64_t step = 0;
   std::uint64_t particle_count = 0;
   double omega = 0;
   double lx = 0, ly = 0;
+  std::optional<CollisionCensus> collisions;
 };
 
 // Where a run stands in its output schedule; stored in checkpoints.
@@ -48,6 +58,13 @@ struct StateFile {
 
 // Collective. Throws Error(io) naming the file; never leaves a partial file at `path`.
 // `accelerations` (same order as `local`) adds /PartType1/Accelerations.
+// Collective: creates `path` through a temporary name, lets `body` write into the open file
+// (HDF5 file and collective transfer property), and renames it into place only if all went well,
+// so a failed write never replaces a good file. Throws Error(io) naming the path.
+void write_hdf5_atomically(
+    const parallel::Communicator& comm, const std::string& path,
+    const std::function<void(std::int64_t file, std::int64_t transfer)>& body);
+
 void write_state_file(const parallel::Communicator& comm, const std::string& path,
                       const StateHeader& header, const ParticleStore& local,
                       const config::Params& params, const RunProgress* checkpoint = nullptr,

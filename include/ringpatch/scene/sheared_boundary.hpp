@@ -4,6 +4,7 @@
 #pragma once
 
 #include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/core/vector.hpp"
 #include "ringpatch/scene/scene.hpp"
 
 namespace ringpatch {
@@ -16,6 +17,11 @@ class ShearedBoundary {
   double shear_offset(double time) const;
   // Shift of the azimuthal velocity of the image in the radial neighbour i: -(3/2) i Omega lx.
   double shear_speed() const { return shear_speed_; }
+  // Offset of the image in box (i, j) at time t: (i lx, j ly - i s(t), 0). Exactly antisymmetric,
+  // offset(-i, -j) = -offset(i, j), so pairs computed from either side agree to the last bit.
+  Vec3 image_offset(int i, int j, double time) const;
+  // Velocity of the image in radial box i relative to the particle: (0, -(3/2) i Omega lx, 0).
+  Vec3 image_velocity_shift(int i) const { return {0.0, -i * shear_speed_, 0.0}; }
 
   // Puts every particle back inside [-lx/2, lx/2) x [-ly/2, ly/2): a particle leaving through
   // x = +lx/2 re-enters at x - lx, y + s(t), with v_y += (3/2) Omega lx and P_y -= Omega lx / 2

@@ -1,0 +1,74 @@
+// ringpatch/collide/cell_grid.hpp — the candidate search of the collision predictor: axis-aligned
+// boxes (a sphere swept along its straight drift path, Perrine (2011) §2.1) binned in a uniform
+// grid over the patch plane. A box is listed in every cell it overlaps, so two boxes that overlap
+// share a cell whatever their sizes: a 100 m moonlet among 1 m particles is listed in many cells,
+// and the search never depends on a neighbour count (pkdgrav's n_smooth) that can miss a partner.
+// Cells outside the grid are clamped to its border, so boxes that grow during the drift (after a
+// collision) are still found.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ringpatch/core/vector.hpp"
+
+namespace ringpatch::collide {
+
+struct Box3 {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+
+  bool empty() const { return !(lo[0] <= hi[0]); }
+  bool overlaps(const Box3& b) const {
+    return lo[0] <= b.hi[0] && b.lo[0] <= hi[0] && lo[1] <= b.hi[1] && b.lo[1] <= hi[1] &&
+           lo[2] <= b.hi[2] && b.lo[2] <= hi[2];
+  }
+  bool contains(const Box3& b) const {
+    return lo[0] <= b.lo[0] && lo[1] <= b.lo[1] && lo[2] <= b.lo[2] && b.hi[0] <= hi[0] &&
+           b.hi[1] <= hi[1] && b.hi[2] <= hi[2];
+  }
+  void include(const Box3& b) {
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  Box3 shifted(const Vec3& d) const { return {lo + d, hi + d}; }
+  Box3 grown(double by) const { return {lo.array() - by, hi.array() + by}; }
+  // The box of a sphere of radius `radius` moving from a to b.
+  static Box3 swept(const Vec3& a, const Vec3& b, double radius) {
+    return {a.cwiseMin(b).array() - radius, a.cwiseMax(b).array() + radius};
+  }
+};
+
+// Items (small integers naming boxes held by the caller) binned by the x-y extent of their boxes.
+class CellGrid {
+ public:
+  // A grid over `region` with cells of about `cell` metres (at most ~4 cells per expected item).
+  void reset(const Box3& region, double cell, std::size_t expected_items);
+  // Lists `item` in every cell `box` overlaps.
+  void insert(std::uint32_t item, const Box3& box);
+  // Calls f(item) once for every item listed in a cell that `box` overlaps (each item once per
+  // query, not once per shared cell). The caller tests the boxes themselves.
+  template <class F>
+  void for_each_near(const Box3& box, F&& f) {
+    ++stamp_;
+    int lo[2], hi[2];
+    cell_range(box, lo, hi);
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i)
+        for (std::uint32_t item : cells_[static_cast<std::size_t>(j) * nx_ + i]) {
+          if (seen_[item] == stamp_) continue;
+          seen_[item] = stamp_;
+          f(item);
+        }
+  }
+
+ private:
+  void cell_range(const Box3& box, int lo[2], int hi[2]) const;
+  double origin_[2] = {0, 0};
+  double inverse_cell_[2] = {1, 1};
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<std::uint32_t>> cells_;
+  std::vector<std::uint32_t> seen_;
+  std::uint32_t stamp_ = 0;
+};
+
+}  // namespace ringpatch::collide

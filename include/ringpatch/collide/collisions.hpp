@@ -1,0 +1,80 @@
+// ringpatch/collide/collisions.hpp — the collision module of the step: the drift with
+// time-ordered hard-sphere collisions (Perrine (2011) §2.1, §3.1) across the sheared periodic
+// boundaries and across ranks, and the overlap census and repulsion of §2.3.6.
+//
+// Across ranks every rank runs the events of its known set (its particles, ghosts and images,
+// known_set.hpp); pair quantities are computed canonically, so a pair seen by two ranks is
+// resolved identically by both, each applying it to its own particle (counted and logged once,
+// by the owner of the lower id). The drift is then verified: every ghost whose path fed a local
+// particle's events must have the history its owner computed, and no particle may have left its
+// envelope. If either fails anywhere, all ranks redo the drift with wider envelopes (a bounded
+// number of times), so the result is the one sequential time-ordered processing gives.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ringpatch/collide/cell_grid.hpp"
+#include "ringpatch/collide/event_drift.hpp"
+#include "ringpatch/collide/overlaps.hpp"
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/integrate/drift_module.hpp"
+#include "ringpatch/parallel/communicator.hpp"
+#include "ringpatch/scene/scene.hpp"
+
+namespace ringpatch::collide {
+
+// An overlapping partner of a local particle, for the repulsion of overlap = "repel".
+struct OverlapContact {
+  std::size_t particle;  // local index
+  Vec3 separation;       // partner centre (image) minus particle centre
+  double partner_mass, partner_radius;
+};
+
+// A collision as written to the log (output.collision_log).
+struct LoggedCollision {
+  double time;  // s
+  std::uint64_t first_id, second_id;
+  double normal_speed;   // m/s
+  std::int32_t outcome;  // Outcome
+  std::int32_t image_x;
+};
+
+struct CollisionTotals {
+  std::uint64_t steps = 0, collisions = 0, retries = 0, ghosts = 0, candidates = 0;
+  double seconds = 0;  // in drift() and inspect()
+};
+
+class Collisions : public DriftModule {
+ public:
+  Collisions(const Scene& scene, const parallel::Communicator& comm, const config::Params& params);
+
+  std::string name() const override { return "collisions"; }
+  void drift(ParticleStore& particles, double time, double dt, StepStats& stats) override;
+  void inspect(const ParticleStore& particles, double time, StepStats& stats) override;
+
+  const std::vector<OverlapContact>& overlap_contacts() const { return contacts_; }
+  // The collisions this rank logged since the last call (when the log is enabled).
+  std::vector<LoggedCollision> take_log();
+  const CollisionTotals& totals() const { return totals_; }
+
+  // Settings from the parameters (also used by tests that drive EventDrift directly).
+  static DriftSettings settings_from(const Scene& scene, const config::Params& params);
+
+ private:
+  bool histories_agree(const KnownSet& known) const;
+
+  Scene scene_;
+  const parallel::Communicator& comm_;
+  DriftSettings settings_;
+  double search_margin_;
+  bool keep_log_;
+  EventDrift engine_;
+  CellGrid overlap_grid_;
+  std::vector<OverlapContact> contacts_;
+  std::vector<LoggedCollision> log_;
+  CollisionTotals totals_;
+};
+
+}  // namespace ringpatch::collide

@@ -1,0 +1,125 @@
+// ringpatch/collide/event_drift.hpp — the drift of the leapfrog with collisions (Perrine (2011)
+// §2.1): particles move on straight lines, and every contact during the step is found and resolved
+// in time order. Works on a "known set" — the particles of this rank and copies of others (ghosts)
+// with the periodic images that can reach them — and knows nothing of MPI: collide/collisions.cpp
+// builds the set and checks it against the other ranks.
+//
+// The algorithm (event-driven, as in Lubachevsky 1991 and Rapaport's molecular dynamics):
+//  1. every particle's box swept over the drift (plus a margin) goes into a CellGrid; overlapping
+//     boxes make candidate pairs, with the relative image (i, j) of the partner;
+//  2. each candidate pair's straight-line contact time in the step goes into a queue;
+//  3. the earliest valid event is resolved (Richardson 1994 bounce, Perrine (2011) eq. (2.2) for
+//     P_y); the two particles' boxes are searched again with their new velocities (so a partner
+//     that only the new path reaches is found) and only their pairs are predicted again. Events
+//     of a particle that has moved on are recognised by a version counter and dropped.
+// Pair quantities are computed from the lower id's side with the canonical relative image, so
+// every rank holding a pair computes it to the same bits.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "ringpatch/collide/cell_grid.hpp"
+#include "ringpatch/collide/known_set.hpp"
+#include "ringpatch/collide/restitution.hpp"
+#include "ringpatch/core/vector.hpp"
+
+namespace ringpatch::collide {
+
+enum class Outcome : std::int32_t { bounce = 0, overlap_bounce = 1, backstep = 2, adjust = 3 };
+
+// A resolved event: the raw material of the collision log.
+struct CollisionEvent {
+  double time;                  // drift time (s from the start of the drift)
+  std::uint64_t first, second;  // ids, first < second
+  double normal_speed;          // |u . n| before the impact (m/s)
+  Outcome outcome;
+  std::int32_t image_x, image_y;  // box of the second relative to the first
+};
+
+enum class OverlapStrategy { repel, backstep, adjust };
+
+struct DriftSettings {
+  double dt = 0;
+  ImageGeometry images;
+  Restitution restitution;
+  double eps_t = 1;
+  OverlapStrategy overlap = OverlapStrategy::repel;
+  bool hill = false;  // patch frame: P_y by eq. (2.2) and spins relative to Omega z at contacts
+  double omega = 0;
+};
+
+class EventDrift {
+ public:
+  // Moves `movers` through the drift, resolving every contact among the `appearances`.
+  void run(std::vector<Mover>& movers, const std::vector<Appearance>& appearances,
+           const DriftSettings& settings);
+
+  // The events resolved in the last run, in the order they were processed.
+  const std::vector<CollisionEvent>& events() const { return events_; }
+  // Whether a local mover left its envelope (the known set may then be incomplete).
+  bool envelope_exceeded() const { return envelope_exceeded_; }
+  // For each mover, the latest drift time up to which its path influenced a local mover (through
+  // chains of events), or -infinity; the hash of its events up to a given time.
+  std::vector<double> influence_times(const std::vector<Mover>& movers) const;
+  std::uint64_t history_hash(std::uint32_t mover, double until) const;
+
+  // The movers of each event (same order as events()).
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& event_movers() const {
+    return event_movers_;
+  }
+  // Collisions of one pair in one step after which it bounces elastically (inelastic collapse).
+  static constexpr std::uint32_t collapse_limit = 32;
+
+  // Candidate pairs examined (the search's work), for the benchmark.
+  std::size_t candidate_count() const { return candidates_; }
+
+ private:
+  struct Partner {
+    std::uint32_t mover;
+    std::int8_t image_x, image_y;  // of the partner relative to this mover
+    std::uint32_t collisions;      // of the pair in this step (counted on one side)
+  };
+  struct Pending {
+    double time;
+    std::uint64_t first_id, second_id;
+    std::uint32_t a, b;  // movers, a has the lower id
+    std::int8_t image_x, image_y;
+    std::uint32_t version_a, version_b;
+    Outcome kind;
+  };
+  struct Later {
+    bool operator()(const Pending& x, const Pending& y) const;
+  };
+  struct Record {  // an event as seen by one of its movers, for histories
+    double time;
+    std::uint64_t hash;     // of the mover's history including this event
+    std::int64_t previous;  // the mover's previous record, or -1
+  };
+
+  Box3 box_of(const Appearance& a, double from) const;
+  void add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy);
+  void search(std::uint32_t mover, double from);
+  void predict(std::uint32_t a, const Partner& p, double now);
+  void resolve(const Pending& e);
+  void adjust_overlaps();
+  void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
+
+  std::vector<Mover>* movers_ = nullptr;
+  const DriftSettings* settings_ = nullptr;
+  std::vector<Appearance> appearances_;
+  std::vector<std::vector<std::uint32_t>> appearances_of_;  // per mover
+  std::vector<std::vector<Partner>> partners_;
+  std::vector<std::uint32_t> versions_;
+  std::vector<Pending> queue_;  // a binary heap
+  CellGrid grid_;
+  std::vector<CollisionEvent> events_;
+  std::vector<Record> records_;
+  std::vector<std::int64_t> last_record_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> event_movers_;
+  bool envelope_exceeded_ = false;
+  std::size_t candidates_ = 0;
+};
+
+}  // namespace ringpatch::collide

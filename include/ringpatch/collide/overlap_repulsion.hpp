@@ -1,0 +1,33 @@
+// ringpatch/collide/overlap_repulsion.hpp — the "repel" overlap strategy of Perrine (2011)
+// §2.3.6 as a force module: every overlapping pair found by the collision module's census (not
+// only pairs that share a tree bucket) feels a repulsion growing linearly with the overlap depth,
+// which replaces the pair's mutual gravity (the exact pair term is subtracted from whatever the
+// tree gave, so a pair split across cells or ranks is treated the same).
+//
+// Relative acceleration along the line of centres: repel_factor * G (m1 + m2) / (R1 + R2)^3 *
+// depth, i.e. repel_factor times the pair's contact gravity at full overlap; shared in inverse
+// proportion to the masses, so momentum is conserved.
+#pragma once
+
+#include "ringpatch/collide/collisions.hpp"
+#include "ringpatch/integrate/force_module.hpp"
+
+namespace ringpatch::collide {
+
+class OverlapRepulsion : public ForceModule {
+ public:
+  // `census` is the collision module whose inspection runs before the forces each step.
+  OverlapRepulsion(const Collisions& census, double repel_factor, bool replaces_gravity,
+                   double softening);
+  std::string name() const override { return "overlap repulsion"; }
+  void add_accelerations(const ParticleStore& particles, double time,
+                         AccelerationField& field) override;
+
+ private:
+  const Collisions& census_;
+  double repel_factor_;
+  bool replaces_gravity_;
+  double softening2_;
+};
+
+}  // namespace ringpatch::collide

@@ -1,0 +1,157 @@
+// src/collide/collisions.cpp — the collision module: known sets, verification across ranks,
+// write-back, overlap census.
+#include "ringpatch/collide/collisions.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/error.hpp"
+
+namespace ringpatch::collide {
+namespace {
+
+struct HistoryMessage {
+  std::uint64_t id;
+  double until;
+  std::uint64_t hash;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Retries widen the envelopes quickly: after a dozen they span any patch.
+constexpr int max_attempts = 16;
+
+}  // namespace
+
+DriftSettings Collisions::settings_from(const Scene& scene, const config::Params& params) {
+  DriftSettings s;
+  s.dt = scene.dt;
+  s.restitution = Restitution::from(params);
+  s.eps_t = params.real("collisions.eps_t");
+  s.overlap =
+      params.choice<OverlapStrategy>("collisions.overlap", {{"repel", OverlapStrategy::repel},
+                                                            {"backstep", OverlapStrategy::backstep},
+                                                            {"adjust", OverlapStrategy::adjust}});
+  s.hill = scene.has_hill_terms();
+  s.omega = scene.omega;
+  return s;
+}
+
+Collisions::Collisions(const Scene& scene, const parallel::Communicator& comm,
+                       const config::Params& params)
+    : scene_(scene),
+      comm_(comm),
+      settings_(settings_from(scene, params)),
+      search_margin_(params.real("collisions.search_margin")),
+      keep_log_(params.boolean("output.collision_log")) {}
+
+bool Collisions::histories_agree(const KnownSet& known) const {
+  const std::vector<double> influence = engine_.influence_times(known.movers);
+  std::vector<std::vector<HistoryMessage>> outgoing(static_cast<std::size_t>(comm_.size()));
+  for (std::size_t m = 0; m < known.movers.size(); ++m) {
+    const Mover& ghost = known.movers[m];
+    if (ghost.local || influence[m] == -std::numeric_limits<double>::infinity()) continue;
+    outgoing[static_cast<std::size_t>(ghost.owner)].push_back(
+        {ghost.id, influence[m],
+         engine_.history_hash(static_cast<std::uint32_t>(m), influence[m])});
+  }
+  const std::vector<HistoryMessage> received = comm_.exchange(outgoing);
+  if (received.empty()) return true;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> local_index;
+  for (std::uint32_t m = 0; m < known.movers.size() && known.movers[m].local; ++m)
+    local_index.emplace_back(known.movers[m].id, m);
+  std::sort(local_index.begin(), local_index.end());
+  for (const HistoryMessage& h : received) {
+    const auto it = std::lower_bound(local_index.begin(), local_index.end(),
+                                     std::make_pair(h.id, std::uint32_t{0}));
+    if (it == local_index.end() || it->first != h.id) return false;
+    if (engine_.history_hash(it->second, h.until) != h.hash) return false;
+  }
+  return true;
+}
+
+void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  settings_.dt = dt;
+  double margin = search_margin_;
+  KnownSet known;
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == max_attempts)
+      throw Error(ExitCode::internal, "collisions: the drift did not verify after " +
+                                          std::to_string(max_attempts) + " widenings");
+    known = gather_known_set(comm_, p, scene_,
+                             {time, dt, margin, settings_.overlap == OverlapStrategy::backstep});
+    settings_.images = known.images;
+    engine_.run(known.movers, known.appearances, settings_);
+    bool redo = engine_.envelope_exceeded();
+    if (comm_.size() > 1) redo = !histories_agree(known) || redo;
+    if (!comm_.any(redo)) break;
+    ++totals_.retries;
+    margin = 2 * margin + 2;
+  }
+  // Write back this rank's particles (the first movers, in the store's order).
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Mover& m = known.movers[i];
+    const Vec3 end = m.at(dt);
+    for (int k = 0; k < 3; ++k) {
+      p.position[k][i] = end[k];
+      p.velocity[k][i] = m.velocity[k];
+      p.spin[k][i] = m.spin[k];
+    }
+    p.momentum_y[i] = m.momentum_y;
+  }
+  std::uint64_t resolved = 0;
+  const auto& events = engine_.events();
+  const auto& event_movers = engine_.event_movers();
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    // Counted by the rank owning the lower id (the first mover), so each collision once.
+    if (!known.movers[event_movers[k].first].local) continue;
+    const CollisionEvent& e = events[k];
+    if (e.outcome != Outcome::adjust) ++resolved;
+    if (keep_log_)
+      log_.push_back({time + e.time, e.first, e.second, e.normal_speed,
+                      static_cast<std::int32_t>(e.outcome), e.image_x});
+  }
+  stats.collisions = comm_.sum(resolved);
+  ++totals_.steps;
+  totals_.collisions += stats.collisions;
+  totals_.ghosts += known.movers.size() - p.size();
+  totals_.candidates += engine_.candidate_count();
+  totals_.seconds += seconds_since(start);
+}
+
+void Collisions::inspect(const ParticleStore& p, double time, StepStats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  const KnownSet known = gather_known_set(comm_, p, scene_, {time, 0.0, 0.0, false});
+  const std::vector<OverlapPair> pairs = find_overlaps(known, 0.0, overlap_grid_);
+  OverlapStats local;
+  contacts_.clear();
+  for (const OverlapPair& pair : pairs) {
+    const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
+    if (a.local) local.add(a.radius, b.radius, pair.separation.norm());
+    if (a.local) contacts_.push_back({pair.a, pair.separation, b.mass, b.radius});
+    if (b.local) contacts_.push_back({pair.b, -pair.separation, a.mass, a.radius});
+  }
+  double volume = 0;
+  for (double r : p.radius) volume += 4.0 / 3.0 * constants::pi * r * r * r;
+  std::vector<double> sums{static_cast<double>(local.count), local.overlapped_volume, volume};
+  comm_.sum_in_place(sums);
+  stats.overlaps = static_cast<std::uint64_t>(sums[0]);
+  stats.deepest_overlap = comm_.max(local.deepest);
+  stats.overlap_volume_fraction = sums[2] > 0 ? sums[1] / sums[2] : 0.0;
+  stats.has_collisions = true;
+  totals_.seconds += seconds_since(start);
+}
+
+std::vector<LoggedCollision> Collisions::take_log() {
+  std::vector<LoggedCollision> out;
+  out.swap(log_);
+  return out;
+}
+
+}  // namespace ringpatch::collide

@@ -1,0 +1,117 @@
+// src/collide/known_set.cpp — building a rank's known set: envelopes, interest boxes, ghosts.
+//
+// A particle's envelope is its sphere swept over the drift and grown by margin radii. A rank's
+// interest box bounds its particles' envelopes. Every rank receives each particle that has an
+// image whose envelope, grown by its own half-size, reaches the rank's interest box: enough that
+// every pair that can touch a local particle is known (while particles stay in their envelopes,
+// which the drift checks), plus a band so that the ghosts' own collisions are usually known too
+// (collisions.cpp verifies that they were).
+#include <algorithm>
+
+#include "ringpatch/collide/known_set.hpp"
+#include "ringpatch/scene/sheared_boundary.hpp"
+
+namespace ringpatch::collide {
+namespace {
+
+struct GhostMessage {
+  ParticleRecord particle;
+  std::int32_t owner;
+};
+
+struct BoxMessage {
+  double lo[3], hi[3];
+};
+
+Mover mover_of(const ParticleRecord& r, bool local, int owner) {
+  Mover m;
+  m.id = r.id;
+  m.mass = r.mass;
+  m.radius = r.radius;
+  m.position = Vec3(r.position[0], r.position[1], r.position[2]);
+  m.velocity = Vec3(r.velocity[0], r.velocity[1], r.velocity[2]);
+  m.spin = Vec3(r.spin[0], r.spin[1], r.spin[2]);
+  m.momentum_y = r.momentum_y;
+  m.local = local;
+  m.owner = owner;
+  return m;
+}
+
+// The box grown by half its larger horizontal side: where partners of similar size may be.
+Box3 reach_of(const Box3& b) {
+  return b.grown(0.5 * std::max(b.hi[0] - b.lo[0], b.hi[1] - b.lo[1]));
+}
+
+}  // namespace
+
+KnownSet gather_known_set(const parallel::Communicator& comm, const ParticleStore& particles,
+                          const Scene& scene, const KnownSetRequest& request) {
+  KnownSet known;
+  const ShearedBoundary boundary(scene);
+  known.images = {scene.lx, scene.ly, boundary.shear_offset(request.time), boundary.shear_speed()};
+  const ImageGeometry& g = known.images;
+  const int reach = scene.has_boundaries() ? 1 : 0;
+  const double start = request.backward ? -request.dt : 0.0;
+
+  auto set_envelope = [&](Mover& m) {
+    m.envelope =
+        Box3::swept(m.position + m.velocity * start, m.position + m.velocity * request.dt, m.radius)
+            .grown(request.margin * m.radius);
+  };
+  // An image's envelope also slides with the shear while s(t) grows during the drift.
+  auto image_envelope = [&](const Box3& e, int i, int j) {
+    Box3 b = e.shifted(g.offset(i, j) + g.velocity_shift(i) * start);
+    b.include(e.shifted(g.offset(i, j) + g.velocity_shift(i) * request.dt));
+    return b;
+  };
+
+  known.movers.reserve(particles.size());
+  Box3 interest;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    Mover m = mover_of(particles.record(i), true, comm.rank());
+    set_envelope(m);
+    interest.include(m.envelope);
+    known.movers.push_back(m);
+  }
+
+  if (comm.size() > 1) {
+    const BoxMessage mine{{interest.lo[0], interest.lo[1], interest.lo[2]},
+                          {interest.hi[0], interest.hi[1], interest.hi[2]}};
+    const std::vector<BoxMessage> boxes = comm.exchange(std::vector<std::vector<BoxMessage>>(
+        static_cast<std::size_t>(comm.size()), std::vector<BoxMessage>{mine}));
+    std::vector<std::vector<GhostMessage>> outgoing(static_cast<std::size_t>(comm.size()));
+    for (std::size_t k = 0; k < known.movers.size(); ++k) {
+      const Box3& e = known.movers[k].envelope;
+      for (int r = 0; r < comm.size(); ++r) {
+        if (r == comm.rank()) continue;
+        const BoxMessage& b = boxes[static_cast<std::size_t>(r)];
+        const Box3 theirs{Vec3(b.lo[0], b.lo[1], b.lo[2]), Vec3(b.hi[0], b.hi[1], b.hi[2])};
+        bool wanted = false;
+        for (int i = -reach; i <= reach && !wanted; ++i)
+          for (int j = -reach; j <= reach && !wanted; ++j)
+            wanted = reach_of(image_envelope(e, i, j)).overlaps(theirs);
+        if (wanted)
+          outgoing[static_cast<std::size_t>(r)].push_back({particles.record(k), comm.rank()});
+      }
+    }
+    for (const GhostMessage& m : comm.exchange(outgoing)) {
+      Mover ghost = mover_of(m.particle, false, m.owner);
+      set_envelope(ghost);
+      known.movers.push_back(ghost);
+    }
+  }
+
+  for (std::size_t k = 0; k < known.movers.size(); ++k) {
+    const Mover& m = known.movers[k];
+    for (int i = -reach; i <= reach; ++i)
+      for (int j = -reach; j <= reach; ++j) {
+        const bool home = i == 0 && j == 0 && m.local;
+        if (home || reach_of(image_envelope(m.envelope, i, j)).overlaps(interest))
+          known.appearances.push_back({static_cast<std::uint32_t>(k), static_cast<std::int8_t>(i),
+                                       static_cast<std::int8_t>(j)});
+      }
+  }
+  return known;
+}
+
+}  // namespace ringpatch::collide
