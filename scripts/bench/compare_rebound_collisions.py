@@ -10,8 +10,8 @@ resolve routine that does nothing; it counts the collisions each code resolved p
 ringpatch's speed-up, all measured in the same run.
 
 REBOUND's coefficient of restitution is a C function pointer with no constant setting; this script
-compiles a two-line C function returning the constant (and the no-op resolve), so that no Python
-runs inside REBOUND's step. Without a C compiler it falls back to Python callbacks and says so.
+compiles a few lines of its own C (a function returning the constant, and the no-op resolve), so
+that no Python runs inside REBOUND's step. Without a C compiler it falls back to Python callbacks and says so.
 
 Run through scripts/bench/compare_rebound_collisions.sh, which makes the benchmark's own virtual
 environment (rebound, numpy, h5py) and builds ringpatch. REBOUND is GPL-3: it is only called here.
@@ -20,6 +20,7 @@ import argparse
 import ctypes
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -39,6 +40,8 @@ RINGPATCH_THETA = 0.5
 # REBOUND's tree never reaches ringpatch's theta-0.5 force error (1.3e-4, docs/tradeoffs.md
 # "Against REBOUND"); 0.08 is its closest (1.8e-4), 0.5 is the same nominal opening angle.
 REBOUND_THETAS = "0.08,0.5"
+CORES = os.cpu_count() or 1
+BUSY = 0.5  # cores used by other processes during a timed section that earn it a warning
 
 HELPERS_C = r"""
 #include <stddef.h>
@@ -162,16 +165,40 @@ def time_rebound(sim, steps, helpers):
     n = sim.N
     sim.steps(1)
     logged, calls = sim.collisions_log_n, helpers.noop_calls()
-    start = time.perf_counter()
+    start, cpu, busy = time.perf_counter(), time.process_time(), machine_busy()
     sim.steps(steps)
     seconds = time.perf_counter() - start
     return dict(rate=n * steps / seconds, coll=(sim.collisions_log_n - logged) / steps,
-                calls=(helpers.noop_calls() - calls) / steps, lost=n - sim.N)
+                calls=(helpers.noop_calls() - calls) / steps, lost=n - sim.N,
+                others=others_load(busy, time.process_time() - cpu, seconds))
+
+
+def machine_busy():
+    """CPU seconds all processes have used since boot (/proc/stat), None where there is none."""
+    try:
+        ticks = [int(v) for v in Path("/proc/stat").read_text().split("\n")[0].split()[1:]]
+    except (OSError, ValueError):
+        return None
+    return (sum(ticks[:8]) - ticks[3] - ticks[4]) / os.sysconf("SC_CLK_TCK")  # minus idle, iowait
+
+
+def others_load(busy_before, own_cpu, seconds):
+    """Cores that other processes kept busy while a section ran (ours is single-core); None for
+    sections too short for /proc/stat's clock ticks."""
+    if busy_before is None or seconds < 0.25:
+        return None
+    return max(0.0, (machine_busy() - busy_before - own_cpu) / seconds)
+
+
+def children_cpu():
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
 
 
 def ringpatch_collisions(exe, params, work, tag, parts, steps, gravity, timeout):
     """ringpatch with constant-restitution collisions; None and the error when it cannot run."""
     t_end = parts["t"] + (steps + 1) * DT
+    start, cpu, busy = time.perf_counter(), children_cpu(), machine_busy()
     try:
         run = run_ringpatch(exe, params, work / tag, [
             f"gravity.enabled={'true' if gravity else 'false'}", "collisions.enabled=true",
@@ -200,7 +227,17 @@ def ringpatch_collisions(exe, params, work, tag, parts, steps, gravity, timeout)
             return None, "no progress lines in ringpatch's output"
         rate, coll = float(summary.group(1)), (sum(colls) / len(colls) if colls else float("nan"))
     phase = [line for line in run.stdout.splitlines() if line.startswith("collisions:")]
-    return dict(rate=rate, coll=coll, phase=phase), None
+    # Over the whole run, with its setup and output.
+    others = others_load(busy, children_cpu() - cpu, time.perf_counter() - start)
+    return dict(rate=rate, coll=coll, phase=phase, others=others), None
+
+
+def busy_note(others):
+    """Flags a section during which other processes ran: even on another core they share caches
+    and memory bandwidth (and on a virtual machine perhaps the physical core)."""
+    if others is None or others < BUSY:
+        return ""
+    return f" [other processes kept {others:.1f} of {CORES} cores busy]"
 
 
 def fmt(x, spec=".3g"):
@@ -264,7 +301,8 @@ def main():
             print(f"  REBOUND {label}: {r['rate']:.3g} p-steps/s"
                   + (f", {r['coll']:.2f} collisions/step" if resolve == "hardsphere" else "")
                   + (f", {r['calls']:.1f} no-op resolve calls/step" if resolve == "noop" else "")
-                  + (f", {r['lost']} particles lost" if r["lost"] else ""), flush=True)
+                  + (f", {r['lost']} particles lost" if r["lost"] else "")
+                  + busy_note(r["others"]), flush=True)
         timeout = args.ringpatch_timeout or 60 + 5e-5 * n * (args.steps + 1)
         for key, gravity in (("rp_coll", False), ("rp_grav", True)):
             out, err = ringpatch_collisions(args.exe, params, work / f"patch_{nx}x{ny}", key, parts,
@@ -276,7 +314,8 @@ def main():
                 notes.append(f"{what}: {err}")
                 continue
             print(f"  ringpatch {'gravity theta 0.5 + ' if gravity else ''}collisions: "
-                  f"{out['rate']:.3g} p-steps/s, {out['coll']:.2f} collisions/step", flush=True)
+                  f"{out['rate']:.3g} p-steps/s, {out['coll']:.2f} collisions/step"
+                  + busy_note(out["others"]), flush=True)
             for line in out["phase"]:
                 print("    " + line)
         rows.append(res)
@@ -296,9 +335,10 @@ def main():
               f"| {theirs_g:.3g} | {fmt(ours_g)} | {ratio(ours_g, theirs_g)} "
               f"| {r['coll']['coll']:.2f} / {r[('grav', t0)]['coll']:.2f} | {coll_rp} |")
 
-    print(f"\nREBOUND alone (p-steps/s): the integrator without collisions, the linetree search with a "
-          f"no-op resolve (same search; unresolved pairs stay in contact, so it finds a few more), "
-          f"and gravity + collisions at each theta")
+    print("\nREBOUND alone (p-steps/s): the integrator without collisions; linetree + hardsphere; the "
+          "same linetree search with a no-op resolve (calls/step: the candidate pairs the search hands "
+          "to the resolve routine, each pair from both sides; unresolved pairs stay in contact and are "
+          "found again); gravity + collisions at each theta")
     print("| N | integrator only | linetree + hardsphere | linetree + no-op | no-op calls/step | "
           + " | ".join(f"grav theta {t} + coll" for t in thetas) + " |")
     print("|---|---|---|---|---|" + "---|" * len(thetas))
@@ -306,6 +346,12 @@ def main():
         print(f"| {r['n']} | {r['integrator']['rate']:.3g} | {r['coll']['rate']:.3g} | "
               f"{r['search']['rate']:.3g} | {r['search']['calls']:.1f} | "
               + " | ".join(f"{r[('grav', t)]['rate']:.3g}" for t in thetas) + " |")
+    loads = [v["others"] for r in rows for v in r.values()
+             if isinstance(v, dict) and v.get("others") is not None]
+    if loads and max(loads) >= BUSY:
+        print(f"\nwarning: other processes kept up to {max(loads):.1f} of the {CORES} cores busy during "
+              f"timed sections (marked above); those rates and the speed-ups built on them are less "
+              f"certain than their digits")
     if notes:
         print("\nringpatch collisions not available:\n" + "\n".join(f"- {note}" for note in notes))
 

@@ -6,11 +6,11 @@
 
 namespace ringpatch::collide {
 
-void CellGrid::reset(const Box3& region, double cell, std::size_t expected_items) {
+void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& boxes) {
   const double width[2] = {std::max(region.hi[0] - region.lo[0], 0.0),
                            std::max(region.hi[1] - region.lo[1], 0.0)};
-  // No more than ~4 cells per item: finer cells only cost memory and list traffic.
-  const double budget = 4.0 * static_cast<double>(std::max<std::size_t>(expected_items, 1));
+  // No more than ~4 cells per box: finer cells only cost memory and list traffic.
+  const double budget = 4.0 * static_cast<double>(std::max<std::size_t>(boxes.size(), 1));
   cell = std::max(cell, std::sqrt(width[0] * width[1] / budget));
   int n[2];
   for (int k = 0; k < 2; ++k) {
@@ -20,10 +20,28 @@ void CellGrid::reset(const Box3& region, double cell, std::size_t expected_items
   }
   nx_ = n[0];
   ny_ = n[1];
-  const std::size_t count = static_cast<std::size_t>(nx_) * ny_;
-  if (cells_.size() < count) cells_.resize(count);
-  for (std::size_t c = 0; c < count; ++c) cells_[c].clear();
-  seen_.assign(std::max(seen_.size(), expected_items), 0);
+  const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+  // Counting sort: sizes, offsets, then the items in place.
+  start_.assign(cells + 1, 0);
+  std::vector<std::array<int, 4>> ranges(boxes.size());
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    int lo[2], hi[2];
+    cell_range(boxes[k], lo, hi);
+    ranges[k] = {lo[0], lo[1], hi[0], hi[1]};
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i) ++start_[static_cast<std::size_t>(j) * nx_ + i + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  items_.resize(start_[cells]);
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const auto& r = ranges[k];
+    for (int j = r[1]; j <= r[3]; ++j)
+      for (int i = r[0]; i <= r[2]; ++i)
+        items_[fill[static_cast<std::size_t>(j) * nx_ + i]++] = static_cast<std::uint32_t>(k);
+  }
+  overflow_.clear();
+  seen_.assign(std::max(seen_.size(), boxes.size()), 0);
   stamp_ = 0;
 }
 
@@ -43,8 +61,14 @@ void CellGrid::insert(std::uint32_t item, const Box3& box) {
   int lo[2], hi[2];
   cell_range(box, lo, hi);
   for (int j = lo[1]; j <= hi[1]; ++j)
-    for (int i = lo[0]; i <= hi[0]; ++i)
-      cells_[static_cast<std::size_t>(j) * nx_ + i].push_back(item);
+    for (int i = lo[0]; i <= hi[0]; ++i) {
+      // Only where it is not listed yet: a moonlet hit many times covers the same cells.
+      const std::size_t c = static_cast<std::size_t>(j) * nx_ + i;
+      const auto first = items_.begin() + start_[c], last = items_.begin() + start_[c + 1];
+      if (std::find(first, last, item) != last) continue;
+      std::vector<std::uint32_t>& more = overflow_[c];
+      if (std::find(more.begin(), more.end(), item) == more.end()) more.push_back(item);
+    }
 }
 
 }  // namespace ringpatch::collide

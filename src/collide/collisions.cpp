@@ -23,6 +23,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Cells of the memory order: a few particle diameters.
+constexpr double sort_cell = 8.0;
+
 // Retries widen the envelopes quickly: after a dozen they span any patch.
 constexpr int max_attempts = 16;
 
@@ -84,10 +87,14 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     if (attempt == max_attempts)
       throw Error(ExitCode::internal, "collisions: the drift did not verify after " +
                                           std::to_string(max_attempts) + " widenings");
+    const auto gather_start = std::chrono::steady_clock::now();
     known = gather_known_set(comm_, p, scene_,
                              {time, dt, margin, settings_.overlap == OverlapStrategy::backstep});
     settings_.images = known.images;
+    const auto events_start = std::chrono::steady_clock::now();
+    totals_.known_set_seconds += seconds_since(gather_start);
     engine_.run(known.movers, known.appearances, settings_);
+    totals_.events_seconds += seconds_since(events_start);
     bool redo = engine_.envelope_exceeded();
     if (comm_.size() > 1) redo = !histories_agree(known) || redo;
     if (!comm_.any(redo)) break;
@@ -118,6 +125,10 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
                       static_cast<std::int32_t>(e.outcome), e.image_x});
   }
   stats.collisions = comm_.sum(resolved);
+  StepStats census;
+  const std::vector<OverlapPair> final_pairs = engine_.final_overlaps();
+  take_census(known, final_pairs, p, census);
+  drift_census_ = census;
   ++totals_.steps;
   totals_.collisions += stats.collisions;
   totals_.ghosts += known.movers.size() - p.size();
@@ -125,10 +136,8 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   totals_.seconds += seconds_since(start);
 }
 
-void Collisions::inspect(const ParticleStore& p, double time, StepStats& stats) {
-  const auto start = std::chrono::steady_clock::now();
-  const KnownSet known = gather_known_set(comm_, p, scene_, {time, 0.0, 0.0, false});
-  const std::vector<OverlapPair> pairs = find_overlaps(known, 0.0, overlap_grid_);
+void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
+                             const ParticleStore& p, StepStats& stats) {
   OverlapStats local;
   contacts_.clear();
   for (const OverlapPair& pair : pairs) {
@@ -145,6 +154,24 @@ void Collisions::inspect(const ParticleStore& p, double time, StepStats& stats) 
   stats.deepest_overlap = comm_.max(local.deepest);
   stats.overlap_volume_fraction = sums[2] > 0 ? sums[1] / sums[2] : 0.0;
   stats.has_collisions = true;
+}
+
+void Collisions::inspect(ParticleStore& p, double time, StepStats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  // Neighbours close in memory: the searches below and in the drift then stay in cache.
+  if (inspections_++ % sort_interval == 0) p.sort_by_cell(sort_cell);
+  // Wrapping and migration move no pair relative to its images: the census of the end of the
+  // drift holds. With hard spheres it is almost always empty, and then nothing needs searching.
+  if (drift_census_ && drift_census_->overlaps == 0) {
+    stats = *drift_census_;
+    contacts_.clear();
+  } else {
+    const KnownSet known = gather_known_set(comm_, p, scene_, {time, 0.0, 0.0, false});
+    const auto census_start = std::chrono::steady_clock::now();
+    take_census(known, find_overlaps(known, 0.0, overlap_grid_), p, stats);
+    totals_.census_seconds += seconds_since(census_start);
+  }
+  drift_census_.reset();
   totals_.seconds += seconds_since(start);
 }
 

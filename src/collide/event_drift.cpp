@@ -59,13 +59,14 @@ Box3 EventDrift::box_of(const Appearance& a, double from) const {
 void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
   for (const Partner& p : partners_[a])
     if (p.mover == b && p.image_x == ix && p.image_y == iy) return;
-  partners_[a].push_back({b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0});
-  partners_[b].push_back({a, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0});
+  partners_.push(a, {b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0});
+  partners_.push(b, {a, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0});
   ++candidates_;
 }
 
 void EventDrift::search(std::uint32_t m, double from) {
-  for (std::uint32_t k : appearances_of_[m]) {
+  for (std::uint32_t n = appearance_start_[m]; n < appearance_start_[m + 1]; ++n) {
+    const std::uint32_t k = appearance_list_[n];
     const Appearance& self = appearances_[k];
     const Box3 box = box_of(self, from);
     grid_.insert(k, box);
@@ -239,11 +240,15 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   settings_ = &settings;
   const std::size_t n = movers.size();
   appearances_ = appearances;
-  appearances_of_.resize(std::max(appearances_of_.size(), n));
-  partners_.resize(std::max(partners_.size(), n));
-  for (std::size_t m = 0; m < n; ++m) {
-    appearances_of_[m].clear();
-    partners_[m].clear();
+  partners_.reset(n);
+  appearance_start_.assign(n + 1, 0);
+  for (const Appearance& a : appearances_) ++appearance_start_[a.mover + 1];
+  for (std::size_t m = 0; m < n; ++m) appearance_start_[m + 1] += appearance_start_[m];
+  appearance_list_.resize(appearances_.size());
+  {
+    std::vector<std::uint32_t> fill(appearance_start_.begin(), appearance_start_.end() - 1);
+    for (std::size_t k = 0; k < appearances_.size(); ++k)
+      appearance_list_[fill[appearances_[k].mover]++] = static_cast<std::uint32_t>(k);
   }
   versions_.assign(n, 0);
   last_record_.assign(n, -1);
@@ -259,17 +264,17 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     boxes[k] = box_of(appearances_[k], 0);
     region.include(boxes[k]);
-    appearances_of_[appearances_[k].mover].push_back(static_cast<std::uint32_t>(k));
   }
-  grid_.reset(region, typical_extent(boxes), boxes.size());
-  for (std::size_t k = 0; k < boxes.size(); ++k)
-    grid_.insert(static_cast<std::uint32_t>(k), boxes[k]);
+  grid_.build(region, typical_extent(boxes), boxes);
+  // Each pair of boxes from the lower id's side; ids copied so the loop stays in cache.
+  std::vector<std::uint64_t> ids(boxes.size());
+  for (std::size_t k = 0; k < boxes.size(); ++k) ids[k] = movers[appearances_[k].mover].id;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const Appearance& self = appearances_[k];
-    grid_.for_each_near(boxes[k], [&](std::uint32_t f) {
-      const Appearance& other = appearances_[f];
-      if (other.mover == self.mover || movers[self.mover].id > movers[other.mover].id) return;
-      if (!boxes[k].overlaps(boxes[f])) return;
+    const Box3 box = boxes[k];
+    const std::uint64_t id = ids[k];
+    grid_.for_each_near(box, [&](std::uint32_t f) {
+      if (ids[f] <= id || !box.overlaps(boxes[f])) return;
+      const Appearance &self = appearances_[k], &other = appearances_[f];
       add_partner(self.mover, other.mover, other.image_x - self.image_x,
                   other.image_y - self.image_y);
     });
@@ -285,6 +290,26 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     if (versions_[e.a] != e.version_a || versions_[e.b] != e.version_b) continue;
     resolve(e);
   }
+}
+
+std::vector<OverlapPair> EventDrift::final_overlaps() const {
+  const std::vector<Mover>& movers = *movers_;
+  const ImageGeometry& g = settings_->images;
+  const double dt = settings_->dt;
+  std::vector<OverlapPair> out;
+  for (std::uint32_t a = 0; a < movers.size(); ++a) {
+    const Mover& p = movers[a];
+    for (const Partner& partner : partners_[a]) {
+      const Mover& q = movers[partner.mover];
+      if (p.id > q.id || !(p.local || q.local)) continue;
+      const Vec3 r = (q.at(dt) - p.at(dt)) + g.offset(partner.image_x, partner.image_y) +
+                     g.velocity_shift(partner.image_x) * dt;
+      const double reach = (p.radius + q.radius) * (1 - touching_tolerance);
+      if (r.squaredNorm() < reach * reach)
+        out.push_back({a, partner.mover, partner.image_x, partner.image_y, r});
+    }
+  }
+  return out;
 }
 
 std::vector<double> EventDrift::influence_times(const std::vector<Mover>& movers) const {

@@ -101,15 +101,31 @@ KnownSet gather_known_set(const parallel::Communicator& comm, const ParticleStor
     }
   }
 
+  // Which images of each mover can meet this rank's envelopes: the same test as the ghosts',
+  // with the radial (x) test first, since most movers are far from a radial boundary.
+  const double sweep_lo = std::min(start, 0.0), sweep_hi = std::max(request.dt, 0.0);
   for (std::size_t k = 0; k < known.movers.size(); ++k) {
     const Mover& m = known.movers[k];
-    for (int i = -reach; i <= reach; ++i)
+    const Box3& e = m.envelope;
+    const double half = 0.5 * std::max(e.hi[0] - e.lo[0], e.hi[1] - e.lo[1]);
+    const bool z_near = e.lo[2] - half <= interest.hi[2] && interest.lo[2] <= e.hi[2] + half;
+    for (int i = -reach; i <= reach; ++i) {
+      const double dx = i * g.lx;
+      if (!(e.lo[0] + dx - half <= interest.hi[0] && interest.lo[0] <= e.hi[0] + dx + half))
+        continue;
+      const double slide = -i * g.shear_speed;  // the image's y velocity relative to the mover
+      const double slide_lo = std::min(slide * sweep_lo, slide * sweep_hi);
+      const double slide_hi = std::max(slide * sweep_lo, slide * sweep_hi);
       for (int j = -reach; j <= reach; ++j) {
         const bool home = i == 0 && j == 0 && m.local;
-        if (home || reach_of(image_envelope(m.envelope, i, j)).overlaps(interest))
+        const double dy = g.offset(i, j)[1];
+        const bool near = z_near && e.lo[1] + dy + slide_lo - half <= interest.hi[1] &&
+                          interest.lo[1] <= e.hi[1] + dy + slide_hi + half;
+        if (home || near)
           known.appearances.push_back({static_cast<std::uint32_t>(k), static_cast<std::int8_t>(i),
                                        static_cast<std::int8_t>(j)});
       }
+    }
   }
   return known;
 }

@@ -31,34 +31,43 @@ std::vector<OverlapPair> find_overlaps(const KnownSet& known, double now, CellGr
     return movers[a.mover].at(now) + g.offset(a.image_x, a.image_y) +
            g.velocity_shift(a.image_x) * now;
   };
-  std::vector<Box3> boxes(appearances.size());
+  // Flat copies of what the inner loop reads, in appearance (memory) order.
+  struct Sphere {
+    double x, y, z, r;
+    std::uint64_t id;
+    bool local;
+  };
+  std::vector<Sphere> spheres(appearances.size());
   Box3 region;
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const double r = movers[appearances[k].mover].radius;
-    boxes[k] = Box3::swept(centre(appearances[k]), centre(appearances[k]), r);
-    region.include(boxes[k]);
+  double typical = 0;
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    const Mover& m = movers[appearances[k].mover];
+    const Vec3 c = centre(appearances[k]);
+    spheres[k] = {c[0], c[1], c[2], m.radius, m.id, m.local};
+    region.include(Box3::swept(c, c, m.radius));
+    typical += m.radius;
   }
   // Cells of a typical diameter; larger spheres sit in several.
-  double typical = 0;
-  for (const Mover& m : movers) typical += m.radius;
-  typical = movers.empty() ? 1.0 : 2 * typical / static_cast<double>(movers.size());
-  grid.reset(region, typical, boxes.size());
-  for (std::size_t k = 0; k < boxes.size(); ++k)
-    grid.insert(static_cast<std::uint32_t>(k), boxes[k]);
+  typical = spheres.empty() ? 1.0 : 2 * typical / static_cast<double>(spheres.size());
+  auto box = [](const Sphere& s) {
+    return Box3{Vec3(s.x - s.r, s.y - s.r, s.z - s.r), Vec3(s.x + s.r, s.y + s.r, s.z + s.r)};
+  };
+  std::vector<Box3> boxes(spheres.size());
+  for (std::size_t k = 0; k < spheres.size(); ++k) boxes[k] = box(spheres[k]);
+  grid.build(region, typical, boxes);
   std::vector<OverlapPair> pairs;
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const Appearance& self = appearances[k];
-    const Mover& p = movers[self.mover];
-    grid.for_each_near(boxes[k], [&](std::uint32_t f) {
-      const Appearance& other = appearances[f];
-      const Mover& q = movers[other.mover];
-      if (other.mover == self.mover || p.id > q.id || !(p.local || q.local)) return;
-      const Vec3 r = centre(other) - centre(self);
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    const Sphere& p = spheres[k];
+    grid.for_each_near(box(p), [&](std::uint32_t f) {
+      const Sphere& q = spheres[f];
+      if (p.id >= q.id || !(p.local || q.local)) return;  // each pair from its lower id
+      const double dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
       // Spheres touching to round-off (after a bounce at the end of a drift) do not overlap.
-      const double reach = (p.radius + q.radius) * (1 - touching_tolerance);
-      if (!(r.squaredNorm() < reach * reach)) return;
-      pairs.push_back(
-          {self.mover, other.mover, other.image_x - self.image_x, other.image_y - self.image_y, r});
+      const double reach = (p.r + q.r) * (1 - touching_tolerance);
+      if (!(dx * dx + dy * dy + dz * dz < reach * reach)) return;
+      const Appearance &self = appearances[k], &other = appearances[f];
+      pairs.push_back({self.mover, other.mover, other.image_x - self.image_x,
+                       other.image_y - self.image_y, Vec3(dx, dy, dz)});
     });
   }
   // The same pair can meet through two pairs of appearances (both near a periodic boundary).

@@ -2,6 +2,7 @@
 #include "ringpatch/core/particle_store.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace ringpatch {
@@ -65,6 +66,24 @@ void ParticleStore::sort_by_id() {
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(),
             [this](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  permute(order);
+}
+
+void ParticleStore::sort_by_cell(double cell) {
+  // Rows of cells along x, cells along y within a row; ids break ties so the order is unique.
+  std::vector<std::pair<std::pair<std::int64_t, std::uint64_t>, std::size_t>> keys(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    const auto cx = static_cast<std::int64_t>(std::floor(position[0][i] / cell));
+    const auto cy = static_cast<std::int64_t>(std::floor(position[1][i] / cell));
+    keys[i] = {{cx * (std::int64_t{1} << 32) + cy, id[i]}, i};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> order(size());
+  for (std::size_t i = 0; i < size(); ++i) order[i] = keys[i].second;
+  permute(order);
+}
+
+void ParticleStore::permute(const std::vector<std::size_t>& order) {
   for_each_column([&order](auto& c) {
     auto copy = c;
     for (std::size_t i = 0; i < order.size(); ++i) c[i] = copy[order[i]];

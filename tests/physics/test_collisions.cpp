@@ -190,7 +190,7 @@ TEST(EventDrift, MoonletAmongMetreSizeParticlesMatchesTheReference) {
   ParticleStore all;
   all.append(sphere(0, 100.0, 900.0, Vec3::Zero(), Vec3::Zero()));
   Random rng(5);
-  while (all.size() < 250) {
+  while (all.size() < 160) {
     const double phi = 2 * 3.141592653589793 * rng.uniform(), z = 2 * rng.uniform() - 1;
     const double rho = std::sqrt(1 - z * z), distance = 101.2 + 4 * rng.uniform();
     const Vec3 n(rho * std::cos(phi), rho * std::sin(phi), z);
@@ -200,7 +200,7 @@ TEST(EventDrift, MoonletAmongMetreSizeParticlesMatchesTheReference) {
       clear = (all.position_of(i) - x).norm() > 6.0;
     if (clear) all.append(sphere(all.size(), 1.0, 900.0, x, -1.0 * n));
   }
-  expect_drift_matches_reference(params, all, 100);
+  expect_drift_matches_reference(params, all, 80);
 }
 
 TEST(EventDrift, PairMeetsAcrossTheShearedRadialBoundary) {

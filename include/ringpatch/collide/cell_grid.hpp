@@ -7,7 +7,9 @@
 // collision) are still found.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "ringpatch/core/vector.hpp"
@@ -38,35 +40,48 @@ struct Box3 {
   }
 };
 
-// Items (small integers naming boxes held by the caller) binned by the x-y extent of their boxes.
+// Items (small integers naming boxes held by the caller) binned by the x-y extent of their boxes:
+// the bulk in one compressed array (built at once by counting), later insertions (boxes that
+// changed during the drift) in per-cell overflow lists.
 class CellGrid {
  public:
-  // A grid over `region` with cells of about `cell` metres (at most ~4 cells per expected item).
-  void reset(const Box3& region, double cell, std::size_t expected_items);
-  // Lists `item` in every cell `box` overlaps.
+  // A grid over `region` with cells of about `cell` metres (at most ~4 cells per box), holding
+  // item k in every cell boxes[k] overlaps.
+  void build(const Box3& region, double cell, const std::vector<Box3>& boxes);
+  // Lists `item` in every cell `box` overlaps (items may be listed again; queries report once).
   void insert(std::uint32_t item, const Box3& box);
-  // Calls f(item) once for every item listed in a cell that `box` overlaps (each item once per
-  // query, not once per shared cell). The caller tests the boxes themselves.
+  // Calls f(item) once for every item listed in a cell that `box` overlaps. The caller tests the
+  // boxes themselves.
   template <class F>
   void for_each_near(const Box3& box, F&& f) {
     ++stamp_;
     int lo[2], hi[2];
     cell_range(box, lo, hi);
     for (int j = lo[1]; j <= hi[1]; ++j)
-      for (int i = lo[0]; i <= hi[0]; ++i)
-        for (std::uint32_t item : cells_[static_cast<std::size_t>(j) * nx_ + i]) {
-          if (seen_[item] == stamp_) continue;
-          seen_[item] = stamp_;
-          f(item);
-        }
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j) * nx_ + i;
+        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) visit(items_[k], f);
+        if (overflow_.empty()) continue;
+        const auto more = overflow_.find(c);
+        if (more != overflow_.end())
+          for (std::uint32_t item : more->second) visit(item, f);
+      }
   }
 
  private:
+  template <class F>
+  void visit(std::uint32_t item, F& f) {
+    if (seen_[item] == stamp_) return;
+    seen_[item] = stamp_;
+    f(item);
+  }
   void cell_range(const Box3& box, int lo[2], int hi[2]) const;
   double origin_[2] = {0, 0};
   double inverse_cell_[2] = {1, 1};
   int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<std::uint32_t>> cells_;
+  std::vector<std::uint32_t> start_{0, 0};  // items of cell c: items_[start_[c], start_[c + 1])
+  std::vector<std::uint32_t> items_;
+  std::unordered_map<std::size_t, std::vector<std::uint32_t>> overflow_;  // by cell
   std::vector<std::uint32_t> seen_;
   std::uint32_t stamp_ = 0;
 };

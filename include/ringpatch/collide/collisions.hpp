@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,7 +44,8 @@ struct LoggedCollision {
 
 struct CollisionTotals {
   std::uint64_t steps = 0, collisions = 0, retries = 0, ghosts = 0, candidates = 0;
-  double seconds = 0;  // in drift() and inspect()
+  double seconds = 0;                                                    // in drift() and inspect()
+  double known_set_seconds = 0, events_seconds = 0, census_seconds = 0;  // parts of it
 };
 
 class Collisions : public DriftModule {
@@ -52,7 +54,9 @@ class Collisions : public DriftModule {
 
   std::string name() const override { return "collisions"; }
   void drift(ParticleStore& particles, double time, double dt, StepStats& stats) override;
-  void inspect(const ParticleStore& particles, double time, StepStats& stats) override;
+  // Keeps the particles in cell order (every sort_interval calls) and takes the overlap census.
+  void inspect(ParticleStore& particles, double time, StepStats& stats) override;
+  static constexpr int sort_interval = 8;
 
   const std::vector<OverlapContact>& overlap_contacts() const { return contacts_; }
   // The collisions this rank logged since the last call (when the log is enabled).
@@ -64,6 +68,9 @@ class Collisions : public DriftModule {
 
  private:
   bool histories_agree(const KnownSet& known) const;
+  // The census (and, for repulsion, the contacts) from overlapping pairs of a known set.
+  void take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
+                   const ParticleStore& particles, StepStats& stats);
 
   Scene scene_;
   const parallel::Communicator& comm_;
@@ -75,6 +82,10 @@ class Collisions : public DriftModule {
   std::vector<OverlapContact> contacts_;
   std::vector<LoggedCollision> log_;
   CollisionTotals totals_;
+  int inspections_ = 0;
+  // The census of the end of the last drift: what the next inspection would find, unless it is
+  // not zero (then the inspection searches again, for the contacts of the repulsion).
+  std::optional<StepStats> drift_census_;
 };
 
 }  // namespace ringpatch::collide

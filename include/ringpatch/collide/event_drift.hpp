@@ -22,6 +22,7 @@
 
 #include "ringpatch/collide/cell_grid.hpp"
 #include "ringpatch/collide/known_set.hpp"
+#include "ringpatch/collide/overlaps.hpp"
 #include "ringpatch/collide/restitution.hpp"
 #include "ringpatch/core/vector.hpp"
 
@@ -72,6 +73,10 @@ class EventDrift {
   // Collisions of one pair in one step after which it bounces elastically (inelastic collapse).
   static constexpr std::uint32_t collapse_limit = 32;
 
+  // The pairs that overlap at the end of the drift and involve a local mover, each once (every
+  // such pair is a candidate: the swept boxes hold the final spheres).
+  std::vector<OverlapPair> final_overlaps() const;
+
   // Candidate pairs examined (the search's work), for the benchmark.
   std::size_t candidate_count() const { return candidates_; }
 
@@ -80,6 +85,45 @@ class EventDrift {
     std::uint32_t mover;
     std::int8_t image_x, image_y;  // of the partner relative to this mover
     std::uint32_t collisions;      // of the pair in this step (counted on one side)
+  };
+  // Each mover's partners as a linked list in one flat array (few per mover; no allocations).
+  class PartnerLists {
+    struct Link {
+      Partner partner;
+      std::int32_t next;
+    };
+
+   public:
+    struct Iterator {
+      Link* links;
+      std::int32_t k;
+      Partner& operator*() const { return links[k].partner; }
+      Iterator& operator++() {
+        k = links[k].next;
+        return *this;
+      }
+      bool operator!=(const Iterator& o) const { return k != o.k; }
+    };
+    struct Range {
+      Link* links;
+      std::int32_t first;
+      Iterator begin() const { return {links, first}; }
+      Iterator end() const { return {links, -1}; }
+    };
+    void reset(std::size_t movers) {
+      head_.assign(movers, -1);
+      links_.clear();
+    }
+    void push(std::uint32_t m, const Partner& p) {
+      links_.push_back({p, head_[m]});
+      head_[m] = static_cast<std::int32_t>(links_.size() - 1);
+    }
+    Range operator[](std::uint32_t m) { return {links_.data(), head_[m]}; }
+    Range operator[](std::uint32_t m) const { return {const_cast<Link*>(links_.data()), head_[m]}; }
+
+   private:
+    std::vector<std::int32_t> head_;
+    std::vector<Link> links_;
   };
   struct Pending {
     double time;
@@ -109,8 +153,9 @@ class EventDrift {
   std::vector<Mover>* movers_ = nullptr;
   const DriftSettings* settings_ = nullptr;
   std::vector<Appearance> appearances_;
-  std::vector<std::vector<std::uint32_t>> appearances_of_;  // per mover
-  std::vector<std::vector<Partner>> partners_;
+  // Appearances of mover m: appearance_list_[appearance_start_[m] .. appearance_start_[m + 1]).
+  std::vector<std::uint32_t> appearance_start_, appearance_list_;
+  PartnerLists partners_;
   std::vector<std::uint32_t> versions_;
   std::vector<Pending> queue_;  // a binary heap
   CellGrid grid_;

@@ -59,11 +59,15 @@ class ParticleStore {
   void remove_unordered(const std::vector<std::size_t>& indices);
   // Reorders so that the particles are sorted by id.
   void sort_by_id();
+  // Reorders so that neighbours in the patch plane are neighbours in memory (cells of `cell`
+  // metres, row by row), which keeps neighbour searches in cache.
+  void sort_by_cell(double cell);
 
   Vec3 position_of(std::size_t i) const { return {position[0][i], position[1][i], position[2][i]}; }
   Vec3 velocity_of(std::size_t i) const { return {velocity[0][i], velocity[1][i], velocity[2][i]}; }
 
  private:
+  void permute(const std::vector<std::size_t>& order);
   // Applies f to every column, so that resize/reserve/permute cannot forget one.
   template <class F>
   void for_each_column(F&& f) {

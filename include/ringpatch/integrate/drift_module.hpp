@@ -32,8 +32,9 @@ class DriftModule {
   // end of the drift); adds its figures to `stats`.
   virtual void drift(ParticleStore& particles, double time, double dt, StepStats& stats) = 0;
   // Collective. Looks at the particles where they are now (after wrap and migration, before the
-  // forces are evaluated), e.g. for overlaps.
-  virtual void inspect(const ParticleStore& particles, double time, StepStats& stats) = 0;
+  // forces are evaluated), e.g. for overlaps; may reorder them (nothing else holds their order
+  // at that point).
+  virtual void inspect(ParticleStore& particles, double time, StepStats& stats) = 0;
 };
 
 }  // namespace ringpatch
