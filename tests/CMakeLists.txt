@@ -40,6 +40,7 @@ ringpatch_script(ranks_bitwise "regression;mpi")
 ringpatch_script(restart_bitwise "regression;mpi")
 ringpatch_script(bad_input "regression")
 ringpatch_script(stop_resume "regression;mpi")
+ringpatch_script(collisions_cli "regression;mpi")
 ringpatch_script(cli "regression")
 
 # Kernel benchmarks (not tests): build/release/bin/bench_leapfrog.
