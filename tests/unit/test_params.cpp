@@ -103,7 +103,7 @@ TEST(Params, ContradictionsAreConfigErrors) {
             }).find("needs both"),
             std::string::npos);
   EXPECT_NE(config_message([] {
-              Scene::from(Params::parse("[collisions]\nenabled = true\n", "n.toml"));
+              Scene::from(Params::parse("[aggregates]\nenabled = true\n", "n.toml"));
             }).find("not available"),
             std::string::npos);
   EXPECT_NE(config_message([] {
