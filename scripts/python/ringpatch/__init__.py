@@ -1,15 +1,17 @@
 """ringpatch: read and plot the HDF5 snapshots written by the ringpatch C++ code.
 
 Owns only the public names; each concept lives in its own module:
-snapshot (one file), series (a run directory), colours, plot (face-on view),
+snapshot (one file), series (a run directory), collisions (the collision log), colours,
+plot (face-on view),
 __main__ (the `python -m ringpatch` command line).
 """
+from .collisions import collision_log
 from .colours import FREE_COLOUR, aggregate_colours, particle_colours
 from .plot import draw_face_on, plot_face_on
 from .series import last_snapshot, series, snapshot_paths
 from .snapshot import Snapshot, load, read_header
 
 __all__ = [
-    "FREE_COLOUR", "Snapshot", "aggregate_colours", "draw_face_on", "last_snapshot", "load",
+    "FREE_COLOUR", "Snapshot", "aggregate_colours", "collision_log", "draw_face_on", "last_snapshot", "load",
     "particle_colours", "plot_face_on", "read_header", "series", "snapshot_paths",
 ]
