@@ -9,7 +9,7 @@ cd "$root"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 bash scripts/build.sh release > /dev/null
 bench=build/release/bin/bench_collisions
-for sweep in dt margin size; do
+for sweep in dt margin size moonlet; do
   "$bench" --sweep "$sweep" --steps "${STEPS:-10}"
   mpirun -np 2 "$bench" --sweep "$sweep" --steps "${STEPS:-10}"
 done

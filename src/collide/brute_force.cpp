@@ -55,6 +55,9 @@ std::vector<CollisionEvent> brute_force_drift(ParticleStore& p, const Scene& sce
     w[i] = Vec3(p.spin[0][i], p.spin[1][i], p.spin[2][i]);
   }
   auto at = [&](std::size_t i, double t) -> Vec3 { return x[i] + v[i] * (t - since[i]); };
+  Vec3 offsets[3][3];  // s(t) once: fmod is slow
+  for (int i = -reach; i <= reach; ++i)
+    for (int j = -reach; j <= reach; ++j) offsets[i + 1][j + 1] = boundary.image_offset(i, j, time);
   std::vector<CollisionEvent> events;
   double now = 0;
   for (;;) {
@@ -73,7 +76,7 @@ std::vector<CollisionEvent> brute_force_drift(ParticleStore& p, const Scene& sce
             const double t0 = std::max(since[a], since[b]);
             const Vec3 shift = boundary.image_velocity_shift(i);
             // The association of EventDrift::predict, so that both round alike.
-            const Vec3 r = (at(b, t0) - at(a, t0)) + boundary.image_offset(i, j, time) + shift * t0;
+            const Vec3 r = (at(b, t0) - at(a, t0)) + offsets[i + 1][j + 1] + shift * t0;
             const Vec3 u = (v[b] - v[a]) + shift;
             const double reach2 = (p.radius[a] + p.radius[b]) * (p.radius[a] + p.radius[b]);
             double t;
@@ -101,7 +104,7 @@ std::vector<CollisionEvent> brute_force_drift(ParticleStore& p, const Scene& sce
     x[b] = at(b, t);
     since[a] = since[b] = t;
     const Vec3 shift = boundary.image_velocity_shift(best.i);
-    const Vec3 r = (x[b] - x[a]) + boundary.image_offset(best.i, best.j, time) + shift * t;
+    const Vec3 r = (x[b] - x[a]) + offsets[best.i + 1][best.j + 1] + shift * t;
     const Vec3 normal = r / r.norm();
     const Vec3 frame_spin = s.hill ? Vec3(0, 0, s.omega) : Vec3::Zero();
     const Sphere sa{p.mass[a], p.radius[a], v[a], w[a]};

@@ -65,15 +65,20 @@ void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
 }
 
 void EventDrift::search(std::uint32_t m, double from) {
+  const double pad = search_pad * (*movers_)[m].radius;
   for (std::uint32_t n = appearance_start_[m]; n < appearance_start_[m + 1]; ++n) {
     const std::uint32_t k = appearance_list_[n];
     const Appearance& self = appearances_[k];
     const Box3 box = box_of(self, from);
-    grid_.insert(k, box);
-    grid_.for_each_near(box, [&](std::uint32_t f) {
+    // Inside the region already listed and searched (a moonlet nudged by a small hit): every
+    // partner the new path can reach is already a partner, or finds this one by its own search.
+    if (listed_[k].contains(box)) continue;
+    const Box3 padded = box.grown(pad);
+    listed_[k] = padded;
+    grid_.insert(k, padded);
+    grid_.for_each_near(padded, [&](std::uint32_t f) {
       const Appearance& other = appearances_[f];
-      if (other.mover == m) return;
-      if (!box.overlaps(box_of(other, (*movers_)[other.mover].since))) return;
+      if (other.mover == m || !padded.overlaps(listed_[f])) return;
       add_partner(m, other.mover, other.image_x - self.image_x, other.image_y - self.image_y);
     });
   }
@@ -266,6 +271,7 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     region.include(boxes[k]);
   }
   grid_.build(region, typical_extent(boxes), boxes);
+  listed_ = boxes;
   // Each pair of boxes from the lower id's side; ids copied so the loop stays in cache.
   std::vector<std::uint64_t> ids(boxes.size());
   for (std::size_t k = 0; k < boxes.size(); ++k) ids[k] = movers[appearances_[k].mover].id;

@@ -5,7 +5,7 @@
 // with events + overlap census, slowest rank), particle-steps per second of the module and of the
 // whole step, collisions, candidate pairs and ghosts per step, re-done drifts, and the overlap
 // census as the accuracy bought. Run through scripts/bench/collisions.sh (np = 1 and 2).
-//   bench_collisions [--steps N] [--scale S] [--sweep dt|margin|size]
+//   bench_collisions [--steps N] [--scale S] [--sweep dt|margin|size|moonlet]
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -30,7 +30,8 @@ struct Row {
   double deepest = 0;
 };
 
-Row measure(const parallel::Communicator& comm, double scale, double dt, double margin, int steps) {
+Row measure(const parallel::Communicator& comm, double scale, double dt, double margin, int steps,
+            double moonlet = 0) {
   char text[512];
   std::snprintf(text, sizeof text,
                 "[patch]\nlx = %.6g\nly = %.6g\n[initial]\nseed = 3\n[run]\ndt = %.6g\n"
@@ -40,6 +41,20 @@ Row measure(const parallel::Communicator& comm, double scale, double dt, double 
   const Scene scene = Scene::from(params);
   ParticleStore all =
       comm.is_root() ? generate_random_ring(scene, RandomRingSpec::from(params)) : ParticleStore{};
+  if (moonlet > 0 && comm.is_root()) {
+    // A moonlet of radius `moonlet` at the centre (density 500 kg/m^3) replacing the particles
+    // it would overlap; ids stay 0..N-1.
+    ParticleStore kept;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all.position_of(i).norm() > moonlet + all.radius[i]) kept.append(all.record(i));
+    ParticleRecord m{};
+    m.aggregate_id = -1;
+    m.radius = moonlet;
+    m.mass = 4.0 / 3.0 * 3.141592653589793 * moonlet * moonlet * moonlet * 500.0;
+    kept.append(m);
+    for (std::size_t i = 0; i < kept.size(); ++i) kept.id[i] = i;
+    all = std::move(kept);
+  }
   const std::uint64_t n = comm.sum(std::uint64_t{all.size()});
   Simulation sim(scene, comm, std::move(all), n, 0.0, 0);
   auto module = std::make_unique<collide::Collisions>(scene, comm, params);
@@ -114,6 +129,16 @@ int main(int argc, char** argv) {
       std::snprintf(label, sizeof label, "margin %.3g R", margin);
       print(comm, label, measure(comm, scale, 5.0, margin, steps));
     }
+  } else if (sweep == "moonlet") {
+    // Size ratios 1-100 in the A-ring patch, 300 in a patch twice as wide.
+    for (double radius : {0.0, 10.0, 30.0, 100.0}) {
+      std::snprintf(label, sizeof label, "moonlet %.0f m", radius);
+      print(comm, label, measure(comm, scale, 5.0, 0.5, steps, radius));
+    }
+    std::snprintf(label, sizeof label, "x2, no moonlet");
+    print(comm, label, measure(comm, 2 * scale, 5.0, 0.5, steps));
+    std::snprintf(label, sizeof label, "x2, moonlet 300 m");
+    print(comm, label, measure(comm, 2 * scale, 5.0, 0.5, steps, 300.0));
   } else {
     for (double s : {0.125, 0.25, 0.5, 1.0, 2.0}) {
       std::snprintf(label, sizeof label, "scale %.3g", s);

@@ -13,8 +13,11 @@
 
 #include "ringpatch/collide/brute_force.hpp"
 #include "ringpatch/collide/collisions.hpp"
+#include "ringpatch/collide/overlap_repulsion.hpp"
 #include "ringpatch/config/params.hpp"
+#include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
+#include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/scene/random_ring.hpp"
@@ -190,7 +193,7 @@ TEST(EventDrift, MoonletAmongMetreSizeParticlesMatchesTheReference) {
   ParticleStore all;
   all.append(sphere(0, 100.0, 900.0, Vec3::Zero(), Vec3::Zero()));
   Random rng(5);
-  while (all.size() < 160) {
+  while (all.size() < 200) {
     const double phi = 2 * 3.141592653589793 * rng.uniform(), z = 2 * rng.uniform() - 1;
     const double rho = std::sqrt(1 - z * z), distance = 101.2 + 4 * rng.uniform();
     const Vec3 n(rho * std::cos(phi), rho * std::sin(phi), z);
@@ -316,6 +319,120 @@ TEST(Collisions, NothingPassesThroughAnythingInALongPatchRun) {
   EXPECT_GT(collisions, n / 4);
   EXPECT_EQ(overlaps, 0u);
   EXPECT_EQ(world().sum(std::uint64_t{sim.particles().size()}), n);
+}
+
+}  // namespace
+}  // namespace ringpatch::collide
+
+namespace ringpatch::collide {
+namespace {
+
+// Two equal spheres (R = 1) overlapping by 0.2 m along x, approaching at 0.1 m/s, on one or two
+// ranks (split at x = 0), in the periodic box (no Hill terms: the analytic answers are simple).
+struct OverlapCase {
+  config::Params params;
+  Scene scene;
+  ParticleStore all;
+};
+
+OverlapCase overlapping_pair(const std::string& strategy, double vx = 0.05) {
+  const config::Params params = config::Params::parse(
+      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 50.0\nly = 50.0\n[run]\ndt = 10.0\n"
+      "[collisions]\nenabled = true\nrestitution = \"constant\"\neps_n = 0.5\noverlap = \"" +
+          strategy + "\"\n[output]\ncollision_log = true\n",
+      "test");
+  OverlapCase c{params, Scene::from(params), {}};
+  c.all.append(sphere(0, 1.0, 900.0, Vec3(-0.9, 0, 0), Vec3(vx, 0, 0)));
+  c.all.append(sphere(1, 1.0, 900.0, Vec3(0.9, 0, 0), Vec3(-vx, 0, 0)));
+  return c;
+}
+
+ParticleStore drift_once(const OverlapCase& c, std::vector<LoggedCollision>* log = nullptr) {
+  Collisions module(c.scene, world(), c.params);
+  ParticleStore mine = slab(c.all, c.scene);
+  StepStats stats;
+  module.drift(mine, 0.0, c.scene.dt, stats);
+  if (log) *log = gather(module.take_log());
+  return gather(mine);
+}
+
+TEST(Overlaps, BackstepBouncesAtTheContactInThePastAndMovesOn) {
+  // Moving back at the relative speed 0.1 m/s the pair touched 2 s before the drift began; the
+  // bounce there (eps 0.5) leaves each sphere at -/+0.025 m/s, and after 12 s from the contact
+  // each is 1 m + 0.025 * 12 m from the centre.
+  const OverlapCase c = overlapping_pair("backstep");
+  std::vector<LoggedCollision> log;
+  const ParticleStore out = drift_once(c, &log);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].outcome, static_cast<std::int32_t>(Outcome::backstep));
+  EXPECT_NEAR(log[0].time, -2.0, 1e-12);
+  EXPECT_NEAR(out.velocity[0][0], -0.025, 1e-14);
+  EXPECT_NEAR(out.velocity[0][1], 0.025, 1e-14);
+  EXPECT_NEAR(out.position[0][0], -1.0 - 0.025 * 12.0, 1e-12);
+  EXPECT_NEAR(out.position[0][1], 1.0 + 0.025 * 12.0, 1e-12);
+}
+
+TEST(Overlaps, AdjustMovesThePairApartAlongTheLineOfCentres) {
+  // Moved apart to touching (x = -/+1, centre of mass kept), then the approach bounces at once.
+  const OverlapCase c = overlapping_pair("adjust");
+  std::vector<LoggedCollision> log;
+  const ParticleStore out = drift_once(c, &log);
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log[0].outcome, static_cast<std::int32_t>(Outcome::adjust));
+  EXPECT_NEAR(log[1].time, 0.0, 1e-12);
+  EXPECT_NEAR(out.velocity[0][0], -0.025, 1e-14);
+  EXPECT_NEAR(out.position[0][0], -1.0 - 0.025 * 10.0, 1e-12);
+  EXPECT_NEAR(out.position[0][1], 1.0 + 0.025 * 10.0, 1e-12);
+}
+
+TEST(Overlaps, RepelBouncesTheApproachAndLeavesTheOverlapToTheForce) {
+  // "repel" resolves nothing instantly except the approach (nothing passes through anything): the
+  // pair bounces at t = 0 where it stands and separates at 0.05 m/s relative.
+  const OverlapCase c = overlapping_pair("repel");
+  std::vector<LoggedCollision> log;
+  const ParticleStore out = drift_once(c, &log);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].outcome, static_cast<std::int32_t>(Outcome::overlap_bounce));
+  EXPECT_NEAR(out.position[0][0], -0.9 - 0.025 * 10.0, 1e-12);
+  // Receding while overlapping: no event at all.
+  const ParticleStore apart = drift_once(overlapping_pair("repel", -0.05), &log);
+  EXPECT_TRUE(log.empty());
+  EXPECT_NEAR(apart.position[0][0], -0.9 - 0.05 * 10.0, 1e-12);
+}
+
+TEST(Overlaps, CensusAndRepulsionThroughTheWholeStep) {
+  // At rest and overlapping by 0.2 m, in one step: the census counts one pair with depth
+  // 0.2 / 1 and the lens volume pi h^2 (d^2 + 4 d R) / (12 d) (equal radii, h = 2R - d); the
+  // repulsion's relative acceleration is repel_factor G (2m) / (2R)^3 * 0.2, and with gravity on
+  // the pair's own attraction is removed (checked through the accelerations).
+  OverlapCase c = overlapping_pair("repel", 0.0);
+  const config::Params params = config::Params::parse(
+      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 50.0\nly = 50.0\n[run]\ndt = 10.0\n"
+      "[gravity]\nenabled = true\n[collisions]\nenabled = true\nrepel_factor = 2.0\n",
+      "test");
+  const Scene scene = Scene::from(params);
+  Simulation sim(scene, world(), slab(c.all, scene), 2, 0.0, 0);
+  auto module = std::make_unique<Collisions>(scene, world(), params);
+  Collisions* census = module.get();
+  sim.set_drift(std::move(module));
+  sim.add_force(std::make_unique<gravity::SelfGravity>(
+      scene, gravity::GravitySettings::from(params), world()));
+  sim.add_force(std::make_unique<OverlapRepulsion>(*census, 2.0, true, 0.0));
+  sim.rebalance();
+  sim.ensure_forces();
+  const StepStats& s = sim.current_stats();
+  EXPECT_EQ(s.overlaps, 1u);
+  EXPECT_NEAR(s.deepest_overlap, 0.2, 1e-12);
+  const double d = 1.8, h = 0.2, lens = 3.141592653589793 * h * h * (d * d + 4 * d) / (12 * d);
+  EXPECT_NEAR(s.overlap_volume_fraction, lens / (2 * 4.0 / 3.0 * 3.141592653589793), 1e-12);
+  const double m = sim.particles().mass.empty() ? 0 : sim.particles().mass[0];
+  const double total_m = world().max(m);
+  const double expected = 0.5 * 2.0 * constants::gravitational_constant * 2 * total_m / 8.0 * 0.2;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    const double sign = sim.particles().id[i] == 0 ? -1.0 : 1.0;  // pushed apart
+    // Gravity from the partner's periodic images remains (the tree's, ~1e-3 of the pair term).
+    EXPECT_NEAR(sim.accelerations().a[0][i], sign * expected, 2e-3 * expected);
+  }
 }
 
 }  // namespace

@@ -70,6 +70,9 @@ class EventDrift {
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& event_movers() const {
     return event_movers_;
   }
+  // A re-search lists a box grown by this many radii, so that small changes of a large body's
+  // path (a moonlet hit by a metre-size particle) need no new search.
+  static constexpr double search_pad = 0.01;
   // Collisions of one pair in one step after which it bounces elastically (inelastic collapse).
   static constexpr std::uint32_t collapse_limit = 32;
 
@@ -158,6 +161,9 @@ class EventDrift {
   PartnerLists partners_;
   std::vector<std::uint32_t> versions_;
   std::vector<Pending> queue_;  // a binary heap
+  // Per appearance: the box it is listed under in the grid (and that its last search covered).
+  // A pair is a candidate when these overlap, which is never less than the current paths need.
+  std::vector<Box3> listed_;
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
   std::vector<Record> records_;
