@@ -47,13 +47,59 @@ bool EventDrift::Later::operator()(const Pending& x, const Pending& y) const {
          std::tie(y.time, y.first_id, y.second_id, y.image_x, y.image_y, y.kind);
 }
 
-Box3 EventDrift::box_of(const Appearance& a, double from) const {
+namespace {
+
+// Squared distance between segments p0-p1 and q0-q1 (Ericson 2005, Real-Time Collision
+// Detection §5.1.9).
+double segment_distance2(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  if (a <= 1e-300 && e <= 1e-300) return r.squaredNorm();
+  if (a <= 1e-300) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 1e-300) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denominator = a * e - b * b;
+      s = denominator > 0 ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p0 + d1 * s) - (q0 + d2 * t)).squaredNorm();
+}
+
+}  // namespace
+
+EventDrift::Capsule EventDrift::capsule_of(const Appearance& a, double from, double pad) const {
   const Mover& m = (*movers_)[a.mover];
   const ImageGeometry& g = settings_->images;
   const double dt = settings_->dt;
-  // An image in radial box i slides along y at the shear speed as s(t) grows.
   const Vec3 offset = g.offset(a.image_x, a.image_y), shift = g.velocity_shift(a.image_x);
-  return Box3::swept(m.at(from) + offset + shift * from, m.at(dt) + offset + shift * dt, m.radius);
+  return {m.at(from) + offset + shift * from, m.at(dt) + offset + shift * dt, m.radius + pad};
+}
+
+bool EventDrift::meet(const Capsule& a, const Capsule& b) {
+  // A hair of slack, so that round-off never drops a pair that touches with nothing to spare.
+  const double reach = (a.radius + b.radius) * (1 + 1e-9);
+  return a.box().overlaps(b.box()) && segment_distance2(a.from, a.to, b.from, b.to) < reach * reach;
+}
+
+bool EventDrift::holds(const Capsule& outer, const Capsule& inner) {
+  // A capsule is convex: it holds another of a radius no larger if it holds both end spheres.
+  const double room = outer.radius - inner.radius;
+  return room >= 0 &&
+         segment_distance2(inner.from, inner.from, outer.from, outer.to) <= room * room &&
+         segment_distance2(inner.to, inner.to, outer.from, outer.to) <= room * room;
 }
 
 void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
@@ -69,16 +115,16 @@ void EventDrift::search(std::uint32_t m, double from) {
   for (std::uint32_t n = appearance_start_[m]; n < appearance_start_[m + 1]; ++n) {
     const std::uint32_t k = appearance_list_[n];
     const Appearance& self = appearances_[k];
-    const Box3 box = box_of(self, from);
-    // Inside the region already listed and searched (a moonlet nudged by a small hit): every
+    // Inside the capsule already listed and searched (a moonlet nudged by a small hit): every
     // partner the new path can reach is already a partner, or finds this one by its own search.
-    if (listed_[k].contains(box)) continue;
-    const Box3 padded = box.grown(pad);
+    if (holds(listed_[k], capsule_of(self, from, 0.0))) continue;
+    const Capsule padded = capsule_of(self, from, pad);
     listed_[k] = padded;
-    grid_.insert(k, padded);
-    grid_.for_each_near(padded, [&](std::uint32_t f) {
+    const Box3 box = padded.box();
+    grid_.insert(k, box);
+    grid_.for_each_near(box, [&](std::uint32_t f) {
       const Appearance& other = appearances_[f];
-      if (other.mover == m || !padded.overlaps(listed_[f])) return;
+      if (other.mover == m || !meet(padded, listed_[f])) return;
       add_partner(m, other.mover, other.image_x - self.image_x, other.image_y - self.image_y);
     });
   }
@@ -265,13 +311,14 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   candidates_ = 0;
 
   std::vector<Box3> boxes(appearances_.size());
+  listed_.resize(appearances_.size());
   Box3 region;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    boxes[k] = box_of(appearances_[k], 0);
+    listed_[k] = capsule_of(appearances_[k], 0, 0.0);
+    boxes[k] = listed_[k].box();
     region.include(boxes[k]);
   }
   grid_.build(region, typical_extent(boxes), boxes);
-  listed_ = boxes;
   // Each pair of boxes from the lower id's side; ids copied so the loop stays in cache.
   std::vector<std::uint64_t> ids(boxes.size());
   for (std::size_t k = 0; k < boxes.size(); ++k) ids[k] = movers[appearances_[k].mover].id;
@@ -279,7 +326,7 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     const Box3 box = boxes[k];
     const std::uint64_t id = ids[k];
     grid_.for_each_near(box, [&](std::uint32_t f) {
-      if (ids[f] <= id || !box.overlaps(boxes[f])) return;
+      if (ids[f] <= id || !box.overlaps(boxes[f]) || !meet(listed_[k], listed_[f])) return;
       const Appearance &self = appearances_[k], &other = appearances_[f];
       add_partner(self.mover, other.mover, other.image_x - self.image_x,
                   other.image_y - self.image_y);

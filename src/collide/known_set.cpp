@@ -75,29 +75,57 @@ KnownSet gather_known_set(const parallel::Communicator& comm, const ParticleStor
   }
 
   if (comm.size() > 1) {
-    const BoxMessage mine{{interest.lo[0], interest.lo[1], interest.lo[2]},
-                          {interest.hi[0], interest.hi[1], interest.hi[2]}};
-    const std::vector<BoxMessage> boxes = comm.exchange(std::vector<std::vector<BoxMessage>>(
-        static_cast<std::size_t>(comm.size()), std::vector<BoxMessage>{mine}));
-    std::vector<std::vector<GhostMessage>> outgoing(static_cast<std::size_t>(comm.size()));
-    for (std::size_t k = 0; k < known.movers.size(); ++k) {
-      const Box3& e = known.movers[k].envelope;
-      for (int r = 0; r < comm.size(); ++r) {
-        if (r == comm.rank()) continue;
-        const BoxMessage& b = boxes[static_cast<std::size_t>(r)];
-        const Box3 theirs{Vec3(b.lo[0], b.lo[1], b.lo[2]), Vec3(b.hi[0], b.hi[1], b.hi[2])};
-        bool wanted = false;
-        for (int i = -reach; i <= reach && !wanted; ++i)
-          for (int j = -reach; j <= reach && !wanted; ++j)
-            wanted = reach_of(image_envelope(e, i, j)).overlaps(theirs);
-        if (wanted)
-          outgoing[static_cast<std::size_t>(r)].push_back({particles.record(k), comm.rank()});
+    const std::size_t locals = known.movers.size();
+    // One exchange of ghosts for this rank's interest box (every rank passes its own).
+    auto exchange_ghosts = [&](const Box3& box) {
+      const BoxMessage mine{{box.lo[0], box.lo[1], box.lo[2]}, {box.hi[0], box.hi[1], box.hi[2]}};
+      const std::vector<BoxMessage> boxes = comm.exchange(std::vector<std::vector<BoxMessage>>(
+          static_cast<std::size_t>(comm.size()), std::vector<BoxMessage>{mine}));
+      std::vector<std::vector<GhostMessage>> outgoing(static_cast<std::size_t>(comm.size()));
+      for (std::size_t k = 0; k < locals; ++k) {
+        const Box3& e = known.movers[k].envelope;
+        for (int r = 0; r < comm.size(); ++r) {
+          if (r == comm.rank()) continue;
+          const BoxMessage& b = boxes[static_cast<std::size_t>(r)];
+          const Box3 theirs{Vec3(b.lo[0], b.lo[1], b.lo[2]), Vec3(b.hi[0], b.hi[1], b.hi[2])};
+          bool wanted = false;
+          for (int i = -reach; i <= reach && !wanted; ++i)
+            for (int j = -reach; j <= reach && !wanted; ++j)
+              wanted = reach_of(image_envelope(e, i, j)).overlaps(theirs);
+          if (wanted)
+            outgoing[static_cast<std::size_t>(r)].push_back({particles.record(k), comm.rank()});
+        }
       }
+      known.movers.resize(locals);
+      for (const GhostMessage& m : comm.exchange(outgoing)) {
+        Mover ghost = mover_of(m.particle, false, m.owner);
+        set_envelope(ghost);
+        known.movers.push_back(ghost);
+      }
+    };
+    exchange_ghosts(interest);
+    // A ghost much larger than this rank's particles (a moonlet spanning ranks) is hit by
+    // particles this rank does not know, and every hit changes its later path: widen the
+    // interest box by its envelope and exchange again, so its history here is its history.
+    double largest_local = 0;
+    for (std::size_t k = 0; k < locals; ++k) {
+      const Box3& e = known.movers[k].envelope;
+      largest_local = std::max(largest_local, std::max(e.hi[0] - e.lo[0], e.hi[1] - e.lo[1]));
     }
-    for (const GhostMessage& m : comm.exchange(outgoing)) {
-      Mover ghost = mover_of(m.particle, false, m.owner);
-      set_envelope(ghost);
-      known.movers.push_back(ghost);
+    Box3 wider = interest;
+    for (std::size_t k = locals; k < known.movers.size(); ++k) {
+      const Box3& e = known.movers[k].envelope;
+      if (std::max(e.hi[0] - e.lo[0], e.hi[1] - e.lo[1]) <= 4 * largest_local) continue;
+      for (int i = -reach; i <= reach; ++i)
+        for (int j = -reach; j <= reach; ++j) {
+          const Box3 image = image_envelope(e, i, j);
+          if (reach_of(image).overlaps(interest)) wider.include(image);
+        }
+    }
+    const bool widened = !(wider.lo == interest.lo && wider.hi == interest.hi);
+    if (comm.any(widened)) {
+      interest = wider;
+      exchange_ghosts(interest);
     }
   }
 

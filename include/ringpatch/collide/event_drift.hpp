@@ -5,11 +5,12 @@
 // builds the set and checks it against the other ranks.
 //
 // The algorithm (event-driven, as in Lubachevsky 1991 and Rapaport's molecular dynamics):
-//  1. every particle's box swept over the drift (plus a margin) goes into a CellGrid; overlapping
-//     boxes make candidate pairs, with the relative image (i, j) of the partner;
+//  1. every appearance's capsule (its sphere swept along its path over the drift) goes into a
+//     CellGrid by its bounding box; capsules that meet make candidate pairs, with the relative
+//     image (i, j) of the partner;
 //  2. each candidate pair's straight-line contact time in the step goes into a queue;
 //  3. the earliest valid event is resolved (Richardson 1994 bounce, Perrine (2011) eq. (2.2) for
-//     P_y); the two particles' boxes are searched again with their new velocities (so a partner
+//     P_y); the two particles' capsules are searched again with their new velocities (so a partner
 //     that only the new path reaches is found) and only their pairs are predicted again. Events
 //     of a particle that has moved on are recognised by a version counter and dropped.
 // Pair quantities are computed from the lower id's side with the canonical relative image, so
@@ -77,7 +78,7 @@ class EventDrift {
   static constexpr std::uint32_t collapse_limit = 32;
 
   // The pairs that overlap at the end of the drift and involve a local mover, each once (every
-  // such pair is a candidate: the swept boxes hold the final spheres).
+  // such pair is a candidate: the swept capsules hold the final spheres).
   std::vector<OverlapPair> final_overlaps() const;
 
   // Candidate pairs examined (the search's work), for the benchmark.
@@ -145,7 +146,6 @@ class EventDrift {
     std::int64_t previous;  // the mover's previous record, or -1
   };
 
-  Box3 box_of(const Appearance& a, double from) const;
   void add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy);
   void search(std::uint32_t mover, double from);
   void predict(std::uint32_t a, const Partner& p, double now);
@@ -161,9 +161,18 @@ class EventDrift {
   PartnerLists partners_;
   std::vector<std::uint32_t> versions_;
   std::vector<Pending> queue_;  // a binary heap
-  // Per appearance: the box it is listed under in the grid (and that its last search covered).
-  // A pair is a candidate when these overlap, which is never less than the current paths need.
-  std::vector<Box3> listed_;
+  // Per appearance: the capsule (its sphere, grown by a pad, swept along its path) it was last
+  // listed and searched with. A pair is a candidate when the capsules meet (tested on their
+  // bounding boxes first): for a moonlet far fewer pairs than its box holds.
+  struct Capsule {
+    Vec3 from, to;
+    double radius;
+    Box3 box() const { return Box3::swept(from, to, radius); }
+  };
+  Capsule capsule_of(const Appearance& a, double from, double pad) const;
+  static bool meet(const Capsule& a, const Capsule& b);
+  static bool holds(const Capsule& outer, const Capsule& inner);
+  std::vector<Capsule> listed_;
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
   std::vector<Record> records_;
