@@ -47,8 +47,10 @@ target_compile_options(ringpatch_options INTERFACE -Wall -Wextra -Wpedantic -Wsh
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation at -O3 (GCC PR 105329).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(RINGPATCH_SANITIZE)
+  # -O1: the sanitizers' usual level; Eigen at -O0 makes the physics tests ~100x slower. GCC 12
+  # then reports false maybe-uninitialized warnings inside libstdc++'s <regex> under ASan.
   target_compile_options(ringpatch_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+    -fno-sanitize-recover=undefined -O1 -Wno-maybe-uninitialized)
   target_link_options(ringpatch_options INTERFACE -fsanitize=address,undefined)
 endif()
 

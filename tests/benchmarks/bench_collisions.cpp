@@ -31,12 +31,12 @@ struct Row {
 };
 
 Row measure(const parallel::Communicator& comm, double scale, double dt, double margin, int steps,
-            double moonlet = 0) {
+            double moonlet = 0, double surface_density = 500.0) {
   char text[512];
   std::snprintf(text, sizeof text,
-                "[patch]\nlx = %.6g\nly = %.6g\n[initial]\nseed = 3\n[run]\ndt = %.6g\n"
-                "[collisions]\nenabled = true\nsearch_margin = %.6g\n",
-                354.5 * scale, 886.2 * scale, dt, margin);
+                "[patch]\nlx = %.6g\nly = %.6g\n[initial]\nseed = 3\nsurface_density = %.6g\n"
+                "[run]\ndt = %.6g\n[collisions]\nenabled = true\nsearch_margin = %.6g\n",
+                354.5 * scale, 886.2 * scale, surface_density, dt, margin);
   const config::Params params = config::Params::parse(text, "bench");
   const Scene scene = Scene::from(params);
   ParticleStore all =
@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
       print(comm, label, measure(comm, scale, 5.0, margin, steps));
     }
   } else if (sweep == "moonlet") {
-    // Size ratios 1-100 in the A-ring patch, 300 in a patch twice as wide.
+    // Size ratios 1-100 in the A-ring patch, 300 in a patch twice as wide, 1000 in a wider one.
     for (double radius : {0.0, 10.0, 30.0, 100.0}) {
       std::snprintf(label, sizeof label, "moonlet %.0f m", radius);
       print(comm, label, measure(comm, scale, 5.0, 0.5, steps, radius));
@@ -139,6 +139,11 @@ int main(int argc, char** argv) {
     print(comm, label, measure(comm, 2 * scale, 5.0, 0.5, steps));
     std::snprintf(label, sizeof label, "x2, moonlet 300 m");
     print(comm, label, measure(comm, 2 * scale, 5.0, 0.5, steps, 300.0));
+    // Size ratio 1000 in a patch 6.5 times as wide at a tenth of the surface density.
+    std::snprintf(label, sizeof label, "x6.5 S/10, none");
+    print(comm, label, measure(comm, 6.5 * scale, 5.0, 0.5, steps, 0.0, 50.0));
+    std::snprintf(label, sizeof label, "x6.5 S/10, 1000 m");
+    print(comm, label, measure(comm, 6.5 * scale, 5.0, 0.5, steps, 1000.0, 50.0));
   } else {
     for (double s : {0.125, 0.25, 0.5, 1.0, 2.0}) {
       std::snprintf(label, sizeof label, "scale %.3g", s);
