@@ -113,20 +113,37 @@ config::Params params_for(const std::string& extra) {
       "test");
 }
 
+// One drift of the collision module from `start`, each rank holding its radial slab of `all`:
+// every rank's events and particles, gathered.
+struct Drifted {
+  std::vector<LoggedCollision> events;
+  ParticleStore particles;
+  StepStats stats;
+  std::size_t local = 0;  // particles this rank held
+};
+Drifted drift_on_slabs(const config::Params& params, const ParticleStore& all, double start) {
+  const Scene scene = Scene::from(params);
+  Collisions module(scene, world(), params);
+  ParticleStore mine = slab(all, scene);
+  Drifted out;
+  out.local = mine.size();
+  module.drift(mine, start, scene.dt, out.stats);
+  out.events = gather(module.take_log());
+  out.particles = gather(mine);
+  return out;
+}
+
 // One drift of the collision module on this rank's slab against the reference on everything:
 // the same events (ids, in time order, times to round-off) and the same final states.
 void expect_drift_matches_reference(const config::Params& params, const ParticleStore& all,
                                     std::size_t minimum_events) {
   const Scene scene = Scene::from(params);
-  Collisions module(scene, world(), params);
-  ParticleStore mine = slab(all, scene);
-  StepStats stats;
   const double start = 1234.5;  // a non-zero shear offset
-  module.drift(mine, start, scene.dt, stats);
-  const std::vector<LoggedCollision> events = gather(module.take_log());
-  const ParticleStore result = gather(mine);
-
-  EXPECT_EQ(world().sum(std::uint64_t{mine.size()}), all.size());
+  const Drifted drifted = drift_on_slabs(params, all, start);
+  const std::vector<LoggedCollision>& events = drifted.events;
+  const ParticleStore& result = drifted.particles;
+  const StepStats& stats = drifted.stats;
+  EXPECT_EQ(world().sum(std::uint64_t{drifted.local}), all.size());
   if (!world().is_root()) return;  // the reference runs once, on rank 0
   ParticleStore reference = all;
   const std::vector<CollisionEvent> expected =
@@ -221,12 +238,10 @@ TEST(EventDrift, PairMeetsAcrossTheShearedRadialBoundary) {
   ParticleStore all;
   all.append(sphere(0, 1.0, 900.0, Vec3(0.5 * scene.lx - 1.2, 0, 0), Vec3::Zero()));
   all.append(sphere(1, 1.0, 900.0, Vec3(-0.5 * scene.lx + 1.2, s, 0), Vec3(-0.1, shear, 0)));
-  Collisions module(scene, world(), params);
-  ParticleStore mine = slab(all, scene);
-  StepStats stats;
-  module.drift(mine, start, scene.dt, stats);
-  const std::vector<LoggedCollision> events = gather(module.take_log());
-  const ParticleStore out = gather(mine);
+  const Drifted drifted = drift_on_slabs(params, all, start);
+  const std::vector<LoggedCollision>& events = drifted.events;
+  const ParticleStore& out = drifted.particles;
+  const StepStats& stats = drifted.stats;
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(stats.collisions, 1u);
   EXPECT_NEAR(events[0].time - start, 4.0, 1e-9);
@@ -281,12 +296,9 @@ TEST(EventDrift, PeriodicBoxConservesMomentumAndAngularMomentumToRoundOff) {
     return std::make_tuple(momentum, angular, scale_p, scale_l);
   };
   const auto [p0, l0, sp, sl] = totals(all);
-  Collisions module(scene, world(), params);
-  ParticleStore mine = slab(all, scene);
-  StepStats stats;
-  module.drift(mine, 0.0, scene.dt, stats);
-  ParticleStore out = gather(mine);
-  EXPECT_GT(stats.collisions, 20u);
+  const Drifted drifted = drift_on_slabs(params, all, 0.0);
+  const ParticleStore& out = drifted.particles;
+  EXPECT_GT(drifted.stats.collisions, 20u);
   const auto [p1, l1, sp1, sl1] = totals(out);
   // Every bounce conserves both exactly; sums of ~150 terms carry ~1e-14 relative round-off.
   EXPECT_LT((p1 - p0).norm(), 1e-13 * sp);
@@ -348,12 +360,9 @@ OverlapCase overlapping_pair(const std::string& strategy, double vx = 0.05) {
 }
 
 ParticleStore drift_once(const OverlapCase& c, std::vector<LoggedCollision>* log = nullptr) {
-  Collisions module(c.scene, world(), c.params);
-  ParticleStore mine = slab(c.all, c.scene);
-  StepStats stats;
-  module.drift(mine, 0.0, c.scene.dt, stats);
-  if (log) *log = gather(module.take_log());
-  return gather(mine);
+  Drifted drifted = drift_on_slabs(c.params, c.all, 0.0);
+  if (log) *log = std::move(drifted.events);
+  return std::move(drifted.particles);
 }
 
 TEST(Overlaps, BackstepBouncesAtTheContactInThePastAndMovesOn) {
