@@ -130,6 +130,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   take_census(known, final_pairs, p, census);
   drift_census_ = census;
   ++totals_.steps;
+  totals_.last_step = stats.collisions;
   totals_.collisions += stats.collisions;
   totals_.ghosts += known.movers.size() - p.size();
   totals_.candidates += engine_.candidate_count();
@@ -142,8 +143,10 @@ void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPai
   contacts_.clear();
   for (const OverlapPair& pair : pairs) {
     const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
-    if (a.local) local.add(a.radius, b.radius, pair.separation.norm());
-    if (a.local) contacts_.push_back({pair.a, pair.separation, b.mass, b.radius});
+    if (a.local) {
+      local.add(a.radius, b.radius, pair.separation.norm());
+      contacts_.push_back({pair.a, pair.separation, b.mass, b.radius});
+    }
     if (b.local) contacts_.push_back({pair.b, -pair.separation, a.mass, a.radius});
   }
   double volume = 0;

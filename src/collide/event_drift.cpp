@@ -33,8 +33,7 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 double typical_extent(const std::vector<Box3>& boxes) {
   if (boxes.empty()) return 1.0;
   std::vector<double> extent(boxes.size());
-  for (std::size_t k = 0; k < boxes.size(); ++k)
-    extent[k] = std::max(boxes[k].hi[0] - boxes[k].lo[0], boxes[k].hi[1] - boxes[k].lo[1]);
+  for (std::size_t k = 0; k < boxes.size(); ++k) extent[k] = boxes[k].horizontal_extent();
   auto middle = extent.begin() + static_cast<std::ptrdiff_t>(extent.size() / 2);
   std::nth_element(extent.begin(), middle, extent.end());
   return *middle;
@@ -130,7 +129,7 @@ void EventDrift::search(std::uint32_t m, double from) {
   }
 }
 
-void EventDrift::predict(std::uint32_t a, const Partner& partner, double /*now*/) {
+void EventDrift::predict(std::uint32_t a, const Partner& partner) {
   std::uint32_t b = partner.mover;
   int ix = partner.image_x, iy = partner.image_y;
   const std::vector<Mover>& movers = *movers_;
@@ -234,7 +233,7 @@ void EventDrift::resolve(const Pending& e) {
   search(e.a, t);
   search(e.b, t);
   for (std::uint32_t m : {e.a, e.b})
-    for (const Partner& partner : partners_[m]) predict(m, partner, t);
+    for (const Partner& partner : partners_[m]) predict(m, partner);
 }
 
 void EventDrift::adjust_overlaps() {
@@ -335,7 +334,7 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   if (settings.overlap == OverlapStrategy::adjust) adjust_overlaps();
   for (std::uint32_t a = 0; a < n; ++a)
     for (const Partner& p : partners_[a])
-      if (movers[a].id < movers[p.mover].id) predict(a, p, 0);
+      if (movers[a].id < movers[p.mover].id) predict(a, p);
   while (!queue_.empty()) {
     std::pop_heap(queue_.begin(), queue_.end(), Later{});
     const Pending e = queue_.back();

@@ -37,9 +37,22 @@ Mover mover_of(const ParticleRecord& r, bool local, int owner) {
   return m;
 }
 
-// The box grown by half its larger horizontal side: where partners of similar size may be.
-Box3 reach_of(const Box3& b) {
-  return b.grown(0.5 * std::max(b.hi[0] - b.lo[0], b.hi[1] - b.lo[1]));
+// Whether the image in box (i, j) of envelope e, grown by half its larger horizontal side (where
+// partners of similar size may be), reaches `box`. The image slides along y at -(3/2) i Omega lx
+// over the drift [start, dt]; the radial (x) test comes first, since most envelopes are far from a
+// radial boundary.
+bool image_reaches(const Box3& e, int i, int j, const Box3& box, const ImageGeometry& g,
+                   double start, double dt) {
+  const double dx = i * g.lx, dy = g.offset(i, j)[1];
+  const double slide = -i * g.shear_speed;
+  const double slide_lo = std::min(slide * start, slide * dt);
+  const double slide_hi = std::max(slide * start, slide * dt);
+  const double half =
+      0.5 * std::max(e.hi[0] - e.lo[0], (e.hi[1] - e.lo[1]) + (slide_hi - slide_lo));
+  return e.lo[0] + dx - half <= box.hi[0] && box.lo[0] <= e.hi[0] + dx + half &&
+         e.lo[1] + dy + slide_lo - half <= box.hi[1] &&
+         box.lo[1] <= e.hi[1] + dy + slide_hi + half && e.lo[2] - half <= box.hi[2] &&
+         box.lo[2] <= e.hi[2] + half;
 }
 
 }  // namespace
@@ -91,7 +104,7 @@ KnownSet gather_known_set(const parallel::Communicator& comm, const ParticleStor
           bool wanted = false;
           for (int i = -reach; i <= reach && !wanted; ++i)
             for (int j = -reach; j <= reach && !wanted; ++j)
-              wanted = reach_of(image_envelope(e, i, j)).overlaps(theirs);
+              wanted = image_reaches(e, i, j, theirs, g, start, request.dt);
           if (wanted)
             outgoing[static_cast<std::size_t>(r)].push_back({particles.record(k), comm.rank()});
         }
@@ -110,17 +123,16 @@ KnownSet gather_known_set(const parallel::Communicator& comm, const ParticleStor
     double largest_local = 0;
     for (std::size_t k = 0; k < locals; ++k) {
       const Box3& e = known.movers[k].envelope;
-      largest_local = std::max(largest_local, std::max(e.hi[0] - e.lo[0], e.hi[1] - e.lo[1]));
+      largest_local = std::max(largest_local, e.horizontal_extent());
     }
     Box3 wider = interest;
     for (std::size_t k = locals; k < known.movers.size(); ++k) {
       const Box3& e = known.movers[k].envelope;
-      if (std::max(e.hi[0] - e.lo[0], e.hi[1] - e.lo[1]) <= 4 * largest_local) continue;
+      if (e.horizontal_extent() <= 4 * largest_local) continue;
       for (int i = -reach; i <= reach; ++i)
-        for (int j = -reach; j <= reach; ++j) {
-          const Box3 image = image_envelope(e, i, j);
-          if (reach_of(image).overlaps(interest)) wider.include(image);
-        }
+        for (int j = -reach; j <= reach; ++j)
+          if (image_reaches(e, i, j, interest, g, start, request.dt))
+            wider.include(image_envelope(e, i, j));
     }
     const bool widened = !(wider.lo == interest.lo && wider.hi == interest.hi);
     if (comm.any(widened)) {
@@ -129,31 +141,15 @@ KnownSet gather_known_set(const parallel::Communicator& comm, const ParticleStor
     }
   }
 
-  // Which images of each mover can meet this rank's envelopes: the same test as the ghosts',
-  // with the radial (x) test first, since most movers are far from a radial boundary.
-  const double sweep_lo = std::min(start, 0.0), sweep_hi = std::max(request.dt, 0.0);
+  // Which images of each mover can meet this rank's envelopes: the ghosts' test.
   for (std::size_t k = 0; k < known.movers.size(); ++k) {
     const Mover& m = known.movers[k];
-    const Box3& e = m.envelope;
-    const double half = 0.5 * std::max(e.hi[0] - e.lo[0], e.hi[1] - e.lo[1]);
-    const bool z_near = e.lo[2] - half <= interest.hi[2] && interest.lo[2] <= e.hi[2] + half;
-    for (int i = -reach; i <= reach; ++i) {
-      const double dx = i * g.lx;
-      if (!(e.lo[0] + dx - half <= interest.hi[0] && interest.lo[0] <= e.hi[0] + dx + half))
-        continue;
-      const double slide = -i * g.shear_speed;  // the image's y velocity relative to the mover
-      const double slide_lo = std::min(slide * sweep_lo, slide * sweep_hi);
-      const double slide_hi = std::max(slide * sweep_lo, slide * sweep_hi);
-      for (int j = -reach; j <= reach; ++j) {
-        const bool home = i == 0 && j == 0 && m.local;
-        const double dy = g.offset(i, j)[1];
-        const bool near = z_near && e.lo[1] + dy + slide_lo - half <= interest.hi[1] &&
-                          interest.lo[1] <= e.hi[1] + dy + slide_hi + half;
-        if (home || near)
+    for (int i = -reach; i <= reach; ++i)
+      for (int j = -reach; j <= reach; ++j)
+        if ((i == 0 && j == 0 && m.local) ||
+            image_reaches(m.envelope, i, j, interest, g, start, request.dt))
           known.appearances.push_back({static_cast<std::uint32_t>(k), static_cast<std::int8_t>(i),
                                        static_cast<std::int8_t>(j)});
-      }
-    }
   }
   return known;
 }

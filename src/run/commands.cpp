@@ -146,16 +146,13 @@ class OutputWriter {
                       scene_.lx,  scene_.ly,  std::nullopt};
     if (collisions_) {
       const StepStats& s = sim.current_stats();
-      h.collisions = io::CollisionCensus{s.overlaps, s.deepest_overlap, s.overlap_volume_fraction,
-                                         last_step_collisions, collisions_->totals().collisions};
+      h.collisions =
+          io::CollisionCensus{s.overlaps, s.deepest_overlap, s.overlap_volume_fraction,
+                              collisions_->totals().last_step, collisions_->totals().collisions};
     }
     return h;
   }
 
- public:
-  std::uint64_t last_step_collisions = 0;
-
- private:
   const parallel::Communicator& comm_;
   fs::path dir_;
   const config::Params& params_;
@@ -283,7 +280,6 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   const std::int64_t log_every = params.integer("output.log_every");
   while (sim.step() < last_step) {
     const StepStats stats = sim.advance();
-    out.last_step_collisions = stats.collisions;
     out.scheduled(sim);
     if (sim.step() % log_every == 0 || sim.step() == last_step)
       say(comm, meter.line(sim.step(), sim.time(), stats.collisions, stats.aggregates) +

@@ -7,6 +7,7 @@
 // collision) are still found.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <unordered_map>
@@ -20,6 +21,8 @@ struct Box3 {
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
 
   bool empty() const { return !(lo[0] <= hi[0]); }
+  // The larger of the two sides in the patch plane (x, y).
+  double horizontal_extent() const { return std::max(hi[0] - lo[0], hi[1] - lo[1]); }
   bool overlaps(const Box3& b) const {
     return lo[0] <= b.hi[0] && b.lo[0] <= hi[0] && lo[1] <= b.hi[1] && b.lo[1] <= hi[1] &&
            lo[2] <= b.hi[2] && b.lo[2] <= hi[2];

@@ -44,7 +44,8 @@ struct LoggedCollision {
 
 struct CollisionTotals {
   std::uint64_t steps = 0, collisions = 0, retries = 0, ghosts = 0, candidates = 0;
-  double seconds = 0;                                                    // in drift() and inspect()
+  std::uint64_t last_step = 0;  // collisions in the last drift
+  double seconds = 0;           // in drift() and inspect()
   double known_set_seconds = 0, events_seconds = 0, census_seconds = 0;  // parts of it
 };
 

@@ -148,7 +148,7 @@ class EventDrift {
 
   void add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy);
   void search(std::uint32_t mover, double from);
-  void predict(std::uint32_t a, const Partner& p, double now);
+  void predict(std::uint32_t a, const Partner& p);
   void resolve(const Pending& e);
   void adjust_overlaps();
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
