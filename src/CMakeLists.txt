@@ -1,5 +1,9 @@
 # The ringpatch library: one folder per concept of DESIGN.md's architecture.
 add_library(ringpatch
+  aggregate/loads.cpp
+  aggregate/rigid_body.cpp
+  aggregate/rigid_impact.cpp
+  aggregate/rotation.cpp
   core/particle_store.cpp
   core/progress.cpp
   core/random.cpp

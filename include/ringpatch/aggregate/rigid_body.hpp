@@ -1,0 +1,90 @@
+// ringpatch/aggregate/rigid_body.hpp — a cohesive rigid aggregate (Perrine (2011) §2.2, §2.3.1):
+// its centre-of-mass state, mass, principal moments, orientation Lambda (body -> patch axes) and
+// inertial angular velocity in body axes, with the members' fixed body-frame offsets; and how one
+// is assembled from member states (merging) and taken apart (liberation, connected components).
+//
+// Frames (§2.3.1): body axes are the principal axes; the patch frame rotates at Omega z relative
+// to the space (inertial) frame, with which it is aligned at the start of each rotation interval
+// (the t = 0 simplification of §2.3.3), so Lambda maps body axes to patch and space axes at once.
+// The spin kept here is inertial; seen from the patch a body turns at Lambda spin - Omega z.
+//
+// Members are placed by offsets from the centre of mass, never by wrapped positions: an aggregate
+// straddling a periodic boundary has its true COM and inertia by construction (§2.3.2, Fig. 2.2),
+// and no "smaller than half a patch" guess is needed.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ringpatch/core/vector.hpp"
+
+namespace ringpatch::aggregate {
+
+// A member as stored in its aggregate.
+struct Member {
+  std::uint64_t id = 0;        // particle id
+  Vec3 offset = Vec3::Zero();  // from the COM, body axes (fixed)
+  double mass = 0, radius = 0;
+};
+
+// A particle's state, as it enters an aggregate (positions unwrapped around the others).
+struct MemberState {
+  std::uint64_t id = 0;
+  double mass = 0, radius = 0;
+  Vec3 position = Vec3::Zero();  // patch frame, unwrapped (near the other members)
+  Vec3 velocity = Vec3::Zero();  // patch frame, consistent with the unwrapped position
+  Vec3 spin = Vec3::Zero();      // space frame (inertial)
+};
+
+struct RigidBody {
+  std::int64_t id = -1;  // AggregateIDs value
+  double mass = 0;
+  Vec3 centre = Vec3::Zero();           // COM, patch frame
+  Vec3 velocity = Vec3::Zero();         // COM velocity, patch frame
+  double momentum_y = 0;                // canonical P_y of the COM (Quinn et al. 2010)
+  Mat3 orientation = Mat3::Identity();  // Lambda: body -> patch (columns: principal axes)
+  Vec3 moments = Vec3::Zero();          // principal moments I1 <= I2 <= I3 (kg m^2)
+  Vec3 spin = Vec3::Zero();             // inertial angular velocity, body axes (rad/s)
+  double enclosing_radius = 0;          // max over members of |offset| + radius
+  std::vector<Member> members;
+
+  // Inertial angular velocity in patch axes, and as seen in the rotating patch (frame_rate =
+  // Omega).
+  Vec3 space_spin() const { return orientation * spin; }
+  Vec3 patch_spin(double frame_rate) const { return space_spin() - Vec3(0, 0, frame_rate); }
+  // Inertia tensor in patch axes, Lambda diag(I) Lambda^T, and its inverse.
+  Mat3 inertia() const;
+  Mat3 inverse_inertia() const;
+  // Inertial angular momentum about the COM, patch axes.
+  Vec3 angular_momentum() const;
+  // Offset of member k from the COM in patch axes, and its velocity relative to the COM as seen
+  // in the patch (rigid motion: patch spin x offset).
+  Vec3 arm(std::size_t k) const { return orientation * members[k].offset; }
+  Vec3 relative_velocity(std::size_t k, double frame_rate) const {
+    return patch_spin(frame_rate).cross(arm(k));
+  }
+  // Member k's state (unwrapped position, rigid-body velocity, the body's inertial spin).
+  MemberState member_state(std::size_t k, double frame_rate) const;
+  // Sets the spin from an inertial angular momentum given in patch axes (spin = I^-1 L).
+  void set_angular_momentum(const Vec3& momentum);
+};
+
+// The rigid body made of `members` (two or more): COM, COM velocity, inertia of the spheres about
+// the COM, principal axes (Eigen's self-adjoint eigen-decomposition, right-handed), and the spin
+// that carries the members' total inertial angular momentum about the COM — orbital m d x (v_rel +
+// Omega z x d) plus each sphere's own (2/5) m R^2 spin. Linear and angular momentum are those of
+// the members exactly (to round-off); the kinetic energy of motion not rigid is lost (a merger).
+// `frame_rate` = Omega in the patch frame, 0 in an inertial one.
+RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, std::int64_t id);
+
+// The groups of members that touch one another (centre distance <= (R_i + R_j)(1 + tolerance)),
+// found with a hash grid on the body-frame offsets: O(members). Each group lists member indices in
+// ascending order; groups are ordered by their first member.
+// Relative tolerance of the touching test (the "no holes" split): members stuck where a predicted
+// contact left a small gap or overlap still count as touching.
+constexpr double touching_tolerance = 1e-2;
+
+std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
+                                                           double tolerance = touching_tolerance);
+
+}  // namespace ringpatch::aggregate

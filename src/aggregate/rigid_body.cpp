@@ -1,0 +1,127 @@
+// src/aggregate/rigid_body.cpp — assembling rigid aggregates from their members and splitting them
+// into touching groups (Perrine (2011) §2.2; the split is its "future work" made present).
+#include "ringpatch/aggregate/rigid_body.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "ringpatch/core/error.hpp"
+
+namespace ringpatch::aggregate {
+
+Mat3 RigidBody::inertia() const {
+  return orientation * moments.asDiagonal() * orientation.transpose();
+}
+
+Mat3 RigidBody::inverse_inertia() const {
+  return orientation * moments.cwiseInverse().asDiagonal() * orientation.transpose();
+}
+
+Vec3 RigidBody::angular_momentum() const {
+  return orientation * moments.cwiseProduct(spin);
+}
+
+void RigidBody::set_angular_momentum(const Vec3& momentum) {
+  spin = moments.cwiseInverse().cwiseProduct(orientation.transpose() * momentum);
+}
+
+MemberState RigidBody::member_state(std::size_t k, double frame_rate) const {
+  const Vec3 d = arm(k);
+  return {members[k].id,
+          members[k].mass,
+          members[k].radius,
+          centre + d,
+          velocity + patch_spin(frame_rate).cross(d),
+          space_spin()};
+}
+
+RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, std::int64_t id) {
+  if (members.size() < 2) throw Error(ExitCode::internal, "an aggregate needs two members");
+  RigidBody b;
+  b.id = id;
+  Vec3 weighted_position = Vec3::Zero(), momentum = Vec3::Zero();
+  for (const MemberState& m : members) {
+    b.mass += m.mass;
+    weighted_position += m.mass * m.position;
+    momentum += m.mass * m.velocity;
+  }
+  b.centre = weighted_position / b.mass;
+  b.velocity = momentum / b.mass;
+  // Inertia and inertial angular momentum about the COM (patch axes, aligned with space axes).
+  const Vec3 frame(0, 0, frame_rate);
+  Mat3 inertia = Mat3::Zero();
+  Vec3 angular = Vec3::Zero();
+  for (const MemberState& m : members) {
+    const Vec3 d = m.position - b.centre;
+    const double own = 0.4 * m.mass * m.radius * m.radius;  // (2/5) m R^2 of a uniform sphere
+    inertia +=
+        own * Mat3::Identity() + m.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+    angular += m.mass * d.cross(m.velocity - b.velocity + frame.cross(d)) + own * m.spin;
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> solver(inertia);
+  b.moments = solver.eigenvalues();
+  b.orientation = solver.eigenvectors();
+  if (b.orientation.determinant() < 0) b.orientation.col(2) *= -1;  // right-handed body axes
+  b.set_angular_momentum(angular);
+  b.members.reserve(members.size());
+  for (const MemberState& m : members) {
+    const Vec3 d = m.position - b.centre;
+    b.members.push_back({m.id, b.orientation.transpose() * d, m.mass, m.radius});
+    b.enclosing_radius = std::max(b.enclosing_radius, d.norm() + m.radius);
+  }
+  return b;
+}
+
+std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
+                                                           double tolerance) {
+  const std::size_t n = body.members.size();
+  double largest = 0;
+  for (const Member& m : body.members) largest = std::max(largest, m.radius);
+  const double cell = 2 * largest * (1 + tolerance);
+  auto key = [&](const Vec3& r, int dx, int dy, int dz) {
+    const auto c = [&](double x, int d) {
+      return static_cast<std::int64_t>(std::floor(x / cell)) + d;
+    };
+    // 21 bits per axis: offsets span far fewer cells than that.
+    return ((c(r[0], dx) & 0x1fffff) << 42) | ((c(r[1], dy) & 0x1fffff) << 21) |
+           (c(r[2], dz) & 0x1fffff);
+  };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  grid.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) grid[key(body.members[k].offset, 0, 0, 0)].push_back(k);
+  // Union-find over touching pairs.
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::size_t k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Member& a = body.members[k];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(key(a.offset, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second) {
+            if (j <= k) continue;
+            const Member& b = body.members[j];
+            const double reach = (a.radius + b.radius) * (1 + tolerance);
+            if ((a.offset - b.offset).squaredNorm() <= reach * reach) parent[root(j)] = root(k);
+          }
+        }
+  }
+  std::vector<std::vector<std::size_t>> groups;
+  std::unordered_map<std::size_t, std::size_t> group_of_root;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto [it, fresh] = group_of_root.emplace(root(k), groups.size());
+    if (fresh) groups.emplace_back();
+    groups[it->second].push_back(k);
+  }
+  return groups;
+}
+
+}  // namespace ringpatch::aggregate
