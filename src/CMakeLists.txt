@@ -1,5 +1,6 @@
 # The ringpatch library: one folder per concept of DESIGN.md's architecture.
 add_library(ringpatch
+  aggregate/aggregates.cpp
   aggregate/loads.cpp
   aggregate/rigid_body.cpp
   aggregate/rigid_impact.cpp
@@ -11,6 +12,7 @@ add_library(ringpatch
   collide/brute_force.cpp
   collide/cell_grid.cpp
   collide/collisions.cpp
+  collide/drift_bodies.cpp
   collide/event_drift.cpp
   collide/hard_sphere.cpp
   collide/known_set.cpp

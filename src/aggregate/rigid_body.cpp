@@ -8,6 +8,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
 
 namespace ringpatch::aggregate {
@@ -75,12 +76,12 @@ RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, s
   return b;
 }
 
-std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
-                                                           double tolerance) {
+void for_each_close_pair(const RigidBody& body, double reach_factor,
+                         const std::function<void(std::size_t, std::size_t)>& f) {
   const std::size_t n = body.members.size();
   double largest = 0;
   for (const Member& m : body.members) largest = std::max(largest, m.radius);
-  const double cell = 2 * largest * (1 + tolerance);
+  const double cell = 2 * largest * reach_factor;
   auto key = [&](const Vec3& r, int dx, int dy, int dz) {
     const auto c = [&](double x, int d) {
       return static_cast<std::int64_t>(std::floor(x / cell)) + d;
@@ -92,13 +93,6 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
   grid.reserve(n);
   for (std::size_t k = 0; k < n; ++k) grid[key(body.members[k].offset, 0, 0, 0)].push_back(k);
-  // Union-find over touching pairs.
-  std::vector<std::size_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](std::size_t k) {
-    while (parent[k] != k) k = parent[k] = parent[parent[k]];
-    return k;
-  };
   for (std::size_t k = 0; k < n; ++k) {
     const Member& a = body.members[k];
     for (int dx = -1; dx <= 1; ++dx)
@@ -109,11 +103,25 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
           for (std::size_t j : it->second) {
             if (j <= k) continue;
             const Member& b = body.members[j];
-            const double reach = (a.radius + b.radius) * (1 + tolerance);
-            if ((a.offset - b.offset).squaredNorm() <= reach * reach) parent[root(j)] = root(k);
+            const double reach = (a.radius + b.radius) * reach_factor;
+            if ((a.offset - b.offset).squaredNorm() < reach * reach) f(k, j);
           }
         }
   }
+}
+
+std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
+                                                           double tolerance) {
+  const std::size_t n = body.members.size();
+  // Union-find over touching pairs.
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::size_t k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for_each_close_pair(body, 1 + tolerance,
+                      [&](std::size_t j, std::size_t k) { parent[root(k)] = root(j); });
   std::vector<std::vector<std::size_t>> groups;
   std::unordered_map<std::size_t, std::size_t> group_of_root;
   for (std::size_t k = 0; k < n; ++k) {
@@ -122,6 +130,48 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
     groups[it->second].push_back(k);
   }
   return groups;
+}
+
+collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance) {
+  collide::OverlapStats out;
+  for_each_close_pair(body, 1 - tolerance, [&](std::size_t j, std::size_t k) {
+    const Member &a = body.members[j], &b = body.members[k];
+    out.add(a.radius, b.radius, (a.offset - b.offset).norm());
+  });
+  return out;
+}
+
+Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving, double frame_rate,
+                 std::int64_t& next_id) {
+  Breakup out;
+  std::vector<bool> leaves(body.members.size(), false);
+  for (std::size_t k : leaving) leaves[k] = true;
+  std::vector<MemberState> rest;
+  for (std::size_t k = 0; k < body.members.size(); ++k) {
+    if (leaves[k])
+      out.freed.push_back(body.member_state(k, frame_rate));
+    else
+      rest.push_back(body.member_state(k, frame_rate));
+  }
+  if (rest.size() < 2) {
+    out.freed.insert(out.freed.end(), rest.begin(), rest.end());
+    return out;
+  }
+  const RigidBody remaining = assemble(rest, frame_rate, body.id);
+  const auto groups = connected_components(remaining);
+  std::size_t largest = 0;
+  for (std::size_t g = 1; g < groups.size(); ++g)
+    if (groups[g].size() > groups[largest].size()) largest = g;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].size() == 1) {
+      out.freed.push_back(rest[groups[g][0]]);
+      continue;
+    }
+    std::vector<MemberState> states;
+    for (std::size_t k : groups[g]) states.push_back(rest[k]);
+    out.parts.push_back(assemble(states, frame_rate, g == largest ? body.id : next_id++));
+  }
+  return out;
 }
 
 }  // namespace ringpatch::aggregate

@@ -83,14 +83,21 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   settings_.dt = dt;
   double margin = search_margin_;
   KnownSet known;
+  DriftBodies bodies;
+  const std::vector<double>* extra_reach = aggregates_ ? &aggregates_->extra_reach(p, dt) : nullptr;
   for (int attempt = 0;; ++attempt) {
     if (attempt == max_attempts)
       throw Error(ExitCode::internal, "collisions: the drift did not verify after " +
                                           std::to_string(max_attempts) + " widenings");
     const auto gather_start = std::chrono::steady_clock::now();
-    known = gather_known_set(comm_, p, scene_,
-                             {time, dt, margin, settings_.overlap == OverlapStrategy::backstep});
+    known = gather_known_set(
+        comm_, p, scene_,
+        {time, dt, margin, settings_.overlap == OverlapStrategy::backstep, extra_reach});
     settings_.images = known.images;
+    if (aggregates_) {
+      bodies = aggregates_->begin_drift(known.movers, time, dt);
+      settings_.bodies = &bodies;
+    }
     const auto events_start = std::chrono::steady_clock::now();
     totals_.known_set_seconds += seconds_since(gather_start);
     engine_.run(known.movers, known.appearances, settings_);
@@ -112,6 +119,8 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     }
     p.momentum_y[i] = m.momentum_y;
   }
+  if (aggregates_) aggregates_->end_drift(std::move(bodies), p);
+  settings_.bodies = nullptr;
   std::uint64_t resolved = 0;
   const auto& events = engine_.events();
   const auto& event_movers = engine_.event_movers();
@@ -143,6 +152,8 @@ void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPai
   contacts_.clear();
   for (const OverlapPair& pair : pairs) {
     const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
+    // Inside one aggregate: frozen, counted by the aggregate module (Perrine (2011) §2.3.6).
+    if (a.aggregate >= 0 && a.aggregate == b.aggregate) continue;
     if (a.local) {
       local.add(a.radius, b.radius, pair.separation.norm());
       contacts_.push_back({pair.a, pair.separation, b.mass, b.radius});

@@ -8,7 +8,11 @@
 #include <limits>
 #include <tuple>
 
+#include <gsl/gsl_poly.h>
+
+#include "ringpatch/aggregate/rigid_impact.hpp"
 #include "ringpatch/collide/hard_sphere.hpp"
+#include "ringpatch/core/error.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
 
 namespace ringpatch::collide {
@@ -40,6 +44,13 @@ double typical_extent(const std::vector<Box3>& boxes) {
 }
 
 }  // namespace
+
+// Whether b's appearance in image (ix, iy) relative to a is b's place in a's own body (member
+// positions are in the frames of their boxes relative to the COM: the body's own image of b is
+// box_b - box_a), rather than a periodic image of the body.
+bool EventDrift::same_image_of_body(const Mover& a, const Mover& b, int ix, int iy) {
+  return a.body >= 0 && a.body == b.body && ix == b.box_x - a.box_x && iy == b.box_y - a.box_y;
+}
 
 bool EventDrift::Later::operator()(const Pending& x, const Pending& y) const {
   return std::tie(x.time, x.first_id, x.second_id, x.image_x, x.image_y, x.kind) >
@@ -84,6 +95,17 @@ EventDrift::Capsule EventDrift::capsule_of(const Appearance& a, double from, dou
   const ImageGeometry& g = settings_->images;
   const double dt = settings_->dt;
   const Vec3 offset = g.offset(a.image_x, a.image_y), shift = g.velocity_shift(a.image_x);
+  if (m.is_member()) {
+    // A member stays within |arm| of its body's COM, which moves straight: the COM's path in
+    // the member's box, grown by the arm, holds the member's curved path whatever the rotation.
+    const DriftBody& d = bodies_->bodies[static_cast<std::size_t>(m.body)];
+    auto com = [&](double t) -> Vec3 {
+      return d.body.centre + d.body.velocity * (t - d.since) - image_at(m.box_x, m.box_y, t) +
+             offset + shift * t;
+    };
+    return {com(from), com(dt),
+            d.body.arm(static_cast<std::size_t>(m.member)).norm() + m.radius + pad};
+  }
   return {m.at(from) + offset + shift * from, m.at(dt) + offset + shift * dt, m.radius + pad};
 }
 
@@ -109,14 +131,15 @@ void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
   ++candidates_;
 }
 
-void EventDrift::search(std::uint32_t m, double from) {
+void EventDrift::search(std::uint32_t m, double from, bool renew) {
   const double pad = search_pad * (*movers_)[m].radius;
+  const std::int32_t body = (*movers_)[m].body;
   for (std::uint32_t n = appearance_start_[m]; n < appearance_start_[m + 1]; ++n) {
     const std::uint32_t k = appearance_list_[n];
     const Appearance& self = appearances_[k];
     // Inside the capsule already listed and searched (a moonlet nudged by a small hit): every
     // partner the new path can reach is already a partner, or finds this one by its own search.
-    if (holds(listed_[k], capsule_of(self, from, 0.0))) continue;
+    if (!renew && holds(listed_[k], capsule_of(self, from, 0.0))) continue;
     const Capsule padded = capsule_of(self, from, pad);
     listed_[k] = padded;
     const Box3 box = padded.box();
@@ -124,12 +147,15 @@ void EventDrift::search(std::uint32_t m, double from) {
     grid_.for_each_near(box, [&](std::uint32_t f) {
       const Appearance& other = appearances_[f];
       if (other.mover == m || !meet(padded, listed_[f])) return;
-      add_partner(m, other.mover, other.image_x - self.image_x, other.image_y - self.image_y);
+      const int ix = other.image_x - self.image_x, iy = other.image_y - self.image_y;
+      // Members of one body never meet, except through a periodic image (which is an error).
+      if (body >= 0 && same_image_of_body((*movers_)[m], (*movers_)[other.mover], ix, iy)) return;
+      add_partner(m, other.mover, ix, iy);
     });
   }
 }
 
-void EventDrift::predict(std::uint32_t a, const Partner& partner) {
+void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t revisions) {
   std::uint32_t b = partner.mover;
   int ix = partner.image_x, iy = partner.image_y;
   const std::vector<Mover>& movers = *movers_;
@@ -142,16 +168,66 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner) {
   const ImageGeometry& g = settings_->images;
   const double t0 = std::max(p.since, q.since);
   const Vec3 shift = g.velocity_shift(ix);
-  const Vec3 r = (q.at(t0) - p.at(t0)) + g.offset(ix, iy) + shift * t0;
-  const Vec3 v = (q.velocity - p.velocity) + shift;
+  const bool curved = p.is_member() || q.is_member();
+  if (curved && p.body == q.body) {
+    if (same_image_of_body(p, q, ix, iy)) return;
+    // The same rigid body through a periodic image: it has grown across the patch.
+    const Vec3 r = (q.position - p.position) + g.offset(ix, iy) + shift * t0;
+    if (r.norm() < p.radius + q.radius) {
+      const DriftBody& d = bodies_->bodies[static_cast<std::size_t>(p.body)];
+      throw Error(ExitCode::config, "aggregate " + std::to_string(p.aggregate) + " (" +
+                                        std::to_string(d.body.members.size()) + " members, " +
+                                        std::to_string(2 * d.body.enclosing_radius) +
+                                        " m across) touches its own periodic image (members " +
+                                        std::to_string(p.id) + " and " + std::to_string(q.id) +
+                                        " through image (" +
+                                        std::to_string(ix - q.box_x + p.box_x) + ", " +
+                                        std::to_string(iy - q.box_y + p.box_y) +
+                                        ")): it spans the patch; enlarge patch.lx and patch.ly");
+    }
+    return;
+  }
+  const Motion mp = motion_at(p, t0), mq = motion_at(q, t0);
+  const Vec3 r = (mq.position - mp.position) + g.offset(ix, iy) + shift * t0;
+  const Vec3 v = (mq.velocity - mp.velocity) + shift;
+  const Vec3 curvature = mq.acceleration - mp.acceleration;
   const double reach = p.radius + q.radius, gap = r.squaredNorm() - reach * reach;
   const double rv = r.dot(v), v2 = v.squaredNorm();
-  if (!approaching(r, v)) return;  // receding, or sliding past at a contact left by a bounce
+  const bool closing = approaching(r, v);
   double t = 0;
   Outcome kind = Outcome::bounce;
-  if (gap < 0) {  // overlapping already (Perrine (2011) §2.3.6)
+  if (curved && gap >= 0) {
+    // Members of rotating bodies: |r + v t + q t^2 / 2| = reach (Perrine (2011) §2.2, §2.3.5),
+    // the quadratic by default, the full quartic on request (equations.md "Collision time").
+    const double a2 = v2 + r.dot(curvature), horizon = settings_->dt - t0;
+    if (!closing && a2 >= 0) return;  // receding and not curving back
+    double tau = std::numeric_limits<double>::infinity();
+    if (bodies_->quartic) {
+      const double c[5] = {gap, 2 * rv, a2, v.dot(curvature), 0.25 * curvature.squaredNorm()};
+      double z[8];
+      gsl_poly_complex_workspace* w = gsl_poly_complex_workspace_alloc(5);
+      const int status = gsl_poly_complex_solve(c, 5, w, z);
+      gsl_poly_complex_workspace_free(w);
+      if (status == 0)
+        for (int k = 0; k < 4; ++k)
+          if (std::abs(z[2 * k + 1]) <= 1e-9 * std::abs(z[2 * k]) && z[2 * k] > 0)
+            tau = std::min(tau, z[2 * k]);
+    } else if (std::abs(a2) * horizon < 1e-12 * std::abs(rv)) {
+      if (rv < 0) tau = gap / (-2 * rv);
+    } else {
+      const double disc = 4 * rv * rv - 4 * a2 * gap;
+      if (disc < 0) return;
+      const double qq = -0.5 * (2 * rv + std::copysign(std::sqrt(disc), rv));
+      for (double root : {qq / a2, qq != 0 ? gap / qq : -1.0})
+        if (root > 0) tau = std::min(tau, root);
+    }
+    if (!(tau <= horizon)) return;
+    t = t0 + tau;
+  } else if (!closing) {
+    return;              // receding, or sliding past at a contact left by a bounce
+  } else if (gap < 0) {  // overlapping already (Perrine (2011) §2.3.6)
     const bool fresh = versions_[a] == 0 && versions_[b] == 0;
-    if (settings_->overlap == OverlapStrategy::backstep && fresh && v2 > 0) {
+    if (settings_->overlap == OverlapStrategy::backstep && fresh && v2 > 0 && !curved) {
       // The earlier root of |r + v t| = reach: when the pair touched, moving back on its path.
       const double root = std::sqrt(rv * rv - v2 * gap);
       const double back = rv < 0 ? gap / (-rv + root) : (-rv - root) / v2;
@@ -169,7 +245,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner) {
     if (t > settings_->dt) return;
   }
   queue_.push_back({t, p.id, q.id, a, b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy),
-                    versions_[a], versions_[b], kind});
+                    versions_[a], versions_[b], kind, revisions});
   std::push_heap(queue_.begin(), queue_.end(), Later{});
 }
 
@@ -186,9 +262,24 @@ void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Out
   records_.push_back({time, h, previous});
 }
 
+double EventDrift::restitution_of(const Pending& e, double normal_speed) {
+  // Inelastic collapse guard (the "TC model" of Luding & McNamara 1998): a pair that has
+  // already collided collapse_limit times in this step bounces elastically.
+  std::uint32_t* repeats = nullptr;
+  for (Partner& partner : partners_[e.a])
+    if (partner.mover == e.b && partner.image_x == e.image_x && partner.image_y == e.image_y)
+      repeats = &partner.collisions;
+  const bool collapsing = repeats && (*repeats)++ >= collapse_limit;
+  return collapsing ? 1.0 : settings_->restitution(normal_speed);
+}
+
 void EventDrift::resolve(const Pending& e) {
   std::vector<Mover>& movers = *movers_;
   const DriftSettings& s = *settings_;
+  if (bodies_ && (bodies_->rules.enabled || movers[e.a].is_member() || movers[e.b].is_member())) {
+    resolve_with_bodies(e);
+    return;
+  }
   Mover &p = movers[e.a], &q = movers[e.b];
   const double t = e.time;
   p.position = p.at(t);
@@ -203,14 +294,7 @@ void EventDrift::resolve(const Pending& e) {
   const Sphere sp{p.mass, p.radius, p.velocity, p.spin};
   const Sphere sq{q.mass, q.radius, q.velocity + shift, q.spin};
   const double normal_speed = std::abs(contact_velocity(sp, sq, n, frame_spin).dot(n));
-  // Inelastic collapse guard (the "TC model" of Luding & McNamara 1998): a pair that has
-  // already collided collapse_limit times in this step bounces elastically.
-  std::uint32_t* repeats = nullptr;
-  for (Partner& partner : partners_[e.a])
-    if (partner.mover == e.b && partner.image_x == e.image_x && partner.image_y == e.image_y)
-      repeats = &partner.collisions;
-  const bool collapsing = repeats && (*repeats)++ >= collapse_limit;
-  const double eps_n = collapsing ? 1.0 : s.restitution(normal_speed);
+  const double eps_n = restitution_of(e, normal_speed);
   const Bounce bounced = bounce(sp, sq, n, eps_n, s.eps_t, frame_spin);
   p.velocity += bounced.dv1;
   q.velocity += bounced.dv2;
@@ -258,6 +342,8 @@ void EventDrift::adjust_overlaps() {
   std::vector<std::uint32_t> moved;
   for (const Pair& pair : pairs) {
     Mover &p = movers[pair.a], &q = movers[pair.partner.mover];
+    // Not for aggregates: moving one member would push it into its own body (§2.3.6).
+    if (p.is_member() || q.is_member()) continue;
     const Vec3 r =
         (q.position - p.position) + s.images.offset(pair.partner.image_x, pair.partner.image_y);
     const double distance = r.norm(), reach = p.radius + q.radius;
@@ -288,6 +374,7 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
                      const DriftSettings& settings) {
   movers_ = &movers;
   settings_ = &settings;
+  bodies_ = settings.bodies;
   const std::size_t n = movers.size();
   appearances_ = appearances;
   partners_.reset(n);
@@ -327,8 +414,9 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     grid_.for_each_near(box, [&](std::uint32_t f) {
       if (ids[f] <= id || !box.overlaps(boxes[f]) || !meet(listed_[k], listed_[f])) return;
       const Appearance &self = appearances_[k], &other = appearances_[f];
-      add_partner(self.mover, other.mover, other.image_x - self.image_x,
-                  other.image_y - self.image_y);
+      const int ix = other.image_x - self.image_x, iy = other.image_y - self.image_y;
+      if (same_image_of_body(movers[self.mover], movers[other.mover], ix, iy)) return;
+      add_partner(self.mover, other.mover, ix, iy);
     });
   }
   if (settings.overlap == OverlapStrategy::adjust) adjust_overlaps();
@@ -341,6 +429,366 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     queue_.pop_back();
     if (versions_[e.a] != e.version_a || versions_[e.b] != e.version_b) continue;
     resolve(e);
+  }
+  if (bodies_) finish_bodies();
+}
+
+// ---- Rigid aggregates (Perrine (2011) §2.2, §2.3.5; drift_bodies.hpp) ----
+
+EventDrift::Motion EventDrift::motion_at(const Mover& m, double t) const {
+  if (!m.is_member()) return {m.at(t), m.velocity, Vec3::Zero()};
+  const DriftBody& d = bodies_->bodies[static_cast<std::size_t>(m.body)];
+  const Vec3 w = d.body.patch_spin(bodies_->frame_rate);
+  // The centripetal acceleration of the rigid rotation: Richardson et al. (2009)'s q.
+  const Vec3 q = w.cross(w.cross(d.body.arm(static_cast<std::size_t>(m.member))));
+  const double tau = t - m.since;
+  return {m.position + m.velocity * tau + 0.5 * tau * tau * q, m.velocity + tau * q, q};
+}
+
+Vec3 EventDrift::image_at(int ix, int iy, double t) const {
+  const ImageGeometry& g = settings_->images;
+  return g.offset(ix, iy) + g.velocity_shift(ix) * t;
+}
+
+void EventDrift::sync_members(std::uint32_t b) {
+  const DriftBody& d = bodies_->bodies[b];
+  const Vec3 w = d.body.patch_spin(bodies_->frame_rate), spin = d.body.space_spin();
+  for (std::size_t k = 0; k < d.movers.size(); ++k) {
+    Mover& m = (*movers_)[d.movers[k]];
+    const Vec3 arm = d.body.arm(k);
+    m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
+    m.velocity = d.body.velocity + w.cross(arm) - settings_->images.velocity_shift(m.box_x);
+    m.spin = spin;
+    m.since = d.since;
+  }
+}
+
+void EventDrift::move_to(std::uint32_t mover, double t) {
+  Mover& m = (*movers_)[mover];
+  if (m.is_member()) {
+    bodies_->advance(static_cast<std::uint32_t>(m.body), t);
+    sync_members(static_cast<std::uint32_t>(m.body));
+  } else {
+    m.position = m.at(t);
+    m.since = t;
+  }
+}
+
+double EventDrift::exact_gap(const Pending& e, double t) const {
+  // Where each sphere really is at t: bodies integrated from their current state (on copies).
+  auto centre = [&](const Mover& m) -> Vec3 {
+    if (!m.is_member()) return m.at(t);
+    const DriftBody& d = bodies_->bodies[static_cast<std::size_t>(m.body)];
+    aggregate::RigidBody attitude;  // orientation and spin only: no members copied
+    attitude.moments = d.body.moments;
+    attitude.orientation = d.body.orientation;
+    attitude.spin = d.body.spin;
+    bodies_->rotation->advance(attitude, t - d.since, Vec3::Zero(), bodies_->frame_rate);
+    return d.body.centre + d.body.velocity * (t - d.since) +
+           attitude.orientation * d.body.members[static_cast<std::size_t>(m.member)].offset -
+           image_at(m.box_x, m.box_y, t);
+  };
+  const Mover &p = (*movers_)[e.a], &q = (*movers_)[e.b];
+  const Vec3 r = centre(q) - centre(p) + image_at(e.image_x, e.image_y, t);
+  return r.norm() - (p.radius + q.radius);
+}
+
+void EventDrift::resolve_with_bodies(const Pending& e) {
+  std::vector<Mover>& movers = *movers_;
+  const DriftSettings& s = *settings_;
+  DriftBodies& bodies = *bodies_;
+  double t = e.time;
+  const bool curved = movers[e.a].is_member() || movers[e.b].is_member();
+  if (curved && bodies.refine && e.kind == Outcome::bounce) {
+    // Perrine (2011) §2.3.6 footnote 5: the predicted time is only as good as the expansion;
+    // revise it on the exact paths (bodies integrated on copies) until the spheres just touch.
+    const double reach = movers[e.a].radius + movers[e.b].radius, tolerance = 1e-8 * reach;
+    const double g = exact_gap(e, t);
+    if (g > tolerance && e.revisions < max_revisions) {
+      // Not touching yet: predict again from the exact state at t.
+      ++bodies.refinements;
+      move_to(e.a, t);
+      move_to(e.b, t);
+      for (const Partner& partner : partners_[e.a])
+        if (partner.mover == e.b && partner.image_x == e.image_x && partner.image_y == e.image_y)
+          predict(e.a, partner, e.revisions + 1);
+      return;
+    }
+    if (g < -tolerance) {
+      // Overlapping: bracket between the pair's last exact time and t (Illinois false position).
+      double lo = std::max(movers[e.a].since, movers[e.b].since), hi = t;
+      double g_lo = exact_gap(e, lo), g_hi = g;
+      if (g_lo > 0) {
+        ++bodies.refinements;
+        int side = 0;
+        for (int k = 0; k < 40 && g_lo > tolerance; ++k) {
+          const double mid = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+          const double g_mid = exact_gap(e, mid);
+          if (g_mid >= 0) {
+            lo = mid;
+            g_lo = g_mid;
+            if (side == -1) g_hi *= 0.5;
+            side = -1;
+          } else {
+            hi = mid;
+            g_hi = g_mid;
+            if (side == 1) g_lo *= 0.5;
+            side = 1;
+          }
+        }
+        t = lo;  // touching to the tolerance, never overlapping
+      }
+    }
+  }
+  move_to(e.a, t);
+  move_to(e.b, t);
+  Mover &p = movers[e.a], &q = movers[e.b];
+  const Vec3 shift = s.images.velocity_shift(e.image_x);
+  const Vec3 r = (q.position - p.position) + s.images.offset(e.image_x, e.image_y) + shift * t;
+  const double distance = r.norm();
+  const Vec3 n = distance > 0 ? Vec3(r / distance) : Vec3::UnitX();
+  // The rigid body (or free sphere) on each side, with the contact point's velocity.
+  auto side = [&](const Mover& m, const Vec3& to_contact, const Vec3& velocity_shift) {
+    aggregate::ImpactBody body;
+    if (!m.is_member()) {
+      body.mass = m.mass;
+      body.arm = to_contact;
+      body.point_velocity = m.velocity + velocity_shift;
+      return body;
+    }
+    const DriftBody& d = bodies.bodies[static_cast<std::size_t>(m.body)];
+    body.mass = d.body.mass;
+    body.inverse_inertia = d.body.inverse_inertia();
+    body.arm = d.body.arm(static_cast<std::size_t>(m.member)) + to_contact;
+    body.point_velocity =
+        m.velocity + d.body.patch_spin(bodies.frame_rate).cross(to_contact) + velocity_shift;
+    return body;
+  };
+  aggregate::ImpactBody bp = side(p, p.radius * n, Vec3::Zero());
+  aggregate::ImpactBody bq = side(q, -q.radius * n, shift);
+  const double un = (bq.point_velocity - bp.point_velocity).dot(n);
+  if (!(un < 0)) {
+    ++bodies.misses;  // the exact paths do not meet here (the expansion's error)
+    return;
+  }
+  const double normal_speed = -un;
+  const double scale = bodies.rules.scale(p.mass, p.radius, q.mass, q.radius);
+  const bool bonded = p.is_member() || q.is_member();
+  std::vector<std::uint32_t> touched{e.a, e.b};
+  Outcome kind = e.kind;
+  auto add = [&](const std::vector<std::uint32_t>& more) {
+    touched.insert(touched.end(), more.begin(), more.end());
+  };
+  if (bodies.rules.enabled && normal_speed < bodies.rules.merge_limit * scale) {
+    kind = Outcome::merge;
+    add(merge(e.a, e.b, e.image_x, e.image_y, t));
+  } else {
+    if (bodies.rules.enabled && bonded && normal_speed > bodies.rules.frag_limit * scale) {
+      kind = Outcome::liberation;
+      if (p.is_member()) add(liberate(e.a, t));
+      if (q.is_member()) add(liberate(e.b, t));
+    }
+    const double eps_n = restitution_of(e, normal_speed);
+    if (!p.is_member() && !q.is_member()) {
+      const Vec3 frame_spin = s.hill ? Vec3(0, 0, s.omega) : Vec3::Zero();
+      const Sphere sp{p.mass, p.radius, p.velocity, p.spin};
+      const Sphere sq{q.mass, q.radius, q.velocity + shift, q.spin};
+      const Bounce bounced = bounce(sp, sq, n, eps_n, s.eps_t, frame_spin);
+      p.velocity += bounced.dv1;
+      q.velocity += bounced.dv2;
+      p.spin += bounced.dspin1;
+      q.spin += bounced.dspin2;
+    } else {
+      // Frictionless non-central impact (Perrine (2011) §2.2, Richardson et al. 2009).
+      if (kind == e.kind) kind = Outcome::rigid_bounce;
+      bp = side(p, p.radius * n, Vec3::Zero());
+      bq = side(q, -q.radius * n, shift);
+      const aggregate::Impulse j = aggregate::rigid_impact(bp, bq, n, eps_n);
+      auto apply = [&](Mover& m, std::uint32_t index, const Vec3& dv, const Vec3& dspin) {
+        if (!m.is_member()) {
+          m.velocity += dv;
+          return;
+        }
+        const auto b = static_cast<std::uint32_t>(m.body);
+        aggregate::RigidBody& body = bodies.bodies[b].body;
+        body.velocity += dv;
+        body.spin = body.orientation.transpose() * (body.space_spin() + dspin);
+        sync_members(b);
+        add(bodies.bodies[b].movers);
+        (void)index;
+      };
+      apply(p, e.a, j.dv1, j.dspin1);
+      apply(q, e.b, j.dv2, j.dspin2);
+    }
+  }
+  // Bookkeeping of every mover whose path changed: P_y (eq. (2.2)), envelope, history, events.
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  for (std::size_t b = 0; b < bodies.bodies.size(); ++b) {
+    DriftBody& d = bodies.bodies[b];
+    if (!d.alive || d.since != t) continue;
+    d.body.momentum_y = s.hill ? momentum_y_after_event(d.body.velocity[0], d.body.velocity[1],
+                                                        d.body.centre[0], t, s.dt, s.omega)
+                               : d.body.velocity[1];
+  }
+  for (std::uint32_t k : touched) {
+    Mover& m = movers[k];
+    m.momentum_y = s.hill ? momentum_y_after_event(m.velocity[0], m.velocity[1], m.position[0], t,
+                                                   s.dt, s.omega)
+                          : m.velocity[1];
+    if (m.local) {
+      const double stray = m.is_member() ? 2 * bodies.bodies[static_cast<std::size_t>(m.body)]
+                                                   .body.arm(static_cast<std::size_t>(m.member))
+                                                   .norm()
+                                         : 0.0;
+      const Vec3 end =
+          m.is_member()
+              ? Vec3(m.position + (bodies.bodies[static_cast<std::size_t>(m.body)].body.velocity -
+                                   settings_->images.velocity_shift(m.box_x)) *
+                                      (s.dt - t))
+              : m.at(s.dt);
+      if (!m.envelope.contains(Box3::swept(m.position, end, m.radius + stray)))
+        envelope_exceeded_ = true;
+    }
+    ++versions_[k];
+    record(k, t, k == e.a ? q.id : p.id, kind);
+  }
+  events_.push_back({t, p.id, q.id, normal_speed, kind, e.image_x, e.image_y});
+  event_movers_.push_back({e.a, e.b});
+  for (std::uint32_t k : touched) search(k, t, true);
+  for (std::uint32_t k : touched)
+    for (const Partner& partner : partners_[k]) predict(k, partner);
+}
+
+std::vector<std::uint32_t> EventDrift::merge(std::uint32_t a, std::uint32_t b, int ix, int iy,
+                                             double t) {
+  // Everything in the frame of a's body (or of a itself when free): b's side sits in the box
+  // K = box_a + (ix, iy) - box_b of that frame (Perrine (2011) §2.3.2 without position #2).
+  std::vector<Mover>& movers = *movers_;
+  DriftBodies& bodies = *bodies_;
+  const double omega = bodies.frame_rate;
+  const Mover &p = movers[a], &q = movers[b];
+  const int kx = p.box_x + ix - q.box_x, ky = p.box_y + iy - q.box_y;
+  struct Entry {
+    std::uint32_t mover;
+    int box_x, box_y;
+  };
+  std::vector<aggregate::MemberState> states;
+  std::vector<Entry> entries;
+  auto take = [&](const Mover& m, std::uint32_t index, int sx, int sy) {
+    const Vec3 offset = image_at(sx, sy, t), vshift = settings_->images.velocity_shift(sx);
+    if (!m.is_member()) {
+      states.push_back({m.id, m.mass, m.radius, m.position + offset, m.velocity + vshift, m.spin});
+      entries.push_back({index, sx, sy});
+      return;
+    }
+    const DriftBody& d = bodies.bodies[static_cast<std::size_t>(m.body)];
+    for (std::size_t k = 0; k < d.movers.size(); ++k) {
+      aggregate::MemberState st = d.body.member_state(k, omega);
+      st.position += offset;
+      st.velocity += vshift;
+      states.push_back(st);
+      const Mover& member = movers[d.movers[k]];
+      entries.push_back({d.movers[k], member.box_x + sx, member.box_y + sy});
+    }
+  };
+  take(p, a, 0, 0);
+  take(q, b, kx, ky);
+  std::int64_t id;
+  if (p.is_member() && q.is_member())
+    id = std::min(p.aggregate, q.aggregate);
+  else if (p.is_member() || q.is_member())
+    id = p.is_member() ? p.aggregate : q.aggregate;
+  else
+    id = bodies.next_id++;
+  std::uint32_t slot;
+  if (p.is_member()) {
+    slot = static_cast<std::uint32_t>(p.body);
+  } else if (q.is_member()) {
+    slot = static_cast<std::uint32_t>(q.body);
+  } else {
+    slot = static_cast<std::uint32_t>(bodies.bodies.size());
+    bodies.bodies.emplace_back();
+  }
+  if (p.is_member() && q.is_member() && q.body != p.body)
+    bodies.bodies[static_cast<std::size_t>(q.body)].alive = false;
+  DriftBody& merged = bodies.bodies[slot];
+  merged.body = aggregate::assemble(states, omega, id);
+  merged.since = t;
+  merged.alive = true;
+  merged.movers.clear();
+  std::vector<std::uint32_t> touched;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    Mover& m = movers[entries[k].mover];
+    m.body = static_cast<std::int32_t>(slot);
+    m.member = static_cast<std::int32_t>(k);
+    m.box_x = static_cast<std::int8_t>(entries[k].box_x);
+    m.box_y = static_cast<std::int8_t>(entries[k].box_y);
+    m.aggregate = id;
+    merged.movers.push_back(entries[k].mover);
+    touched.push_back(entries[k].mover);
+  }
+  sync_members(slot);
+  ++bodies.merges;
+  return touched;
+}
+
+std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t) {
+  // The member leaves with its rigid-body velocity and the body's spin; the rest of the body
+  // falls into its connected groups ("no holes", aggregate::break_up).
+  std::vector<Mover>& movers = *movers_;
+  DriftBodies& bodies = *bodies_;
+  const auto slot = static_cast<std::uint32_t>(movers[mover].body);
+  const DriftBody old = bodies.bodies[slot];  // a copy: the slot is reused below
+  bodies.bodies[slot].alive = false;
+  ++bodies.liberations;
+  const aggregate::Breakup parts =
+      aggregate::break_up(old.body, {static_cast<std::size_t>(movers[mover].member)},
+                          bodies.frame_rate, bodies.next_id);
+  // Mover of each member id (the members' movers keep their positions: synced at t).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> mover_of;
+  for (std::uint32_t m : old.movers) mover_of.emplace_back(movers[m].id, m);
+  std::sort(mover_of.begin(), mover_of.end());
+  auto find = [&](std::uint64_t id) {
+    return std::lower_bound(mover_of.begin(), mover_of.end(), std::make_pair(id, 0u))->second;
+  };
+  for (const aggregate::MemberState& freed : parts.freed) {
+    Mover& m = movers[find(freed.id)];
+    m.body = m.member = -1;
+    m.aggregate = -1;
+    m.velocity = freed.velocity - settings_->images.velocity_shift(m.box_x);
+    m.spin = freed.spin;
+    m.box_x = m.box_y = 0;
+  }
+  for (const aggregate::RigidBody& part : parts.parts) {
+    std::uint32_t target = slot;
+    if (bodies.bodies[slot].alive) {
+      target = static_cast<std::uint32_t>(bodies.bodies.size());
+      bodies.bodies.emplace_back();
+    }
+    DriftBody& d = bodies.bodies[target];
+    d.body = part;
+    d.since = t;
+    d.alive = true;
+    d.movers.clear();
+    for (std::size_t k = 0; k < part.members.size(); ++k) {
+      const std::uint32_t index = find(part.members[k].id);
+      Mover& m = movers[index];
+      m.body = static_cast<std::int32_t>(target);
+      m.member = static_cast<std::int32_t>(k);
+      m.aggregate = part.id;
+      d.movers.push_back(index);
+    }
+    sync_members(target);
+  }
+  return {old.movers.begin(), old.movers.end()};
+}
+
+void EventDrift::finish_bodies() {
+  for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b) {
+    if (!bodies_->bodies[b].alive) continue;
+    bodies_->advance(b, settings_->dt);
+    sync_members(b);
   }
 }
 

@@ -32,6 +32,7 @@ Mover mover_of(const ParticleRecord& r, bool local, int owner) {
   m.velocity = Vec3(r.velocity[0], r.velocity[1], r.velocity[2]);
   m.spin = Vec3(r.spin[0], r.spin[1], r.spin[2]);
   m.momentum_y = r.momentum_y;
+  m.aggregate = r.aggregate_id;
   m.local = local;
   m.owner = owner;
   return m;
@@ -83,6 +84,8 @@ KnownSet gather_known_set(const parallel::Communicator& comm, const ParticleStor
   for (std::size_t i = 0; i < particles.size(); ++i) {
     Mover m = mover_of(particles.record(i), true, comm.rank());
     set_envelope(m);
+    if (request.extra_reach && !request.extra_reach->empty())
+      m.envelope = m.envelope.grown((*request.extra_reach)[i]);
     interest.include(m.envelope);
     known.movers.push_back(m);
   }

@@ -150,7 +150,7 @@ std::vector<ParamSpec> build_schema() {
            "bring more ghosts, narrower ones more re-done drifts (never a missed collision)."),
       // [aggregates]
       boolean("aggregates", "enabled", false,
-              "Cohesive rigid aggregates (issue 5; not yet available)."),
+              "Cohesive rigid aggregates: impacts stick, bounce or break (Perrine (2011) §2.2)."),
       real("aggregates", "merge_limit", 0.5, "limit_units", 0, inf, open,
            "Impacts slower than this stick (Perrine (2011) §2.2; fiducial 0.5 v_esc)."),
       real("aggregates", "frag_limit", 1.0, "limit_units", 0, inf, open,
@@ -165,6 +165,12 @@ std::vector<ParamSpec> build_schema() {
            "Exponent of a size scaling of the strength (0 = none)."),
       choice("aggregates", "prediction", "quadratic", {"quadratic", "quartic"},
              "Order of the collision-time polynomial for members of rotating aggregates."),
+      boolean("aggregates", "refine_contacts", true,
+              "Revise predicted contact times of aggregates on their exact paths (Perrine (2011) "
+              "§2.3.6 footnote 5): fewer overlaps."),
+      real("aggregates", "rotation_tolerance", 1e-10, "rad", 0, inf, exclusive,
+           "Error per step of the adaptive Runge-Kutta for Euler's equations (rotation angle and "
+           "attitude entries)."),
       // [perturber]
       boolean("perturber", "enabled", false,
               "External point-mass perturber (issue 7; not yet available)."),

@@ -30,6 +30,11 @@ void Simulation::set_drift(std::unique_ptr<DriftModule> module) {
   forces_current_ = false;
 }
 
+void Simulation::set_aggregates(std::shared_ptr<aggregate::Aggregates> module) {
+  aggregates_ = std::move(module);
+  forces_current_ = false;
+}
+
 parallel::Box2 Simulation::domain_box() const {
   if (scene_.has_boundaries())
     return {{-0.5 * scene_.lx, -0.5 * scene_.ly}, {0.5 * scene_.lx, 0.5 * scene_.ly}};
@@ -91,9 +96,11 @@ void Simulation::compute_forces() {
     drift_->inspect(particles_, time(), current_stats_);
   }
   forces_current_ = true;
-  if (forces_.empty()) return;  // no acceleration array at all: a force-free scene pays nothing
-  accelerations_.zero(particles_.size());
-  for (auto& f : forces_) f->add_accelerations(particles_, time(), accelerations_);
+  if (!forces_.empty()) {  // else no acceleration array at all: a force-free scene pays nothing
+    accelerations_.zero(particles_.size());
+    for (auto& f : forces_) f->add_accelerations(particles_, time(), accelerations_);
+  }
+  if (aggregates_) aggregates_->take_loads(particles_, accelerations_);
 }
 
 void Simulation::ensure_forces() {
@@ -104,17 +111,22 @@ StepStats Simulation::advance() {
   StepStats stats;
   ensure_forces();
   opening_kick(particles_, scene_, accelerations_);
+  if (aggregates_) aggregates_->after_opening_kick(particles_, time());
   if (drift_)
     drift_->drift(particles_, time(), scene_.dt, stats);
+  else if (aggregates_)
+    aggregates_->drift(particles_, time(), scene_.dt);
   else
     drift(particles_, scene_.dt);
   ++step_;
   if (scene_.has_boundaries()) stats.wraps = boundary_.wrap(particles_, time());
+  if (aggregates_) aggregates_->after_wrap(time());
   rebalance_if_uneven();  // costs still match the particle order: nothing has moved between ranks
   stats.migrated = parallel::migrate(comm_, domains_, particles_);
   forces_current_ = false;
   compute_forces();
   closing_kick(particles_, scene_, accelerations_);
+  if (aggregates_) aggregates_->after_closing_kick(particles_, accelerations_, time(), stats);
   stats.overlaps = current_stats_.overlaps;
   stats.deepest_overlap = current_stats_.deepest_overlap;
   stats.overlap_volume_fraction = current_stats_.overlap_volume_fraction;

@@ -99,18 +99,103 @@ void write_particles(hid_t file, const ParticleStore& b, std::uint64_t n, std::u
   write_rows(g.get(), "CanonicalMomentumY", n, 1, first, b.momentum_y, xfer);
 }
 
-// Aggregates arrive with issue 5; the group exists with zero rows so readers can rely on it.
-void write_aggregates(hid_t file, hid_t xfer) {
+// The /Aggregates group (DESIGN.md), one row per aggregate, plus each body's members (MemberIDs,
+// body-frame MemberOffsets, NumMembers rows each, in body order), the COM's P_y and the next free
+// id, so that a file read back reproduces the bodies bit for bit. Written by rank 0 (the table is
+// the same on every rank).
+void write_aggregates(hid_t file, const aggregate::AggregateTable* table, bool root, hid_t xfer) {
   auto g = make_group(file, "/Aggregates");
-  const std::vector<double> none;
-  write_rows(g.get(), "AggregateIDs", 0, 1, 0, std::vector<std::int64_t>{}, xfer);
-  write_rows(g.get(), "Mass", 0, 1, 0, none, xfer);
-  write_rows(g.get(), "CentreOfMass", 0, 3, 0, none, xfer);
-  write_rows(g.get(), "Velocity", 0, 3, 0, none, xfer);
-  write_rows(g.get(), "Orientation", 0, 9, 0, none, xfer);
-  write_rows(g.get(), "AngularVelocity", 0, 3, 0, none, xfer);
-  write_rows(g.get(), "PrincipalMoments", 0, 3, 0, none, xfer);
-  write_rows(g.get(), "NumMembers", 0, 1, 0, std::vector<std::int64_t>{}, xfer);
+  std::vector<std::int64_t> ids, counts;
+  std::vector<std::uint64_t> member_ids;
+  std::vector<double> mass, centre, velocity, orientation, spin, moments, momentum_y, offsets;
+  const std::uint64_t n = table ? table->bodies.size() : 0;
+  std::uint64_t members = 0;
+  if (table)
+    for (const aggregate::RigidBody& b : table->bodies) members += b.members.size();
+  if (table && root)
+    for (const aggregate::RigidBody& b : table->bodies) {
+      ids.push_back(b.id);
+      counts.push_back(static_cast<std::int64_t>(b.members.size()));
+      mass.push_back(b.mass);
+      momentum_y.push_back(b.momentum_y);
+      for (int k = 0; k < 3; ++k) {
+        centre.push_back(b.centre[k]);
+        velocity.push_back(b.velocity[k]);
+        spin.push_back(b.spin[k]);
+        moments.push_back(b.moments[k]);
+      }
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) orientation.push_back(b.orientation(r, c));
+      for (const aggregate::Member& m : b.members) {
+        member_ids.push_back(m.id);
+        for (int k = 0; k < 3; ++k) offsets.push_back(m.offset[k]);
+      }
+    }
+  write_rows(g.get(), "AggregateIDs", n, 1, 0, ids, xfer);
+  write_rows(g.get(), "Mass", n, 1, 0, mass, xfer);
+  write_rows(g.get(), "CentreOfMass", n, 3, 0, centre, xfer);
+  write_rows(g.get(), "Velocity", n, 3, 0, velocity, xfer);
+  write_rows(g.get(), "Orientation", n, 9, 0, orientation, xfer);
+  write_rows(g.get(), "AngularVelocity", n, 3, 0, spin, xfer);
+  write_rows(g.get(), "PrincipalMoments", n, 3, 0, moments, xfer);
+  write_rows(g.get(), "NumMembers", n, 1, 0, counts, xfer);
+  write_rows(g.get(), "MomentumY", n, 1, 0, momentum_y, xfer);
+  write_rows(g.get(), "MemberIDs", members, 1, 0, member_ids, xfer);
+  write_rows(g.get(), "MemberOffsets", members, 3, 0, offsets, xfer);
+  write_attribute(g.get(), "NextID", table ? table->next_id : std::int64_t{0});
+}
+
+// Every rank reads the whole (small) table. Files without member data give bodies without
+// members (the run then assembles them from the particles).
+aggregate::AggregateTable read_aggregates(hid_t file, hid_t xfer) {
+  aggregate::AggregateTable t;
+  Hdf5Handle g(H5Gopen2(file, "/Aggregates", H5P_DEFAULT), H5Gclose);
+  const std::uint64_t n = dataset_rows(g.get(), "AggregateIDs");
+  if (H5Aexists(g.get(), "NextID") > 0) t.next_id = read_attribute_int(g.get(), "NextID");
+  if (n == 0) return t;
+  const auto ids = read_rows<std::int64_t>(g.get(), "AggregateIDs", 1, 0, n, xfer);
+  const auto mass = read_rows<double>(g.get(), "Mass", 1, 0, n, xfer);
+  const auto centre = read_rows<double>(g.get(), "CentreOfMass", 3, 0, n, xfer);
+  const auto velocity = read_rows<double>(g.get(), "Velocity", 3, 0, n, xfer);
+  const auto orientation = read_rows<double>(g.get(), "Orientation", 9, 0, n, xfer);
+  const auto spin = read_rows<double>(g.get(), "AngularVelocity", 3, 0, n, xfer);
+  const auto moments = read_rows<double>(g.get(), "PrincipalMoments", 3, 0, n, xfer);
+  const bool full = has_link(g.get(), "MemberIDs") && has_link(g.get(), "NumMembers");
+  std::vector<std::int64_t> counts;
+  std::vector<std::uint64_t> member_ids;
+  std::vector<double> offsets, momentum_y;
+  if (full) {
+    counts = read_rows<std::int64_t>(g.get(), "NumMembers", 1, 0, n, xfer);
+    const std::uint64_t members = dataset_rows(g.get(), "MemberIDs");
+    member_ids = read_rows<std::uint64_t>(g.get(), "MemberIDs", 1, 0, members, xfer);
+    offsets = read_rows<double>(g.get(), "MemberOffsets", 3, 0, members, xfer);
+    if (has_link(g.get(), "MomentumY"))
+      momentum_y = read_rows<double>(g.get(), "MomentumY", 1, 0, n, xfer);
+  }
+  std::size_t next_member = 0;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    aggregate::RigidBody b;
+    b.id = ids[k];
+    b.mass = mass[k];
+    for (int c = 0; c < 3; ++c) {
+      b.centre[c] = centre[3 * k + c];
+      b.velocity[c] = velocity[3 * k + c];
+      b.spin[c] = spin[3 * k + c];
+      b.moments[c] = moments[3 * k + c];
+    }
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) b.orientation(r, c) = orientation[9 * k + 3 * r + c];
+    if (full) {
+      b.momentum_y = momentum_y.empty() ? b.velocity[1] : momentum_y[k];
+      for (std::int64_t m = 0; m < counts[k]; ++m, ++next_member) {
+        const Vec3 offset(offsets[3 * next_member], offsets[3 * next_member + 1],
+                          offsets[3 * next_member + 2]);
+        b.members.push_back({member_ids[next_member], offset, 0.0, 0.0});
+      }
+    }
+    t.bodies.push_back(std::move(b));
+  }
+  return t;
 }
 
 void write_parameters(hid_t file, const config::Params& params) {
@@ -177,7 +262,8 @@ std::vector<double> acceleration_block(const parallel::Communicator& comm,
 void write_state_file(const parallel::Communicator& comm, const std::string& path,
                       const StateHeader& header, const ParticleStore& local,
                       const config::Params& params, const RunProgress* checkpoint,
-                      const ParticleStore::VectorColumns* accelerations) {
+                      const ParticleStore::VectorColumns* accelerations,
+                      const aggregate::AggregateTable* aggregates) {
   silence_hdf5_errors();
   const ParticleStore block = parallel::gather_id_block(comm, local, header.particle_count);
   const std::vector<double> acceleration_rows =
@@ -193,7 +279,7 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
       write_rows(g.get(), "Accelerations", header.particle_count, 3, first, acceleration_rows,
                  xfer);
     }
-    write_aggregates(file, xfer);
+    write_aggregates(file, aggregates, comm.is_root(), xfer);
     write_parameters(file, params);
     write_code(file, comm.size());
     if (checkpoint) write_progress(file, *checkpoint, comm.is_root(), xfer);
@@ -287,6 +373,8 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
                                    " has a non-positive mass or radius");
 
       out.header.particle_count = n;
+      if (has_link(file.get(), "/Aggregates"))
+        out.aggregates = read_aggregates(file.get(), xfer.get());
       if (has_link(file.get(), "/Header")) {
         Hdf5Handle h(H5Gopen2(file.get(), "/Header", H5P_DEFAULT), H5Gclose);
         if (H5Aexists(h.get(), "Time") > 0)

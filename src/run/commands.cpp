@@ -55,6 +55,26 @@ std::string collision_summary(const parallel::Communicator& comm,
   return buffer;
 }
 
+// What the aggregate module did (Perrine (2011) §2.2): bodies now, their outcomes over the run,
+// and the overlaps frozen inside bodies (§2.3.6).
+std::string aggregate_summary(const aggregate::Aggregates& a, std::int64_t steps) {
+  const aggregate::AggregateTotals& t = a.totals();
+  const collide::OverlapStats frozen = a.frozen();
+  char buffer[512];
+  std::snprintf(
+      buffer, sizeof buffer,
+      "aggregates: %zu holding %llu particles; %llu merges, %llu liberations by impact, "
+      "%llu by stress; %llu contact revisions, %llu predicted contacts missed; frozen "
+      "overlaps %llu (deepest %.2g R); %.3f ms/step in the aggregate hooks",
+      a.bodies().size(), static_cast<unsigned long long>(a.member_count()),
+      static_cast<unsigned long long>(t.merges), static_cast<unsigned long long>(t.liberations),
+      static_cast<unsigned long long>(t.stress_liberations),
+      static_cast<unsigned long long>(t.refinements), static_cast<unsigned long long>(t.misses),
+      static_cast<unsigned long long>(frozen.count), frozen.deepest,
+      1e3 * t.seconds / static_cast<double>(std::max<std::int64_t>(steps, 1)));
+  return buffer;
+}
+
 constexpr double never = std::numeric_limits<double>::infinity();
 
 void say(const parallel::Communicator& comm, const std::string& line) {
@@ -102,8 +122,10 @@ class OutputWriter {
     const bool accelerations = params_.boolean("output.accelerations");
     if (accelerations) sim.ensure_forces();  // the initial snapshot comes before any step
     sim.ensure_forces();  // the census of the initial state (no work after a step)
+    const auto table = aggregate_table(sim);
     io::write_state_file(comm_, path, header(sim), sim.particles(), params_, nullptr,
-                         accelerations ? &sim.accelerations().a : nullptr);
+                         accelerations ? &sim.accelerations().a : nullptr,
+                         table ? &*table : nullptr);
     flush_collision_log(sim);
     ++progress.next_snapshot_index;
     last_snapshot_step_ = sim.step();
@@ -117,7 +139,9 @@ class OutputWriter {
     stored.domain_rows = sim.decomposition().to_rows();
     stored.domain_ranks = comm_.size();
     ++stored.next_checkpoint_index;  // the restarted run must not overwrite this checkpoint
-    io::write_state_file(comm_, path, header(sim), sim.particles(), params_, &stored);
+    const auto table = aggregate_table(sim);
+    io::write_state_file(comm_, path, header(sim), sim.particles(), params_, &stored, nullptr,
+                         table ? &*table : nullptr);
     flush_collision_log(sim);
     progress = stored;
     last_checkpoint_step_ = sim.step();
@@ -141,6 +165,10 @@ class OutputWriter {
   std::int64_t last_checkpoint_step() const { return last_checkpoint_step_; }
 
  private:
+  static std::optional<aggregate::AggregateTable> aggregate_table(const Simulation& sim) {
+    if (!sim.aggregates()) return std::nullopt;
+    return sim.aggregates()->table();
+  }
   io::StateHeader header(const Simulation& sim) const {
     io::StateHeader h{sim.time(), sim.step(), sim.particle_count(), scene_.omega,
                       scene_.lx,  scene_.ly,  std::nullopt};
@@ -225,6 +253,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
     if (comm.is_root()) io::prepare_output_directory(dir);
   });
   const bool fresh = !initial.progress;
+  const std::int64_t initial_step = fresh ? 0 : initial.step;
   Simulation sim(scene, comm, std::move(initial.particles), initial.particle_count,
                  fresh ? initial.time : initial.progress->start_time, fresh ? 0 : initial.step);
   if (fresh && scene.has_boundaries()) ShearedBoundary(scene).wrap(sim.particles(), sim.time());
@@ -240,6 +269,20 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
       sim.add_force(std::make_unique<collide::OverlapRepulsion>(
           *collisions, params.real("collisions.repel_factor"), scene.enabled.gravity,
           params.real("gravity.softening")));
+  }
+  std::shared_ptr<aggregate::Aggregates> aggregates;
+  if (scene.enabled.aggregates) {
+    // Members of one aggregate must share a rank (the event drift moves whole bodies); until
+    // aggregates are owned by ranks, they run on one.
+    if (comm.size() > 1)
+      throw config_error(params.origin("aggregates.enabled") +
+                         ": aggregates.enabled = true runs on one rank in this version (members "
+                         "of an aggregate are not yet kept on one rank); run without mpirun or "
+                         "with -np 1");
+    aggregates = std::make_shared<aggregate::Aggregates>(scene, params);
+    aggregates->adopt(sim.particles(), sim.time(), &initial.aggregates);
+    sim.set_aggregates(aggregates);
+    if (collisions) collisions->attach(aggregates);
   }
   // The same rank count continues in the checkpoint's domains, so that forces (which depend on
   // the per-rank trees) continue bit for bit; another rank count starts new domains.
@@ -303,6 +346,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   say(comm, "done: " + timing + "; " + std::to_string(out.progress.next_snapshot_index) +
                 " snapshot(s) in " + dir.string());
   if (collisions) say(comm, collision_summary(comm, collisions->totals()));
+  if (aggregates) say(comm, aggregate_summary(*aggregates, sim.step() - initial_step));
   return 0;
 }
 

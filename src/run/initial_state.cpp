@@ -20,6 +20,7 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
     s.time = f.header.time;
     s.step = f.header.step;
     s.progress = f.progress;
+    s.aggregates = std::move(f.aggregates);
     s.origin = "checkpoint " + checkpoint + " (step " + std::to_string(s.step) + ")";
     return s;
   }
@@ -37,6 +38,7 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
     s.particles = std::move(f.particles);
     s.particle_count = f.header.particle_count;
     s.time = f.header.time;
+    s.aggregates = std::move(f.aggregates);
     if (!f.has_momentum_y || !scene.has_hill_terms()) {
       const double two_omega = scene.has_hill_terms() ? 2 * scene.omega : 0.0;
       auto& p = s.particles;

@@ -38,7 +38,15 @@ Scene Scene::from(const config::Params& p) {
   s.enabled.gravity = p.boolean("gravity.enabled");
 
   s.enabled.collisions = p.boolean("collisions.enabled");
-  reject_unavailable(p, "aggregates.enabled", "issue 5");
+  s.enabled.aggregates = p.boolean("aggregates.enabled");
+  if (s.enabled.aggregates && p.real("aggregates.frag_limit") < p.real("aggregates.merge_limit"))
+    throw config_error(
+        p.origin("aggregates.frag_limit") +
+        ": aggregates.frag_limit = " + std::to_string(p.real("aggregates.frag_limit")) +
+        " is below aggregates.merge_limit = " + std::to_string(p.real("aggregates.merge_limit")) +
+        " (" + p.origin("aggregates.merge_limit") +
+        "); impacts between them would both stick and break: expected frag_limit "
+        ">= merge_limit");
   reject_unavailable(p, "perturber.enabled", "issue 7");
 
   if (p.boolean("output.accelerations") && !s.enabled.gravity)

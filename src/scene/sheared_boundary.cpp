@@ -21,7 +21,8 @@ double box_index(double x, double length) {
 }  // namespace
 
 ShearedBoundary::ShearedBoundary(const Scene& scene)
-    : sheared_(scene.has_hill_terms()),
+    : bounded_(scene.has_boundaries()),
+      sheared_(scene.has_hill_terms()),
       omega_(scene.omega),
       lx_(scene.lx),
       ly_(scene.ly),
@@ -34,6 +35,13 @@ double ShearedBoundary::shear_offset(double time) const {
 
 Vec3 ShearedBoundary::image_offset(int i, int j, double time) const {
   return {i * lx_, j * ly_ - i * shear_offset(time), 0.0};
+}
+
+std::pair<int, int> ShearedBoundary::box_of(const Vec3& position, double time) const {
+  if (!bounded_) return {0, 0};
+  const double kx = box_index(position[0], lx_);
+  const double y = position[1] + (sheared_ ? kx * shear_offset(time) : 0.0);
+  return {static_cast<int>(kx), static_cast<int>(box_index(y, ly_))};
 }
 
 std::size_t ShearedBoundary::wrap(ParticleStore& p, double time) const {

@@ -103,7 +103,12 @@ TEST(Params, ContradictionsAreConfigErrors) {
             }).find("needs both"),
             std::string::npos);
   EXPECT_NE(config_message([] {
-              Scene::from(Params::parse("[aggregates]\nenabled = true\n", "n.toml"));
+              Scene::from(Params::parse(
+                  "[aggregates]\nenabled = true\nmerge_limit = 2\nfrag_limit = 1\n", "n.toml"));
+            }).find("n.toml:4: aggregates.frag_limit = 1.000000 is below aggregates.merge_limit"),
+            std::string::npos);
+  EXPECT_NE(config_message([] {
+              Scene::from(Params::parse("[perturber]\nenabled = true\n", "p.toml"));
             }).find("not available"),
             std::string::npos);
   EXPECT_NE(config_message([] {

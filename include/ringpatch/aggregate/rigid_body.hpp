@@ -14,8 +14,10 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
+#include "ringpatch/collide/overlaps.hpp"
 #include "ringpatch/core/vector.hpp"
 
 namespace ringpatch::aggregate {
@@ -86,5 +88,25 @@ constexpr double touching_tolerance = 1e-2;
 
 std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
                                                            double tolerance = touching_tolerance);
+
+// Calls f(j, k) (j < k) for every pair of members whose centres are closer than
+// (R_j + R_k) * reach_factor, with a hash grid on the body-frame offsets: O(members).
+void for_each_close_pair(const RigidBody& body, double reach_factor,
+                         const std::function<void(std::size_t, std::size_t)>& f);
+
+// Members of one body that overlap (frozen overlaps, Perrine (2011) §2.3.6: they cannot be
+// corrected while the bond holds), deeper than `tolerance` of R_j + R_k.
+collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance);
+
+// What is left when the members `leaving` (indices) are liberated: they go free with the body's
+// rigid motion, the rest falls into its connected groups (two or more members become rigid bodies
+// keeping that motion, single members go free). The largest group keeps the body's id; others
+// take next_id++. Linear and angular momentum are the body's to round-off.
+struct Breakup {
+  std::vector<MemberState> freed;  // the liberated members and the lone ones
+  std::vector<RigidBody> parts;
+};
+Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving, double frame_rate,
+                 std::int64_t& next_id);
 
 }  // namespace ringpatch::aggregate

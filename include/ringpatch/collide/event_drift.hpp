@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "ringpatch/collide/cell_grid.hpp"
+#include "ringpatch/collide/drift_bodies.hpp"
 #include "ringpatch/collide/known_set.hpp"
 #include "ringpatch/collide/overlaps.hpp"
 #include "ringpatch/collide/restitution.hpp"
@@ -29,7 +30,17 @@
 
 namespace ringpatch::collide {
 
-enum class Outcome : std::int32_t { bounce = 0, overlap_bounce = 1, backstep = 2, adjust = 3 };
+// What an event did. With aggregates: merge (the pair stuck), liberation (members freed, then a
+// bounce of free spheres), rigid_bounce (the frictionless impact of two bodies).
+enum class Outcome : std::int32_t {
+  bounce = 0,
+  overlap_bounce = 1,
+  backstep = 2,
+  adjust = 3,
+  merge = 4,
+  liberation = 5,
+  rigid_bounce = 6
+};
 
 // A resolved event: the raw material of the collision log.
 struct CollisionEvent {
@@ -50,6 +61,9 @@ struct DriftSettings {
   OverlapStrategy overlap = OverlapStrategy::repel;
   bool hill = false;  // patch frame: P_y by eq. (2.2) and spins relative to Omega z at contacts
   double omega = 0;
+  // Rigid aggregates (nullptr: none, and the drift is exactly the hard-sphere one). The engine
+  // moves and changes them in place; members' movers must carry body, member and box.
+  DriftBodies* bodies = nullptr;
 };
 
 class EventDrift {
@@ -76,6 +90,8 @@ class EventDrift {
   static constexpr double search_pad = 0.01;
   // Collisions of one pair in one step after which it bounces elastically (inelastic collapse).
   static constexpr std::uint32_t collapse_limit = 32;
+  // Revisions of one predicted contact of a rotating aggregate before it is taken as it is.
+  static constexpr std::uint32_t max_revisions = 8;
 
   // The pairs that overlap at the end of the drift and involve a local mover, each once (every
   // such pair is a candidate: the swept capsules hold the final spheres).
@@ -136,7 +152,14 @@ class EventDrift {
     std::int8_t image_x, image_y;
     std::uint32_t version_a, version_b;
     Outcome kind;
+    std::uint32_t revisions;  // times this contact was predicted again from an exact state
   };
+  // A mover's position, velocity and acceleration at drift time t >= since: straight for free
+  // particles, the second-order expansion (centripetal term of the body's patch spin) for members.
+  struct Motion {
+    Vec3 position, velocity, acceleration;
+  };
+  Motion motion_at(const Mover& m, double t) const;
   struct Later {
     bool operator()(const Pending& x, const Pending& y) const;
   };
@@ -147,14 +170,27 @@ class EventDrift {
   };
 
   void add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy);
-  void search(std::uint32_t mover, double from);
-  void predict(std::uint32_t a, const Partner& p);
+  // `renew`: list the capsule even if the old one holds it (the mover's body changed).
+  void search(std::uint32_t mover, double from, bool renew = false);
+  void predict(std::uint32_t a, const Partner& p, std::uint32_t revisions = 0);
   void resolve(const Pending& e);
+  // Rigid aggregates (drift_bodies.hpp).
+  static bool same_image_of_body(const Mover& a, const Mover& b, int ix, int iy);
+  Vec3 image_at(int ix, int iy, double t) const;
+  void sync_members(std::uint32_t body);
+  void move_to(std::uint32_t mover, double t);
+  double exact_gap(const Pending& e, double t) const;
+  void resolve_with_bodies(const Pending& e);
+  double restitution_of(const Pending& e, double normal_speed);
+  std::vector<std::uint32_t> merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t);
+  std::vector<std::uint32_t> liberate(std::uint32_t mover, double t);
+  void finish_bodies();
   void adjust_overlaps();
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
 
   std::vector<Mover>* movers_ = nullptr;
   const DriftSettings* settings_ = nullptr;
+  DriftBodies* bodies_ = nullptr;
   std::vector<Appearance> appearances_;
   // Appearances of mover m: appearance_list_[appearance_start_[m] .. appearance_start_[m + 1]).
   std::vector<std::uint32_t> appearance_start_, appearance_list_;

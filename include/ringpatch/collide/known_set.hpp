@@ -29,7 +29,15 @@ struct Mover {
   bool local = true;       // owned by this rank (ghosts are copies)
   std::int32_t owner = 0;  // the rank that owns it
   Box3 envelope;           // where it may go during the drift; leaving it asks for a wider search
+  // Members of rigid aggregates (drift_bodies.hpp): the body (index in the drift's DriftBodies),
+  // the member's index in it and the periodic box it sits in relative to the body's COM. A
+  // member's `position` and `velocity` are exact at `since` (its body's time); between events it
+  // moves on a curved path, which `at` only approximates to first order.
+  std::int32_t body = -1, member = -1;
+  std::int8_t box_x = 0, box_y = 0;
+  std::int64_t aggregate = -1;  // AggregateIDs value (-1 free)
 
+  bool is_member() const { return body >= 0; }
   Vec3 at(double t) const { return position + velocity * (t - since); }
 };
 
@@ -59,6 +67,9 @@ struct KnownSetRequest {
   double dt = 0;          // length of the drift (0: particles at rest, for overlap searches)
   double margin = 0;      // envelopes reach this many radii beyond the swept sphere
   bool backward = false;  // envelopes also cover the path over [-dt, 0] (backstep)
+  // Per particle (store order) or empty: how far beyond its straight swept sphere a particle may
+  // stray (members of rotating aggregates move on curved paths).
+  const std::vector<double>* extra_reach = nullptr;
 };
 
 // Collective. This rank's particles as movers (same order), then every other rank's particle one

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ringpatch/aggregate/aggregates.hpp"
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/parallel/communicator.hpp"
@@ -54,6 +55,9 @@ struct StateFile {
   bool has_momentum_y = false;
   std::optional<RunProgress> progress;  // only in checkpoints
   std::string parameter_text;
+  // /Aggregates rows (members' masses and radii are filled from the particles by the reader of
+  // the bodies); empty when the file has none.
+  aggregate::AggregateTable aggregates;
 };
 
 // Collective. Throws Error(io) naming the file; never leaves a partial file at `path`.
@@ -68,7 +72,8 @@ void write_hdf5_atomically(
 void write_state_file(const parallel::Communicator& comm, const std::string& path,
                       const StateHeader& header, const ParticleStore& local,
                       const config::Params& params, const RunProgress* checkpoint = nullptr,
-                      const ParticleStore::VectorColumns* accelerations = nullptr);
+                      const ParticleStore::VectorColumns* accelerations = nullptr,
+                      const aggregate::AggregateTable* aggregates = nullptr);
 
 // Collective. Only Coordinates, Velocities, Masses and Radii are required; particle ids are the
 // row index. Throws Error(no_input) naming the file and what is missing.

@@ -19,6 +19,7 @@ struct InitialState {
   std::int64_t step = 0;
   std::optional<io::RunProgress> progress;  // set when continuing from a checkpoint
   std::string origin;                       // for the log
+  aggregate::AggregateTable aggregates;     // the file's /Aggregates (empty for random starts)
 };
 
 // Collective. `checkpoint` empty: a fresh start from params.

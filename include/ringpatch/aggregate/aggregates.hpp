@@ -1,0 +1,111 @@
+// ringpatch/aggregate/aggregates.hpp — the aggregate module of the step (Perrine (2011) §2.2,
+// §2.3): owns the rigid bodies of a run and plugs them into the leapfrog:
+//   opening kick  -> COM kicked like a particle (same leapfrog code, on a store of COMs), angular
+//                    momentum kicked by half the torque; members take their rigid drift velocities
+//   drift         -> with collisions: the event drift moves and changes the bodies (DriftBodies);
+//                    without: COMs drift straight, Euler's equations turn the bodies
+//   boundaries    -> members wrap as particles (position/velocity "#1"), COMs wrap as points
+//   forces        -> COM acceleration and torque from the members' accelerations (loads.hpp)
+//   closing kick  -> COM and angular momentum kicked; bond stress test (liberation and the
+//                    split into connected groups); members take their rigid velocities, P_y, spin.
+// Torque enters as kicks around a torque-free Euler drift: the rotational analogue of the
+// leapfrog (second order and time-symmetric), where the dissertation passes the torque into its
+// Runge-Kutta; the Runge-Kutta integrates eqs. (2.3), (2.4) either way.
+//
+// Work on an aggregate is proportional to its member count; the per-step passes over all
+// particles are one id -> index table. One rank only for now: members of an aggregate must live
+// on one rank (Scene rejects aggregates on several).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ringpatch/aggregate/loads.hpp"
+#include "ringpatch/aggregate/rigid_body.hpp"
+#include "ringpatch/aggregate/rotation.hpp"
+#include "ringpatch/collide/drift_bodies.hpp"
+#include "ringpatch/collide/known_set.hpp"
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/integrate/drift_module.hpp"
+#include "ringpatch/integrate/leapfrog.hpp"
+#include "ringpatch/scene/scene.hpp"
+#include "ringpatch/scene/sheared_boundary.hpp"
+
+namespace ringpatch::aggregate {
+
+// The /Aggregates rows of a file (DESIGN.md), plus what an exact read-back needs: each body's
+// members (ids) and their body-frame offsets, the COM's P_y, and the next free id.
+struct AggregateTable {
+  std::vector<RigidBody> bodies;
+  std::int64_t next_id = 0;
+};
+
+struct AggregateTotals {
+  std::uint64_t merges = 0, liberations = 0, stress_liberations = 0, refinements = 0, misses = 0;
+  double seconds = 0;
+};
+
+class Aggregates {
+ public:
+  Aggregates(const Scene& scene, const config::Params& params);
+
+  // Bodies from the particles' AggregateIDs: from `stored` when it describes them (exact), else
+  // assembled from the members' positions, velocities and spins. Members are then placed on their
+  // bodies (positions, velocities, spins, P_y).
+  void adopt(ParticleStore& particles, double time, const AggregateTable* stored);
+
+  void after_opening_kick(ParticleStore& particles, double time);
+  // The drift when no collision module runs.
+  void drift(ParticleStore& particles, double time, double dt);
+  // The collision drift's view of the bodies at the start of the drift; attaches members to the
+  // movers (the first movers are the store's particles, in order).
+  collide::DriftBodies begin_drift(std::vector<collide::Mover>& movers, double time, double dt);
+  // How far each particle may stray from its straight drift path (members: 2 |arm| + turn).
+  const std::vector<double>& extra_reach(const ParticleStore& particles, double dt);
+  // Takes back the bodies after the drift and writes the members' aggregate ids.
+  void end_drift(collide::DriftBodies&& result, ParticleStore& particles);
+  void after_wrap(double time);
+  // COM accelerations and torques from the accelerations at the current positions.
+  void take_loads(const ParticleStore& particles, const AccelerationField& accelerations);
+  void after_closing_kick(ParticleStore& particles, const AccelerationField& accelerations,
+                          double time, StepStats& stats);
+
+  const std::vector<RigidBody>& bodies() const { return bodies_; }
+  AggregateTable table() const { return {bodies_, next_id_}; }
+  const AggregateTotals& totals() const { return totals_; }
+  // Members in bodies, and the frozen overlaps inside them (Perrine (2011) §2.3.6).
+  std::uint64_t member_count() const;
+  collide::OverlapStats frozen() const;
+
+ private:
+  void index_particles(const ParticleStore& particles);
+  std::size_t index_of(std::uint64_t id) const { return index_of_id_[id]; }
+  // Members' positions (wrapped, "#1"), velocities (rigid; `drift_velocity` picks the COM's), spin,
+  // P_y and aggregate id from their bodies.
+  void place_members(ParticleStore& particles, double time, bool drifting);
+  // COM store for the leapfrog kernels, and back.
+  ParticleStore centres() const;
+  void take_centres(const ParticleStore& centres);
+  void kick_spins(double h);
+  void stress_test(ParticleStore& particles, const AccelerationField& accelerations, double time);
+
+  Scene scene_;
+  ShearedBoundary boundary_;
+  double frame_rate_;
+  TidalField tides_;
+  Strength strength_;
+  collide::StickingRules rules_;
+  bool refine_, quartic_;
+  std::unique_ptr<RotationIntegrator> rotation_;
+  std::vector<RigidBody> bodies_;
+  std::vector<BodyLoad> loads_;
+  AccelerationField com_accelerations_;
+  std::int64_t next_id_ = 0;
+  std::vector<std::size_t> index_of_id_;
+  std::vector<double> extra_reach_;
+  AggregateTotals totals_;
+};
+
+}  // namespace ringpatch::aggregate

@@ -1,0 +1,57 @@
+// ringpatch/collide/drift_bodies.hpp — the rigid aggregates as the collision drift sees them
+// (Perrine (2011) §2.2, §2.3.5): each body's state at the drift time up to which it has been
+// integrated (bodies are only ever integrated forward, never back-drifted), the movers of its
+// members, and the rules that decide what an impact does (merge, bounce, liberate).
+//
+// Members are movers like free particles (so the search, the images and the events are shared),
+// but their positions come from their body: COM + Lambda offset, minus the offset of the periodic
+// box the member sits in relative to the COM (member box, fixed for the drift). An event on one
+// member moves the whole body to the event time and re-predicts every member's pairs.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ringpatch/aggregate/rigid_body.hpp"
+#include "ringpatch/aggregate/rotation.hpp"
+#include "ringpatch/config/params.hpp"
+
+namespace ringpatch::collide {
+
+// What an impact does (Perrine (2011) §2.2): slower than merge_limit -> the bodies stick; faster
+// than frag_limit -> the impacted member (and the impacting one, if bonded) is liberated and the
+// pair bounces as free spheres; in between -> a frictionless rigid-body bounce.
+struct StickingRules {
+  bool enabled = false;
+  double merge_limit = 0, frag_limit = 0;
+  bool in_escape_speeds = true;  // limits in multiples of the mutual escape speed, else m/s
+  // The limits for a pair of particles: mutual escape speed sqrt(2 G (m1 + m2) / (R1 + R2)).
+  double scale(double m1, double r1, double m2, double r2) const;
+  static StickingRules from(const config::Params& params);
+};
+
+struct DriftBody {
+  aggregate::RigidBody body;  // valid at drift time `since`; centre in the frame of its box (0, 0)
+  double since = 0;
+  std::vector<std::uint32_t> movers;  // mover of member k
+  bool alive = true;
+};
+
+struct DriftBodies {
+  std::vector<DriftBody> bodies;
+  double frame_rate = 0;     // Omega in the patch frame, 0 otherwise
+  double dt = 0;             // length of the drift (for eq. (2.2) of new COMs)
+  std::int64_t next_id = 0;  // the id a new aggregate takes
+  StickingRules rules;
+  bool refine = true;    // iterate predicted contact times on the exact paths (§2.3.6 fn. 5)
+  bool quartic = false;  // full quartic prediction instead of the quadratic
+  aggregate::RotationIntegrator* rotation = nullptr;
+  // Counters of the drift.
+  std::uint64_t merges = 0, liberations = 0, refinements = 0, misses = 0;
+
+  // Integrates body b forward to drift time t: COM on its straight drift path, rotation by
+  // Euler's equations (torque-free: torques are kicks of the step) with the frame turn.
+  void advance(std::uint32_t b, double t);
+};
+
+}  // namespace ringpatch::collide

@@ -1,0 +1,358 @@
+// src/aggregate/aggregates.cpp — the aggregate module in the step (see the header for the
+// pipeline; Perrine (2011) §2.2, §2.3).
+#include "ringpatch/aggregate/aggregates.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "ringpatch/core/error.hpp"
+
+namespace ringpatch::aggregate {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+Aggregates::Aggregates(const Scene& scene, const config::Params& params)
+    : scene_(scene),
+      boundary_(scene),
+      frame_rate_(scene.has_hill_terms() ? scene.omega : 0.0),
+      tides_(scene.has_hill_terms() ? TidalField{scene.omega, scene.omega_z} : TidalField{}),
+      strength_{params.real("aggregates.strength_tensile"),
+                params.real("aggregates.strength_shear"),
+                params.real("aggregates.strength_exponent")},
+      rules_(collide::StickingRules::from(params)),
+      refine_(params.boolean("aggregates.refine_contacts")),
+      quartic_(params.text("aggregates.prediction") == "quartic"),
+      rotation_(
+          std::make_unique<RotationIntegrator>(params.real("aggregates.rotation_tolerance"))) {}
+
+void Aggregates::index_particles(const ParticleStore& p) {
+  std::uint64_t largest = 0;
+  for (std::uint64_t id : p.id) largest = std::max(largest, id);
+  if (index_of_id_.size() <= largest) index_of_id_.resize(largest + 1);
+  for (std::size_t i = 0; i < p.size(); ++i) index_of_id_[p.id[i]] = i;
+}
+
+void Aggregates::adopt(ParticleStore& p, double time, const AggregateTable* stored) {
+  index_particles(p);
+  std::map<std::int64_t, std::vector<std::size_t>> groups;  // id -> particle indices
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.aggregate_id[i] >= 0) groups[p.aggregate_id[i]].push_back(i);
+  std::map<std::int64_t, const RigidBody*> known;
+  if (stored)
+    for (const RigidBody& b : stored->bodies) known[b.id] = &b;
+  bodies_.clear();
+  next_id_ = stored ? stored->next_id : 0;
+  for (auto& [id, members] : groups) {
+    next_id_ = std::max(next_id_, id + 1);
+    std::sort(members.begin(), members.end(),
+              [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+    if (members.size() < 2) {
+      p.aggregate_id[members[0]] = -1;  // a lone particle is free
+      continue;
+    }
+    const auto found = known.find(id);
+    if (found != known.end() && found->second->members.size() == members.size()) {
+      // Exact: offsets, attitude and spin as stored; masses and radii are the particles'.
+      RigidBody b = *found->second;
+      bool same = true;
+      for (Member& m : b.members) {
+        if (m.id >= index_of_id_.size() || p.aggregate_id[index_of(m.id)] != id) {
+          same = false;
+          break;
+        }
+        m.mass = p.mass[index_of(m.id)];
+        m.radius = p.radius[index_of(m.id)];
+        b.enclosing_radius = std::max(b.enclosing_radius, m.offset.norm() + m.radius);
+      }
+      if (same) {
+        bodies_.push_back(std::move(b));
+        continue;
+      }
+    }
+    // Members only (an initial file): unwrap each to the image nearest the first member (the one
+    // guess left, for files that carry no /Aggregates), then assemble.
+    std::vector<MemberState> states;
+    const Vec3 reference = p.position_of(members[0]);
+    for (std::size_t i : members) {
+      Vec3 best = p.position_of(i), velocity = p.velocity_of(i);
+      double best_distance = (best - reference).norm();
+      const int reach = scene_.has_boundaries() ? 1 : 0;
+      for (int bx = -reach; bx <= reach; ++bx)
+        for (int by = -reach; by <= reach; ++by) {
+          const Vec3 image = p.position_of(i) + boundary_.image_offset(bx, by, time);
+          if ((image - reference).norm() < best_distance) {
+            best_distance = (image - reference).norm();
+            best = image;
+            velocity = p.velocity_of(i) + boundary_.image_velocity_shift(bx);
+          }
+        }
+      states.push_back({p.id[i], p.mass[i], p.radius[i], best, velocity,
+                        Vec3(p.spin[0][i], p.spin[1][i], p.spin[2][i])});
+    }
+    RigidBody b = assemble(states, frame_rate_, id);
+    b.momentum_y = b.velocity[1] + 2 * frame_rate_ * b.centre[0];
+    bodies_.push_back(std::move(b));
+  }
+  ParticleStore c = centres();
+  if (scene_.has_boundaries()) boundary_.wrap(c, time);
+  take_centres(c);
+  loads_.assign(bodies_.size(), BodyLoad{});
+  place_members(p, time, false);
+}
+
+ParticleStore Aggregates::centres() const {
+  ParticleStore c;
+  c.resize(bodies_.size());
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const RigidBody& body = bodies_[b];
+    c.id[b] = b;
+    c.aggregate_id[b] = body.id;
+    c.mass[b] = body.mass;
+    c.radius[b] = body.enclosing_radius;
+    for (int k = 0; k < 3; ++k) {
+      c.position[k][b] = body.centre[k];
+      c.velocity[k][b] = body.velocity[k];
+      c.spin[k][b] = 0;
+    }
+    c.momentum_y[b] = body.momentum_y;
+  }
+  return c;
+}
+
+void Aggregates::take_centres(const ParticleStore& c) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    RigidBody& body = bodies_[b];
+    body.centre = c.position_of(b);
+    body.velocity = c.velocity_of(b);
+    body.momentum_y = c.momentum_y[b];
+  }
+}
+
+void Aggregates::place_members(ParticleStore& p, double time, bool drifting) {
+  for (const RigidBody& b : bodies_) {
+    const Vec3 w = b.patch_spin(frame_rate_), spin = b.space_spin();
+    for (std::size_t k = 0; k < b.members.size(); ++k) {
+      const std::size_t i = index_of(b.members[k].id);
+      const Vec3 arm = b.arm(k), unwrapped = b.centre + arm;
+      const auto [bx, by] = boundary_.box_of(unwrapped, time);
+      const Vec3 position = unwrapped - boundary_.image_offset(bx, by, time);
+      const Vec3 velocity = b.velocity + w.cross(arm) - boundary_.image_velocity_shift(bx);
+      for (int c = 0; c < 3; ++c) {
+        p.position[c][i] = position[c];
+        p.velocity[c][i] = velocity[c];
+        p.spin[c][i] = spin[c];
+      }
+      p.aggregate_id[i] = b.id;
+      // At a step boundary the velocity is physical: P_y = v_y + 2 Omega x. During the drift the
+      // members' P_y is not used (their body's is).
+      if (!drifting) p.momentum_y[i] = velocity[1] + 2 * frame_rate_ * position[0];
+    }
+  }
+}
+
+void Aggregates::kick_spins(double h) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    bodies_[b].set_angular_momentum(bodies_[b].angular_momentum() + h * loads_[b].torque);
+}
+
+void Aggregates::after_opening_kick(ParticleStore& p, double time) {
+  if (bodies_.empty()) return;
+  const auto start = std::chrono::steady_clock::now();
+  index_particles(p);
+  ParticleStore c = centres();
+  opening_kick(c, scene_, com_accelerations_);
+  take_centres(c);
+  kick_spins(0.5 * scene_.dt);
+  place_members(p, time, true);
+  totals_.seconds += seconds_since(start);
+}
+
+void Aggregates::drift(ParticleStore& p, double time, double dt) {
+  ringpatch::drift(p, dt);
+  if (bodies_.empty()) return;
+  for (RigidBody& b : bodies_) {
+    b.centre += b.velocity * dt;
+    rotation_->advance(b, dt, Vec3::Zero(), frame_rate_);
+  }
+  place_members(p, time + dt, true);
+}
+
+collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers, double time,
+                                             double dt) {
+  collide::DriftBodies view;
+  view.frame_rate = frame_rate_;
+  view.dt = dt;
+  view.next_id = next_id_;
+  view.rules = rules_;
+  view.refine = refine_;
+  view.quartic = quartic_;
+  view.rotation = rotation_.get();
+  view.bodies.reserve(bodies_.size());
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    collide::DriftBody d;
+    d.body = bodies_[b];
+    const Vec3 w = d.body.patch_spin(frame_rate_);
+    for (std::size_t k = 0; k < d.body.members.size(); ++k) {
+      const std::size_t i = index_of(d.body.members[k].id);
+      collide::Mover& m = movers[i];
+      const Vec3 arm = d.body.arm(k), unwrapped = d.body.centre + arm;
+      const auto [bx, by] = boundary_.box_of(unwrapped, time);
+      m.body = static_cast<std::int32_t>(b);
+      m.member = static_cast<std::int32_t>(k);
+      m.box_x = static_cast<std::int8_t>(bx);
+      m.box_y = static_cast<std::int8_t>(by);
+      m.aggregate = d.body.id;
+      m.position = unwrapped - boundary_.image_offset(bx, by, time);
+      m.velocity = d.body.velocity + w.cross(arm) - boundary_.image_velocity_shift(bx);
+      d.movers.push_back(static_cast<std::uint32_t>(i));
+    }
+    view.bodies.push_back(std::move(d));
+  }
+  return view;
+}
+
+const std::vector<double>& Aggregates::extra_reach(const ParticleStore& p, double dt) {
+  index_particles(p);
+  extra_reach_.assign(p.size(), 0.0);
+  for (const RigidBody& b : bodies_) {
+    const double turn = b.patch_spin(frame_rate_).norm() * dt;
+    for (std::size_t k = 0; k < b.members.size(); ++k)
+      extra_reach_[index_of(b.members[k].id)] = b.arm(k).norm() * (2 + turn);
+  }
+  return extra_reach_;
+}
+
+void Aggregates::end_drift(collide::DriftBodies&& result, ParticleStore& p) {
+  const bool changed = result.merges > 0 || result.liberations > 0;
+  totals_.merges += result.merges;
+  totals_.liberations += result.liberations;
+  totals_.refinements += result.refinements;
+  totals_.misses += result.misses;
+  next_id_ = result.next_id;
+  bodies_.clear();
+  for (collide::DriftBody& d : result.bodies)
+    if (d.alive) bodies_.push_back(std::move(d.body));
+  if (!changed) return;
+  std::fill(p.aggregate_id.begin(), p.aggregate_id.end(), -1);
+  index_particles(p);
+  for (const RigidBody& b : bodies_)
+    for (const Member& m : b.members) p.aggregate_id[index_of(m.id)] = b.id;
+  loads_.assign(bodies_.size(), BodyLoad{});  // filled by take_loads before they are used
+}
+
+void Aggregates::after_wrap(double time) {
+  if (bodies_.empty() || !scene_.has_boundaries()) return;
+  ParticleStore c = centres();
+  boundary_.wrap(c, time);
+  take_centres(c);
+}
+
+void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc) {
+  const auto start = std::chrono::steady_clock::now();
+  index_particles(p);
+  loads_.assign(bodies_.size(), BodyLoad{});
+  com_accelerations_.zero(bodies_.size());
+  std::vector<Vec3> member_acc;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const RigidBody& body = bodies_[b];
+    member_acc.assign(body.members.size(), Vec3::Zero());
+    if (!acc.empty())
+      for (std::size_t k = 0; k < body.members.size(); ++k) {
+        const std::size_t i = index_of(body.members[k].id);
+        member_acc[k] = Vec3(acc.a[0][i], acc.a[1][i], acc.a[2][i]);
+      }
+    loads_[b] = body_load(body, member_acc, tides_);
+    for (int c = 0; c < 3; ++c) com_accelerations_.a[c][b] = loads_[b].acceleration[c];
+  }
+  totals_.seconds += seconds_since(start);
+}
+
+void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, double time) {
+  if (std::isinf(strength_.tensile) && std::isinf(strength_.shear)) return;
+  std::vector<RigidBody> kept;
+  bool changed = false;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const RigidBody& body = bodies_[b];
+    const Vec3 alpha = angular_acceleration(body, loads_[b].torque);
+    std::vector<std::size_t> leaving;
+    for (std::size_t k = 0; k < body.members.size(); ++k) {
+      const std::size_t i = index_of(body.members[k].id);
+      const Vec3 a = acc.empty() ? Vec3::Zero() : Vec3(acc.a[0][i], acc.a[1][i], acc.a[2][i]);
+      if (strength_.fails(body, k, bond_load(body, k, a, loads_[b], alpha, tides_)))
+        leaving.push_back(k);
+    }
+    if (leaving.empty()) {
+      kept.push_back(body);
+      continue;
+    }
+    changed = true;
+    totals_.stress_liberations += leaving.size();
+    Breakup parts = break_up(body, leaving, frame_rate_, next_id_);
+    for (const MemberState& s : parts.freed) {
+      const std::size_t i = index_of(s.id);
+      const auto [bx, by] = boundary_.box_of(s.position, time);
+      const Vec3 position = s.position - boundary_.image_offset(bx, by, time);
+      const Vec3 velocity = s.velocity - boundary_.image_velocity_shift(bx);
+      for (int c = 0; c < 3; ++c) {
+        p.position[c][i] = position[c];
+        p.velocity[c][i] = velocity[c];
+        p.spin[c][i] = s.spin[c];
+      }
+      p.momentum_y[i] = velocity[1] + 2 * frame_rate_ * position[0];
+      p.aggregate_id[i] = -1;
+    }
+    for (RigidBody& part : parts.parts) {
+      part.momentum_y = part.velocity[1] + 2 * frame_rate_ * part.centre[0];
+      kept.push_back(std::move(part));
+    }
+  }
+  if (!changed) return;
+  bodies_ = std::move(kept);
+  ParticleStore c = centres();
+  if (scene_.has_boundaries()) boundary_.wrap(c, time);
+  take_centres(c);
+  take_loads(p, acc);
+}
+
+void Aggregates::after_closing_kick(ParticleStore& p, const AccelerationField& acc, double time,
+                                    StepStats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!bodies_.empty()) {
+    index_particles(p);
+    ParticleStore c = centres();
+    closing_kick(c, scene_, com_accelerations_);
+    take_centres(c);
+    kick_spins(0.5 * scene_.dt);
+    stress_test(p, acc, time);
+    place_members(p, time, false);
+  }
+  stats.aggregates = bodies_.size();
+  totals_.seconds += seconds_since(start);
+}
+
+std::uint64_t Aggregates::member_count() const {
+  std::uint64_t n = 0;
+  for (const RigidBody& b : bodies_) n += b.members.size();
+  return n;
+}
+
+collide::OverlapStats Aggregates::frozen() const {
+  collide::OverlapStats total;
+  for (const RigidBody& b : bodies_) {
+    const collide::OverlapStats s = frozen_overlaps(b, collide::touching_tolerance);
+    total.count += s.count;
+    total.deepest = std::max(total.deepest, s.deepest);
+    total.overlapped_volume += s.overlapped_volume;
+  }
+  return total;
+}
+
+}  // namespace ringpatch::aggregate

@@ -1,0 +1,34 @@
+// src/collide/drift_bodies.cpp — forward integration of aggregates during the drift and the
+// impact rules of Perrine (2011) §2.2.
+#include "ringpatch/collide/drift_bodies.hpp"
+
+#include <cmath>
+
+#include "ringpatch/core/constants.hpp"
+
+namespace ringpatch::collide {
+
+double StickingRules::scale(double m1, double r1, double m2, double r2) const {
+  if (!in_escape_speeds) return 1.0;
+  return std::sqrt(2 * constants::gravitational_constant * (m1 + m2) / (r1 + r2));
+}
+
+StickingRules StickingRules::from(const config::Params& params) {
+  StickingRules r;
+  r.enabled = params.boolean("aggregates.enabled");
+  r.merge_limit = params.real("aggregates.merge_limit");
+  r.frag_limit = params.real("aggregates.frag_limit");
+  r.in_escape_speeds = params.text("aggregates.limit_units") == "v_esc";
+  return r;
+}
+
+void DriftBodies::advance(std::uint32_t b, double t) {
+  DriftBody& d = bodies[b];
+  const double span = t - d.since;
+  if (span <= 0) return;
+  d.body.centre += d.body.velocity * span;
+  rotation->advance(d.body, span, Vec3::Zero(), frame_rate);
+  d.since = t;
+}
+
+}  // namespace ringpatch::collide
