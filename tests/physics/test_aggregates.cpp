@@ -1,0 +1,309 @@
+// tests/physics/test_aggregates.cpp — cohesive rigid aggregates through the whole step
+// (Simulation + Collisions + Aggregates; Perrine (2011) §2.2, §2.3) against answers written down
+// elsewhere:
+//  1. two slow spheres stick: one aggregate, linear and angular momentum of the pair kept;
+//  2. a sphere bouncing off a dumbbell's end with eps_n = 1 keeps energy, momentum and angular
+//     momentum (the rigid-body impulse);
+//  3. a fast impact liberates the struck member; on a line of five the middle one, and the rest
+//     falls into two dumbbells (no holes) — momentum and angular momentum kept throughout;
+//  4. Fig. 2.2: an aggregate straddling the sheared radial boundary moves exactly like the same
+//     aggregate in the middle of the patch, shifted by the uniform shear flow;
+//  5. a dumbbell in the tidal field librates about the radial direction at Omega sqrt(3(B-A)/C).
+// One rank: aggregates are not yet distributed (the module refuses several ranks).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ringpatch/aggregate/aggregates.hpp"
+#include "ringpatch/collide/collisions.hpp"
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/integrate/simulation.hpp"
+
+namespace ringpatch::aggregate {
+namespace {
+
+constexpr double pi = constants::pi;
+constexpr double density = 500;
+
+const parallel::Communicator& world() {
+  static const parallel::Communicator c = parallel::Communicator::world();
+  return c;
+}
+
+ParticleRecord sphere(std::uint64_t id, std::int64_t aggregate, const Vec3& r, const Vec3& v,
+                      double omega = 0, double radius = 1.0) {
+  ParticleRecord p{};
+  p.id = id;
+  p.aggregate_id = aggregate;
+  p.radius = radius;
+  p.mass = 4.0 / 3.0 * pi * density * radius * radius * radius;
+  for (int k = 0; k < 3; ++k) {
+    p.position[k] = r[k];
+    p.velocity[k] = v[k];
+  }
+  p.momentum_y = v[1] + 2 * omega * r[0];
+  return p;
+}
+
+struct BodyRun {
+  Scene scene;
+  std::unique_ptr<Simulation> sim;
+  std::shared_ptr<Aggregates> aggregates;
+};
+
+BodyRun start(const std::string& toml, const ParticleStore& all) {
+  const auto params = config::Params::parse(toml, "test_aggregates");
+  BodyRun run;
+  run.scene = Scene::from(params);
+  run.sim = std::make_unique<Simulation>(run.scene, world(), all, all.size(), 0.0, 0);
+  if (run.scene.has_boundaries()) ShearedBoundary(run.scene).wrap(run.sim->particles(), 0.0);
+  collide::Collisions* collisions = nullptr;
+  if (run.scene.enabled.collisions) {
+    auto module = std::make_unique<collide::Collisions>(run.scene, world(), params);
+    collisions = module.get();
+    run.sim->set_drift(std::move(module));
+  }
+  run.aggregates = std::make_shared<Aggregates>(run.scene, params);
+  run.aggregates->adopt(run.sim->particles(), 0.0, nullptr);
+  run.sim->set_aggregates(run.aggregates);
+  if (collisions) collisions->attach(run.aggregates);
+  run.sim->rebalance();
+  return run;
+}
+
+// Inertial-frame totals of the particles (members carry their rigid velocity and the body spin).
+struct Totals {
+  Vec3 momentum = Vec3::Zero(), angular = Vec3::Zero();
+  double energy = 0;
+};
+Totals totals(const ParticleStore& p) {
+  Totals t;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 r = p.position_of(i), v = p.velocity_of(i);
+    const Vec3 w(p.spin[0][i], p.spin[1][i], p.spin[2][i]);
+    const double own = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
+    t.momentum += p.mass[i] * v;
+    t.angular += p.mass[i] * r.cross(v) + own * w;
+    t.energy += 0.5 * p.mass[i] * v.squaredNorm() + 0.5 * own * w.squaredNorm();
+  }
+  return t;
+}
+
+const char* inertial_toml(double merge, double frag, const char* restitution_extra = "") {
+  static char buffer[512];
+  std::snprintf(buffer, sizeof buffer,
+                "[scene]\nframe = \"inertial\"\n[run]\ndt = 1.0\n[collisions]\nenabled = true\n"
+                "restitution = \"constant\"\neps_n = 1.0\n%s\n[aggregates]\nenabled = true\n"
+                "limit_units = \"m/s\"\nmerge_limit = %.17g\nfrag_limit = %.17g\n"
+                "strength_tensile = inf\nstrength_shear = inf\n",
+                restitution_extra, merge, frag);
+  return buffer;
+}
+
+void expect_conserved(const Totals& before, const Totals& after, bool energy) {
+  EXPECT_LT((after.momentum - before.momentum).norm(), 1e-12 * before.momentum.norm() + 1e-15);
+  EXPECT_LT((after.angular - before.angular).norm(), 1e-12 * before.angular.norm() + 1e-15);
+  if (energy) {
+    EXPECT_NEAR(after.energy / before.energy, 1.0, 1e-12);
+  }
+}
+
+TEST(Aggregates, TwoSlowSpheresStickAndKeepTheirMomenta) {
+  ParticleStore all;
+  all.append(sphere(0, -1, {-2, 0, 0}, {1e-3, 0, 0}));
+  all.append(sphere(1, -1, {2, 0.6, 0}, {-1e-3, 2e-4, 0}));
+  BodyRun run = start(inertial_toml(0.01, 1.0), all);
+  const Totals before = totals(run.sim->particles());
+  for (int s = 0; s < 3000; ++s) run.sim->advance();
+  ASSERT_EQ(run.aggregates->bodies().size(), 1u);
+  const RigidBody& b = run.aggregates->bodies()[0];
+  EXPECT_EQ(b.members.size(), 2u);
+  EXPECT_EQ(run.aggregates->totals().merges, 1u);
+  const Totals after = totals(run.sim->particles());
+  std::printf(
+      "stuck pair: spin %.6e rad/s, |dp| %.1e, |dL| %.1e (relative), members %.9f m "
+      "apart\n",
+      b.space_spin().norm(), (after.momentum - before.momentum).norm() / before.momentum.norm(),
+      (after.angular - before.angular).norm() / before.angular.norm(),
+      (run.sim->particles().position_of(0) - run.sim->particles().position_of(1)).norm());
+  expect_conserved(before, after, false);
+  // Stuck where they touched (to the refinement's tolerance) and rigid since.
+  const ParticleStore& p = run.sim->particles();
+  EXPECT_NEAR((p.position_of(0) - p.position_of(1)).norm(), 2.0, 1e-7);
+  EXPECT_EQ(p.aggregate_id[0], p.aggregate_id[1]);
+  EXPECT_GE(p.aggregate_id[0], 0);
+}
+
+TEST(Aggregates, SphereBouncingOffADumbbellsEndKeepsEnergyAndMomenta) {
+  ParticleStore all;
+  all.append(sphere(0, 7, {-1, 0, 0}, {0, 0, 0}));
+  all.append(sphere(1, 7, {1, 0, 0}, {0, 0, 0}));
+  all.append(sphere(2, -1, {1.3, 6, 0.2}, {0, -2e-3, 0}));  // off-centre on member 1
+  BodyRun run = start(inertial_toml(0.0, 1e9), all);
+  const Totals before = totals(run.sim->particles());
+  for (int s = 0; s < 4000; ++s) run.sim->advance();
+  const Totals after = totals(run.sim->particles());
+  ASSERT_EQ(run.aggregates->bodies().size(), 1u);
+  const RigidBody& b = run.aggregates->bodies()[0];
+  std::printf(
+      "sphere on dumbbell: dumbbell spin %.4e rad/s, COM speed %.4e m/s; energy %.2e, "
+      "|dp| %.1e, |dL| %.1e (relative)\n",
+      b.space_spin().norm(), b.velocity.norm(), after.energy / before.energy - 1,
+      (after.momentum - before.momentum).norm() / before.momentum.norm(),
+      (after.angular - before.angular).norm() / before.angular.norm());
+  EXPECT_GT(b.space_spin().norm(), 1e-5);  // an off-centre hit spins the dumbbell up
+  expect_conserved(before, after, true);
+}
+
+TEST(Aggregates, FastImpactsLiberateMembersAndTheRestSplitsWithoutHoles) {
+  // A line of five, hit on the middle member from +y faster than frag_limit.
+  ParticleStore all;
+  for (int k = 0; k < 5; ++k) all.append(sphere(k, 3, {2.0 * (k - 2), 0, 0}, {0, 0, 0}));
+  all.append(sphere(5, -1, {0, 8, 0}, {0, -0.05, 0}));
+  BodyRun run = start(inertial_toml(1e-3, 0.01), all);
+  const Totals before = totals(run.sim->particles());
+  for (int s = 0; s < 200; ++s) run.sim->advance();
+  const Totals after = totals(run.sim->particles());
+  const ParticleStore& p = run.sim->particles();
+  std::vector<std::int64_t> ids(6);
+  for (std::size_t i = 0; i < p.size(); ++i) ids[p.id[i]] = p.aggregate_id[i];
+  std::printf(
+      "line of five: aggregate ids after the hit %lld %lld %lld %lld %lld | impactor "
+      "%lld; %zu bodies\n",
+      static_cast<long long>(ids[0]), static_cast<long long>(ids[1]),
+      static_cast<long long>(ids[2]), static_cast<long long>(ids[3]),
+      static_cast<long long>(ids[4]), static_cast<long long>(ids[5]),
+      run.aggregates->bodies().size());
+  EXPECT_EQ(ids[2], -1);  // the struck member is free
+  EXPECT_EQ(ids[5], -1);
+  EXPECT_GE(ids[0], 0);
+  EXPECT_EQ(ids[0], ids[1]);  // the two halves are dumbbells of their own
+  EXPECT_GE(ids[3], 0);
+  EXPECT_EQ(ids[3], ids[4]);
+  EXPECT_NE(ids[0], ids[3]);
+  EXPECT_EQ(run.aggregates->bodies().size(), 2u);
+  expect_conserved(before, after, false);
+  // The halves keep the body's rigid motion: at rest, as the line was.
+  for (const RigidBody& b : run.aggregates->bodies()) EXPECT_LT(b.velocity.norm(), 1e-15);
+}
+
+// The patch frame without gravity or collisions: a rigid body under Hill's equations and the
+// planet's tidal torque only.
+const char* patch_toml() {
+  return "[scene]\nframe = \"patch\"\n[patch]\nlx = 60.0\nly = 150.0\n[run]\ndt = 5.0\n"
+         "[aggregates]\nenabled = true\nstrength_tensile = inf\nstrength_shear = inf\n"
+         "rotation_tolerance = 1e-12\n";
+}
+
+TEST(Aggregates, BodyAcrossTheRadialBoundaryMovesLikeOneInTheMiddle) {
+  const auto params = config::Params::parse(patch_toml(), "t");
+  const Scene scene = Scene::from(params);
+  const double omega = scene.omega, lx = scene.lx, X = 0.5 * lx - 0.4;
+  // The same three-member body (with its own epicycle and spin), centred at x = 0 and at
+  // x = X, where its members straddle x = +lx/2 and move with the local shear.
+  const Vec3 offsets[] = {{-1.0, -0.5, 0}, {1.0, -0.5, 0}, {0.0, 1.2, 0.3}};
+  auto body_at = [&](double x0) {
+    ParticleStore all;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 r = Vec3(x0, 0, 0) + offsets[k];
+      // Peculiar velocity (epicycle) + slow spin about z + the shear at the member's x.
+      const Vec3 v(2e-3 - 3e-4 * offsets[k][1], -1.5 * omega * r[0] + 3e-4 * offsets[k][0], 1e-4);
+      all.append(sphere(k, 0, r, v, omega));
+    }
+    return start(patch_toml(), all);
+  };
+  BodyRun middle = body_at(0.0), edge = body_at(X);
+  {
+    const RigidBody &a = middle.aggregates->bodies().at(0), &b = edge.aggregates->bodies().at(0);
+    EXPECT_LT((a.moments - b.moments).norm(), 1e-12 * a.moments.norm());
+    EXPECT_LT((a.space_spin() - b.space_spin()).norm(), 1e-15);
+  }
+  const ShearedBoundary boundary(scene);
+  double worst_position = 0, worst_attitude = 0;
+  int straddling = 0;
+  for (int s = 1; s <= 10000; ++s) {  // ~1 orbit
+    middle.sim->advance();
+    edge.sim->advance();
+    const double t = middle.sim->time();
+    const RigidBody &a = middle.aggregates->bodies().at(0), &b = edge.aggregates->bodies().at(0);
+    // Hill's equations are invariant under the uniform shear flow (x + X, y - (3/2) Omega X t).
+    Vec3 d = b.centre - a.centre - Vec3(X, -1.5 * omega * X * t, 0);
+    const auto [i, j] = boundary.box_of(d, t);
+    d -= boundary.image_offset(i, j, t);
+    worst_position = std::max(worst_position, d.norm());
+    for (std::size_t k = 0; k < 3; ++k)  // members' arms (sign conventions of Lambda aside)
+      worst_attitude = std::max(worst_attitude, (b.arm(k) - a.arm(k)).norm());
+    const ParticleStore& p = edge.sim->particles();
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      lo = std::min(lo, p.position[0][k]);
+      hi = std::max(hi, p.position[0][k]);
+    }
+    if (hi - lo > 0.5 * lx) ++straddling;  // members on both sides of the boundary
+  }
+  std::printf(
+      "Fig. 2.2: COM difference from the shear flow %.2e m, member arms differ by %.2e m over "
+      "an orbit; the body straddled the radial boundary in %d of 10000 steps\n",
+      worst_position, worst_attitude, straddling);
+  EXPECT_GT(straddling, 100);
+  EXPECT_LT(worst_position, 1e-8);
+  EXPECT_LT(worst_attitude, 1e-9);
+}
+
+TEST(Aggregates, DumbbellLibratesInTheTidalFieldThroughTheStep) {
+  const auto params = config::Params::parse(patch_toml(), "t");
+  const Scene scene = Scene::from(params);
+  const double omega = scene.omega, phi0 = 0.01;
+  // A planar body (three in a line, one on the side) turned so that its long principal axis is
+  // phi0 from radial; at rest in the patch, i.e. co-rotating (inertial spin Omega z).
+  std::vector<MemberState> shape;
+  const Vec3 body_frame[] = {{-2, 0, 0}, {0, 0, 0}, {2, 0, 0}, {0.5, 1.9, 0}};
+  for (int k = 0; k < 4; ++k)
+    shape.push_back(
+        {static_cast<std::uint64_t>(k), 1.0, 1.0, body_frame[k], Vec3::Zero(), Vec3::Zero()});
+  const RigidBody reference = assemble(shape, 0.0, 0);
+  const double long_axis = std::atan2(reference.orientation(1, 0), reference.orientation(0, 0));
+  const Eigen::AngleAxisd turn(phi0 - long_axis, Vec3::UnitZ());
+  ParticleStore all;
+  for (int k = 0; k < 4; ++k) {
+    ParticleRecord member =
+        sphere(k, 0, turn * (body_frame[k] - reference.centre), Vec3::Zero(), omega);
+    member.spin[2] = omega;  // the spheres co-rotate too (spins are inertial)
+    all.append(member);
+  }
+  BodyRun run = start(patch_toml(), all);
+  const RigidBody& b0 = run.aggregates->bodies().at(0);
+  const double A = b0.moments[0], B = b0.moments[1], C = b0.moments[2];
+  const double expected = omega * std::sqrt(3 * (B - A) / C);
+  auto angle = [&] {
+    const Mat3& o = run.aggregates->bodies().at(0).orientation;
+    return std::atan2(o(1, 0), o(0, 0));
+  };
+  // The equilibrium is the long axis (axis 1) radial; the start is the body's own attitude.
+  const double start_angle = std::remainder(angle(), pi);
+  double previous = std::remainder(angle(), pi), t = 0;
+  std::vector<double> crossings;
+  while (crossings.size() < 7 && t < 1e7) {
+    run.sim->advance();
+    t = run.sim->time();
+    const double now = std::remainder(angle(), pi);
+    if ((previous > 0) != (now > 0) && std::abs(now - previous) < 1)
+      crossings.push_back(t - scene.dt * now / (now - previous));
+    previous = now;
+  }
+  ASSERT_EQ(crossings.size(), 7u);
+  const double measured = 3 * 2 * pi / (crossings[6] - crossings[0]);
+  const double amplitude = std::abs(start_angle);
+  const double finite = expected * (1 - amplitude * amplitude / 4);
+  std::printf("libration through the step: %.6e vs %.6e rad/s (amplitude %.4f rad; %.2e)\n",
+              measured, finite, amplitude, measured / finite - 1);
+  EXPECT_NEAR(measured / finite, 1.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace ringpatch::aggregate
