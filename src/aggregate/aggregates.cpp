@@ -220,12 +220,15 @@ collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers
 }
 
 const std::vector<double>& Aggregates::extra_reach(const ParticleStore& p, double dt) {
+  // A member leaves its straight drift path (at its own rigid velocity) by the turn of its arm
+  // twice over: once as DriftBodies::stray, once for its rotational velocity (3 turns, at most
+  // across the arm's sphere and back).
   index_particles(p);
   extra_reach_.assign(p.size(), 0.0);
   for (const RigidBody& b : bodies_) {
-    const double turn = b.patch_spin(frame_rate_).norm() * dt;
+    const double turn = 1.5 * b.patch_spin(frame_rate_).norm() * dt;
     for (std::size_t k = 0; k < b.members.size(); ++k)
-      extra_reach_[index_of(b.members[k].id)] = b.arm(k).norm() * (2 + turn);
+      extra_reach_[index_of(b.members[k].id)] = b.arm(k).norm() * std::min(3.0, 2 * turn);
   }
   return extra_reach_;
 }

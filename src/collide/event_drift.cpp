@@ -96,15 +96,13 @@ EventDrift::Capsule EventDrift::capsule_of(const Appearance& a, double from, dou
   const double dt = settings_->dt;
   const Vec3 offset = g.offset(a.image_x, a.image_y), shift = g.velocity_shift(a.image_x);
   if (m.is_member()) {
-    // A member stays within |arm| of its body's COM, which moves straight: the COM's path in
-    // the member's box, grown by the arm, holds the member's curved path whatever the rotation.
+    // A member moves with its body's COM and turns about it: the straight line at the COM's
+    // velocity from where it is now, grown by how far the turn can take it (DriftBodies::stray).
     const DriftBody& d = bodies_->bodies[static_cast<std::size_t>(m.body)];
-    auto com = [&](double t) -> Vec3 {
-      return d.body.centre + d.body.velocity * (t - d.since) - image_at(m.box_x, m.box_y, t) +
-             offset + shift * t;
-    };
-    return {com(from), com(dt),
-            d.body.arm(static_cast<std::size_t>(m.member)).norm() + m.radius + pad};
+    const Vec3 start = m.position + offset + shift * from;
+    const Vec3 velocity = d.body.velocity - g.velocity_shift(m.box_x) + shift;
+    return {start, start + velocity * (dt - from),
+            m.radius + bodies_->stray(d, static_cast<std::size_t>(m.member), from) + pad};
   }
   return {m.at(from) + offset + shift * from, m.at(dt) + offset + shift * dt, m.radius + pad};
 }
@@ -637,16 +635,13 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
                                                    s.dt, s.omega)
                           : m.velocity[1];
     if (m.local) {
-      const double stray = m.is_member() ? 2 * bodies.bodies[static_cast<std::size_t>(m.body)]
-                                                   .body.arm(static_cast<std::size_t>(m.member))
-                                                   .norm()
-                                         : 0.0;
-      const Vec3 end =
-          m.is_member()
-              ? Vec3(m.position + (bodies.bodies[static_cast<std::size_t>(m.body)].body.velocity -
-                                   settings_->images.velocity_shift(m.box_x)) *
-                                      (s.dt - t))
-              : m.at(s.dt);
+      double stray = 0;
+      Vec3 end = m.at(s.dt);
+      if (m.is_member()) {
+        const DriftBody& d = bodies.bodies[static_cast<std::size_t>(m.body)];
+        stray = bodies.stray(d, static_cast<std::size_t>(m.member), t);
+        end = m.position + (d.body.velocity - s.images.velocity_shift(m.box_x)) * (s.dt - t);
+      }
       if (!m.envelope.contains(Box3::swept(m.position, end, m.radius + stray)))
         envelope_exceeded_ = true;
     }

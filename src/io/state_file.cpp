@@ -99,10 +99,10 @@ void write_particles(hid_t file, const ParticleStore& b, std::uint64_t n, std::u
   write_rows(g.get(), "CanonicalMomentumY", n, 1, first, b.momentum_y, xfer);
 }
 
-// The /Aggregates group (DESIGN.md), one row per aggregate, plus each body's members (MemberIDs,
-// body-frame MemberOffsets, NumMembers rows each, in body order), the COM's P_y and the next free
-// id, so that a file read back reproduces the bodies bit for bit. Written by rank 0 (the table is
-// the same on every rank).
+// The /Aggregates group (DESIGN.md), one row per aggregate, plus the COM's P_y (MomentumY), the
+// next free id (attribute NextID) and each body's members in /Aggregates/Members (ParticleIDs and
+// body-frame Offsets, NumMembers rows per body, in body order), so that a file read back reproduces
+// the bodies bit for bit. Written by rank 0 (the table is the same on every rank).
 void write_aggregates(hid_t file, const aggregate::AggregateTable* table, bool root, hid_t xfer) {
   auto g = make_group(file, "/Aggregates");
   std::vector<std::int64_t> ids, counts;
@@ -140,9 +140,10 @@ void write_aggregates(hid_t file, const aggregate::AggregateTable* table, bool r
   write_rows(g.get(), "PrincipalMoments", n, 3, 0, moments, xfer);
   write_rows(g.get(), "NumMembers", n, 1, 0, counts, xfer);
   write_rows(g.get(), "MomentumY", n, 1, 0, momentum_y, xfer);
-  write_rows(g.get(), "MemberIDs", members, 1, 0, member_ids, xfer);
-  write_rows(g.get(), "MemberOffsets", members, 3, 0, offsets, xfer);
   write_attribute(g.get(), "NextID", table ? table->next_id : std::int64_t{0});
+  auto m = make_group(file, "/Aggregates/Members");
+  write_rows(m.get(), "ParticleIDs", members, 1, 0, member_ids, xfer);
+  write_rows(m.get(), "Offsets", members, 3, 0, offsets, xfer);
 }
 
 // Every rank reads the whole (small) table. Files without member data give bodies without
@@ -160,15 +161,16 @@ aggregate::AggregateTable read_aggregates(hid_t file, hid_t xfer) {
   const auto orientation = read_rows<double>(g.get(), "Orientation", 9, 0, n, xfer);
   const auto spin = read_rows<double>(g.get(), "AngularVelocity", 3, 0, n, xfer);
   const auto moments = read_rows<double>(g.get(), "PrincipalMoments", 3, 0, n, xfer);
-  const bool full = has_link(g.get(), "MemberIDs") && has_link(g.get(), "NumMembers");
+  const bool full = has_link(g.get(), "Members") && has_link(g.get(), "NumMembers");
   std::vector<std::int64_t> counts;
   std::vector<std::uint64_t> member_ids;
   std::vector<double> offsets, momentum_y;
   if (full) {
     counts = read_rows<std::int64_t>(g.get(), "NumMembers", 1, 0, n, xfer);
-    const std::uint64_t members = dataset_rows(g.get(), "MemberIDs");
-    member_ids = read_rows<std::uint64_t>(g.get(), "MemberIDs", 1, 0, members, xfer);
-    offsets = read_rows<double>(g.get(), "MemberOffsets", 3, 0, members, xfer);
+    Hdf5Handle m(H5Gopen2(g.get(), "Members", H5P_DEFAULT), H5Gclose);
+    const std::uint64_t members = dataset_rows(m.get(), "ParticleIDs");
+    member_ids = read_rows<std::uint64_t>(m.get(), "ParticleIDs", 1, 0, members, xfer);
+    offsets = read_rows<double>(m.get(), "Offsets", 3, 0, members, xfer);
     if (has_link(g.get(), "MomentumY"))
       momentum_y = read_rows<double>(g.get(), "MomentumY", 1, 0, n, xfer);
   }

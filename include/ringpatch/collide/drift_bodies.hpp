@@ -9,6 +9,7 @@
 // member moves the whole body to the event time and re-predicts every member's pairs.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +49,15 @@ struct DriftBodies {
   aggregate::RotationIntegrator* rotation = nullptr;
   // Counters of the drift.
   std::uint64_t merges = 0, liberations = 0, refinements = 0, misses = 0;
+
+  // How far member k of body b may stray, between drift time `from` (its body's time) and the end
+  // of the drift, from the straight line through its position at the COM's velocity: its arm
+  // turns by at most |patch spin| (dt - from) (with half again for nutation and torque-free
+  // changes of the spin), and never further than across the arm's sphere.
+  double stray(const DriftBody& d, std::size_t member, double from) const {
+    const double turn = 1.5 * d.body.patch_spin(frame_rate).norm() * (dt - from);
+    return d.body.arm(member).norm() * std::min(2.0, turn);
+  }
 
   // Integrates body b forward to drift time t: COM on its straight drift path, rotation by
   // Euler's equations (torque-free: torques are kicks of the step) with the frame turn.

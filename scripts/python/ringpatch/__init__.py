@@ -2,16 +2,18 @@
 
 Owns only the public names; each concept lives in its own module:
 snapshot (one file), series (a run directory), collisions (the collision log), colours,
-plot (face-on view),
+plot (face-on view), population (aggregate census per snapshot),
 __main__ (the `python -m ringpatch` command line).
 """
 from .collisions import collision_log
 from .colours import FREE_COLOUR, aggregate_colours, particle_colours
 from .plot import draw_face_on, plot_face_on
+from .population import census, plot_population, population_series
 from .series import last_snapshot, series, snapshot_paths
 from .snapshot import Snapshot, load, read_header
 
 __all__ = [
-    "FREE_COLOUR", "Snapshot", "aggregate_colours", "collision_log", "draw_face_on", "last_snapshot", "load",
-    "particle_colours", "plot_face_on", "read_header", "series", "snapshot_paths",
+    "FREE_COLOUR", "Snapshot", "aggregate_colours", "census", "collision_log", "draw_face_on", "last_snapshot",
+    "load", "particle_colours", "plot_face_on", "plot_population", "population_series", "read_header", "series",
+    "snapshot_paths",
 ]

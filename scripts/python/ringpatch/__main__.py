@@ -1,4 +1,4 @@
-"""Command line for shell scripts: `python -m ringpatch face-on|summary ...`.
+"""Command line for shell scripts: `python -m ringpatch face-on|summary|population ...`.
 
 Owns argument parsing and exit codes only; the work is done by the library.
 Exit codes follow the ringpatch executable (DESIGN.md, sysexits): 0 done,
@@ -13,6 +13,7 @@ from typing import List, Optional
 import numpy as np
 
 from .plot import plot_face_on
+from .population import plot_population, population_series
 from .series import snapshot_paths
 from .snapshot import GADGET_TYPE, load, orbits, read_header
 
@@ -55,6 +56,25 @@ def _summary(args: argparse.Namespace) -> int:
     return 0
 
 
+def _population(args: argparse.Namespace) -> int:
+    try:
+        s = population_series(args.run_dir)
+    except (OSError, ValueError) as error:
+        print(f"ringpatch population: {error}", file=sys.stderr)
+        return EX_NOINPUT
+    print("# orbits free_percent n_aggregates largest_members largest_radius_m")
+    for k in range(len(s["orbits"])):
+        print(f"{s['orbits'][k]:10.4f} {s['free_percent'][k]:8.2f} {int(s['n_aggregates'][k]):8d} "
+              f"{int(s['largest_members'][k]):6d} {s['largest_radius'][k]:8.3f}")
+    if args.png:
+        try:
+            plot_population(args.run_dir, args.png)
+        except OSError as error:
+            print(f"ringpatch population: cannot write {args.png}: {error}", file=sys.stderr)
+            return EX_IOERR
+    return 0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = _Parser(prog="python -m ringpatch", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -67,6 +87,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         "summary", help="one line per snapshot of a run: index, time in orbits, N")
     summary.add_argument("run_dir")
     summary.set_defaults(run=_summary)
+    population = commands.add_parser(
+        "population", help="free %%, aggregates and largest aggregate per snapshot of a run")
+    population.add_argument("run_dir")
+    population.add_argument("--png", help="also plot them against time")
+    population.set_defaults(run=_population)
     args = parser.parse_args(argv)
     return args.run(args)
 

@@ -1,0 +1,85 @@
+"""Aggregate populations over a run (Perrine 2011 §3.2, Fig. 3.3 in its simplest form).
+
+Owns the per-snapshot census of bonded aggregates read from AggregateIDs — fraction of free
+particles, number of aggregates (dumbbells included) and the largest aggregate — and its plot
+against time. The full analysis of issue 6 (size distributions, optical depth, ...) builds on it.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Dict, List, Union
+
+import numpy as np
+
+from .series import snapshot_paths
+from .snapshot import Snapshot, load
+
+PathLike = Union[str, Path]
+
+
+def census(snapshot: Snapshot) -> Dict[str, float]:
+    """Free percentage, aggregate count and the largest aggregate of one snapshot.
+
+    The largest aggregate is the one with the most members; its size is also given as the radius
+    of a sphere of the members' total volume, (sum R_i^3)^(1/3).
+    """
+    ids = snapshot.aggregate_ids
+    bonded = ids[ids >= 0]
+    labels, counts = np.unique(bonded, return_counts=True)
+    largest_members, largest_radius = 0, 0.0
+    if labels.size:
+        k = int(np.argmax(counts))
+        largest_members = int(counts[k])
+        radii = snapshot.radii[ids == labels[k]]
+        largest_radius = float(np.cbrt(np.sum(radii ** 3)))
+    return {
+        "time": snapshot.time,
+        "orbits": snapshot.orbits,
+        "free_percent": 100.0 * float(np.sum(ids < 0)) / max(snapshot.n, 1),
+        "n_aggregates": int(labels.size),
+        "largest_members": largest_members,
+        "largest_radius": largest_radius,
+    }
+
+
+def population_series(run_dir: PathLike) -> Dict[str, np.ndarray]:
+    """census() of every snapshot of a run directory, as columns in snapshot order."""
+    rows: List[Dict[str, float]] = [census(load(path)) for _, path in snapshot_paths(run_dir)]
+    if not rows:
+        raise FileNotFoundError(f"no snapshot_NNNNN.h5 files in {run_dir}")
+    return {key: np.array([row[key] for row in rows]) for key in rows[0]}
+
+
+def plot_population(run_dir: PathLike, png_path: PathLike, *, dpi: int = 120) -> None:
+    """Free %, number of aggregates and largest aggregate versus orbits; written atomically."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    s = population_series(run_dir)
+    fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True)
+    axes[0].plot(s["orbits"], s["free_percent"], "k-")
+    axes[0].set_ylabel("free particles (%)")
+    axes[1].plot(s["orbits"], s["n_aggregates"], "k-")
+    axes[1].set_ylabel("aggregates")
+    axes[2].plot(s["orbits"], s["largest_members"], "k-", label="members")
+    axes[2].set_ylabel("largest (members)")
+    twin = axes[2].twinx()
+    twin.plot(s["orbits"], s["largest_radius"], "r--", label="(sum R^3)^(1/3)")
+    twin.set_ylabel("largest radius (m)", color="r")
+    axes[2].set_xlabel("time (orbits)")
+    fig.suptitle(str(run_dir))
+    fig.tight_layout()
+    png_path = Path(png_path)
+    handle, temporary = tempfile.mkstemp(suffix=".png", dir=png_path.parent or ".")
+    os.close(handle)
+    try:
+        fig.savefig(temporary, dpi=dpi)
+        os.replace(temporary, png_path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    finally:
+        plt.close(fig)

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# scripts/validation/aggregates.sh — the issue-5 science checks of cohesive aggregates (ctest label
+# `validation`; not part of CI: the A-ring run takes ~40 minutes on 2 cores):
+#  1. Perrine (2011) Fig. 2.1: 200 particles of 1 m with merging and fragmentation (params/fig2_1);
+#  2. the fiducial A-ring run (params/a_ring_aggregates.toml: merge 0.5 v_esc, frag 1 v_esc,
+#     100 Pa, Sigma 500 kg/m^2, a = 136,530 km, 2 x 5 critical wavelengths, 3 orbits): free
+#     fraction, number of aggregates and largest aggregate versus time, plotted;
+#  3. the cost of the aggregate machinery: the same scene with and without aggregates
+#     (ORBITS_COST orbits each, one after the other), particle-steps per second of both;
+#  4. overlaps with and without the refinement of predicted contact times
+#     (aggregates.refine_contacts), on the same scene.
+# Environment: OUT (default out/validation/aggregates), ORBITS (3), ORBITS_COST (0.1), PYTHON
+# (default .venv/bin/python, made by scripts/setup.sh).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$root"
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
+bash scripts/build.sh release > /dev/null
+exe=build/release/bin/ringpatch
+python=${PYTHON:-.venv/bin/python}
+out=${OUT:-out/validation/aggregates}
+mkdir -p "$out"
+export PYTHONPATH="$root/scripts/python${PYTHONPATH:+:$PYTHONPATH}"
+
+echo "== 1. Fig. 2.1: 200 particles"
+"$exe" run params/fig2_1.toml --output "$out/fig2_1" | tail -3
+"$python" -m ringpatch population "$out/fig2_1" --png "$out/fig2_1_population.png" | tail -4
+"$python" -m ringpatch face-on "$(ls "$out"/fig2_1/snapshot_*.h5 | tail -1)" "$out/fig2_1_face_on.png"
+
+echo "== 2. fiducial A ring, ${ORBITS:-3} orbits"
+"$exe" run params/a_ring_aggregates.toml --output "$out/a_ring" --set "run.orbits=${ORBITS:-3}" \
+  | grep -E "^(step .*000/|done|collisions|aggregates)"
+"$python" -m ringpatch population "$out/a_ring" --png "$out/a_ring_population.png"
+
+echo "== 3. cost with and without aggregates (${ORBITS_COST:-0.1} orbits each)"
+for enabled in true false; do
+  echo "aggregates.enabled = $enabled"
+  "$exe" run params/a_ring_aggregates.toml --output "$out/cost_$enabled" \
+    --set "run.orbits=${ORBITS_COST:-0.1}" --set "aggregates.enabled=$enabled" \
+    --set output.snapshot_every=0 | grep -E "^(done|collisions|aggregates)"
+done
+
+echo "== 4. overlaps with and without contact refinement (${ORBITS_COST:-0.1} orbits each)"
+for refine in true false; do
+  echo "aggregates.refine_contacts = $refine"
+  "$exe" run params/a_ring_aggregates.toml --output "$out/refine_$refine" \
+    --set "run.orbits=${ORBITS_COST:-0.1}" --set "aggregates.refine_contacts=$refine" \
+    --set output.snapshot_every=0 --set output.log_every=100 \
+    | awk '/^step/ {n++; o += $(NF-5) + 0} /^(done|aggregates)/ {print} END {printf "mean overlaps at the logged steps: %.2f (%d lines)\n", o / n, n}'
+done
