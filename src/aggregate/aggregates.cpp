@@ -77,25 +77,50 @@ void Aggregates::adopt(ParticleStore& p, double time, const AggregateTable* stor
         continue;
       }
     }
-    // Members only (an initial file): unwrap each to the image nearest the first member (the one
-    // guess left, for files that carry no /Aggregates), then assemble.
+    // Members only (an initial file without /Aggregates members): unwrap along contacts — each
+    // member at the image of it that touches a member already placed, starting from the first
+    // (members of an aggregate touch, and a contact is far shorter than the patch); a member
+    // touching none goes to its image nearest the first.
+    const int reach = scene_.has_boundaries() ? 1 : 0;
     std::vector<MemberState> states;
-    const Vec3 reference = p.position_of(members[0]);
-    for (std::size_t i : members) {
-      Vec3 best = p.position_of(i), velocity = p.velocity_of(i);
-      double best_distance = (best - reference).norm();
-      const int reach = scene_.has_boundaries() ? 1 : 0;
+    std::vector<bool> placed(members.size(), false);
+    auto image_of = [&](std::size_t k, int bx, int by) {
+      const std::size_t i = members[k];
+      return MemberState{p.id[i],
+                         p.mass[i],
+                         p.radius[i],
+                         p.position_of(i) + boundary_.image_offset(bx, by, time),
+                         p.velocity_of(i) + boundary_.image_velocity_shift(bx),
+                         Vec3(p.spin[0][i], p.spin[1][i], p.spin[2][i])};
+    };
+    auto nearest_image = [&](std::size_t k, const Vec3& to) {
+      MemberState best = image_of(k, 0, 0);
       for (int bx = -reach; bx <= reach; ++bx)
         for (int by = -reach; by <= reach; ++by) {
-          const Vec3 image = p.position_of(i) + boundary_.image_offset(bx, by, time);
-          if ((image - reference).norm() < best_distance) {
-            best_distance = (image - reference).norm();
-            best = image;
-            velocity = p.velocity_of(i) + boundary_.image_velocity_shift(bx);
-          }
+          const MemberState s = image_of(k, bx, by);
+          if ((s.position - to).norm() < (best.position - to).norm()) best = s;
         }
-      states.push_back({p.id[i], p.mass[i], p.radius[i], best, velocity,
-                        Vec3(p.spin[0][i], p.spin[1][i], p.spin[2][i])});
+      return best;
+    };
+    states.push_back(image_of(0, 0, 0));
+    placed[0] = true;
+    for (std::size_t next = 0; next < states.size(); ++next) {
+      for (std::size_t k = 0; k < members.size(); ++k) {
+        if (placed[k]) continue;
+        const MemberState s = nearest_image(k, states[next].position);
+        const double contact = (s.radius + states[next].radius) * (1 + touching_tolerance);
+        if ((s.position - states[next].position).norm() <= contact) {
+          states.push_back(s);
+          placed[k] = true;
+        }
+      }
+      if (next + 1 == states.size())
+        for (std::size_t k = 0; k < members.size(); ++k)
+          if (!placed[k]) {
+            states.push_back(nearest_image(k, states[0].position));
+            placed[k] = true;
+            break;
+          }
     }
     RigidBody b = assemble(states, frame_rate_, id);
     b.momentum_y = b.velocity[1] + 2 * frame_rate_ * b.centre[0];
@@ -158,7 +183,15 @@ void Aggregates::place_members(ParticleStore& p, double time, bool drifting) {
   }
 }
 
-void Aggregates::kick_spins(double h) {
+void Aggregates::kick(bool opening) {
+  // The COMs through the particles' own leapfrog kernels, then half the torque on L.
+  ParticleStore c = centres();
+  if (opening)
+    opening_kick(c, scene_, com_accelerations_);
+  else
+    closing_kick(c, scene_, com_accelerations_);
+  take_centres(c);
+  const double h = 0.5 * scene_.dt;
   for (std::size_t b = 0; b < bodies_.size(); ++b)
     bodies_[b].set_angular_momentum(bodies_[b].angular_momentum() + h * loads_[b].torque);
 }
@@ -167,10 +200,7 @@ void Aggregates::after_opening_kick(ParticleStore& p, double time) {
   if (bodies_.empty()) return;
   const auto start = std::chrono::steady_clock::now();
   index_particles(p);
-  ParticleStore c = centres();
-  opening_kick(c, scene_, com_accelerations_);
-  take_centres(c);
-  kick_spins(0.5 * scene_.dt);
+  kick(true);
   place_members(p, time, true);
   totals_.seconds += seconds_since(start);
 }
@@ -330,10 +360,7 @@ void Aggregates::after_closing_kick(ParticleStore& p, const AccelerationField& a
   const auto start = std::chrono::steady_clock::now();
   if (!bodies_.empty()) {
     index_particles(p);
-    ParticleStore c = centres();
-    closing_kick(c, scene_, com_accelerations_);
-    take_centres(c);
-    kick_spins(0.5 * scene_.dt);
+    kick(false);
     stress_test(p, acc, time);
     place_members(p, time, false);
   }

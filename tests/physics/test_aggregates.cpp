@@ -22,6 +22,7 @@
 #include "ringpatch/collide/collisions.hpp"
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/error.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 
 namespace ringpatch::aggregate {
@@ -56,7 +57,8 @@ struct BodyRun {
   std::shared_ptr<Aggregates> aggregates;
 };
 
-BodyRun start(const std::string& toml, const ParticleStore& all) {
+BodyRun start(const std::string& toml, const ParticleStore& all,
+              const AggregateTable* stored = nullptr) {
   const auto params = config::Params::parse(toml, "test_aggregates");
   BodyRun run;
   run.scene = Scene::from(params);
@@ -69,7 +71,7 @@ BodyRun start(const std::string& toml, const ParticleStore& all) {
     run.sim->set_drift(std::move(module));
   }
   run.aggregates = std::make_shared<Aggregates>(run.scene, params);
-  run.aggregates->adopt(run.sim->particles(), 0.0, nullptr);
+  run.aggregates->adopt(run.sim->particles(), 0.0, stored);
   run.sim->set_aggregates(run.aggregates);
   if (collisions) collisions->attach(run.aggregates);
   run.sim->rebalance();
@@ -303,6 +305,63 @@ TEST(Aggregates, DumbbellLibratesInTheTidalFieldThroughTheStep) {
   std::printf("libration through the step: %.6e vs %.6e rad/s (amplitude %.4f rad; %.2e)\n",
               measured, finite, amplitude, measured / finite - 1);
   EXPECT_NEAR(measured / finite, 1.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace ringpatch::aggregate
+
+namespace ringpatch::aggregate {
+namespace {
+
+TEST(Aggregates, BodyTouchingItsOwnPeriodicImageStopsTheRun) {
+  // A rod of five spheres, 10 m end to end (as a file's /Aggregates describes it), in a periodic
+  // box 9.5 m wide: its ends meet through the boundary. The run must stop and say so rather than
+  // let the body collide with itself.
+  std::vector<MemberState> rod;
+  ParticleStore all;
+  for (int k = 0; k < 5; ++k) {
+    const ParticleRecord r = sphere(k, 0, {2.0 * (k - 2), 0, 0}, {0, 0, 0});
+    rod.push_back({r.id, r.mass, r.radius, Vec3(r.position[0], 0, 0), Vec3::Zero(), Vec3::Zero()});
+    all.append(r);
+  }
+  all.append(sphere(5, -1, {0, 4, 0}, {0, 0, 0}));
+  AggregateTable stored{{assemble(rod, 0.0, 0)}, 1};
+  const std::string toml =
+      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 9.5\nly = 30.0\n[run]\ndt = 1.0\n"
+      "[collisions]\nenabled = true\n[aggregates]\nenabled = true\n";
+  try {
+    BodyRun run = start(toml, all, &stored);
+    run.sim->advance();
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    std::printf("%s\n", what.c_str());
+    EXPECT_EQ(e.code(), ExitCode::config);
+    EXPECT_NE(what.find("aggregate 0 (5 members, 10.0"), std::string::npos);
+    EXPECT_NE(what.find("touches its own periodic image"), std::string::npos);
+  }
+}
+
+TEST(Aggregates, MembersOfAFileAreUnwrappedAlongTheirContacts) {
+  // The same rod, 10 m long, in a box 12 m wide, its members wrapped into the box at x = 5:
+  // the members are found along the chain of contacts, whatever the patch size (the dissertation
+  // needed aggregates smaller than half a patch for this, §2.3.2).
+  ParticleStore all;
+  for (int k = 0; k < 5; ++k) {
+    double x = 5.0 + 2.0 * (k - 2);
+    if (x >= 6.0) x -= 12.0;
+    all.append(sphere(k, 0, {x, 0, 0}, {0, 0, 0}));
+  }
+  const std::string toml =
+      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 12.0\nly = 30.0\n[run]\ndt = 1.0\n"
+      "[aggregates]\nenabled = true\n";
+  BodyRun run = start(toml, all);
+  ASSERT_EQ(run.aggregates->bodies().size(), 1u);
+  const RigidBody& b = run.aggregates->bodies()[0];
+  std::printf("rod from a file: enclosing radius %.6f m, moments %.4g %.4g %.4g\n",
+              b.enclosing_radius, b.moments[0], b.moments[1], b.moments[2]);
+  EXPECT_NEAR(b.enclosing_radius, 5.0, 1e-12);
+  EXPECT_NEAR(std::abs(b.centre[0]), 5.0, 1e-12);  // the COM where it was put, not near 0
 }
 
 }  // namespace

@@ -88,7 +88,8 @@ class Aggregates {
   // COM store for the leapfrog kernels, and back.
   ParticleStore centres() const;
   void take_centres(const ParticleStore& centres);
-  void kick_spins(double h);
+  // Half kick of the COMs (opening or closing leapfrog kernel) and of the angular momenta.
+  void kick(bool opening);
   void stress_test(ParticleStore& particles, const AccelerationField& accelerations, double time);
 
   Scene scene_;

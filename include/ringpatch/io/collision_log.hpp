@@ -3,8 +3,8 @@
 // collisions resolved since the previous one — the raw material for impact-speed distributions.
 //   /Collisions  Time (s), FirstID, SecondID (u64, First < Second), NormalSpeed (m/s, |u . n|
 //                before the impact), Outcome (0 bounce, 1 bounce of an overlapping pair, 2
-//                backstep, 3 adjusted apart), ImageX (radial box of the second particle's image,
-//                -2..2)
+//                backstep, 3 adjusted apart, 4 merge, 5 liberation, 6 rigid-body bounce), ImageX
+//                (radial box of the second particle's image, -2..2)
 //   attributes FromTime, ToTime (s), Count. Rows are sorted by time within a rank's block, not
 //   across blocks: sort by Time when reading.
 #pragma once

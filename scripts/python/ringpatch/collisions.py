@@ -15,7 +15,8 @@ import h5py
 import numpy as np
 
 COLUMNS = ("Time", "FirstID", "SecondID", "NormalSpeed", "Outcome", "ImageX")
-OUTCOMES = {0: "bounce", 1: "bounce while overlapping", 2: "backstep", 3: "adjusted apart"}
+OUTCOMES = {0: "bounce", 1: "bounce while overlapping", 2: "backstep", 3: "adjusted apart",
+            4: "merge", 5: "liberation", 6: "rigid-body bounce"}
 _NAME = re.compile(r"^collision_log_(\d{10})\.h5$")
 
 

@@ -109,9 +109,10 @@ def test_snapshot_metadata_follows_the_contract(initial_run):
     assert snap.omega > 0
     assert snap.units == {"UnitLength_in_cm": 100.0, "UnitMass_in_g": 1000.0,
                           "UnitTime_in_s": 1.0, "UnitVelocity_in_cm_per_s": 100.0}
+    # The contract's columns, plus MomentumY (the COMs' P_y, for exact restarts).
     assert set(snap.aggregates) == {"AggregateIDs", "Mass", "CentreOfMass", "Velocity",
                                     "Orientation", "AngularVelocity", "PrincipalMoments",
-                                    "NumMembers"}
+                                    "NumMembers", "MomentumY"}
     assert snap.code, "/Code has no attributes"
 
 
