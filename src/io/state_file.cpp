@@ -75,6 +75,11 @@ void write_header(hid_t file, const StateHeader& h) {
                     static_cast<std::int64_t>(h.collisions->collisions_last_step));
     write_attribute(c.get(), "CollisionsTotal",
                     static_cast<std::int64_t>(h.collisions->collisions_total));
+    if (h.collisions->aggregates) {
+      write_attribute(c.get(), "FrozenOverlapCount",
+                      static_cast<std::int64_t>(h.collisions->frozen_overlaps));
+      write_attribute(c.get(), "DeepestFrozenOverlap", h.collisions->deepest_frozen_overlap);
+    }
   }
 }
 

@@ -177,6 +177,12 @@ class OutputWriter {
       h.collisions =
           io::CollisionCensus{s.overlaps, s.deepest_overlap, s.overlap_volume_fraction,
                               collisions_->totals().last_step, collisions_->totals().collisions};
+      if (sim.aggregates()) {
+        const collide::OverlapStats frozen = sim.aggregates()->frozen();
+        h.collisions->aggregates = true;
+        h.collisions->frozen_overlaps = frozen.count;
+        h.collisions->deepest_frozen_overlap = frozen.deepest;
+      }
     }
     return h;
   }

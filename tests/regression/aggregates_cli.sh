@@ -14,6 +14,8 @@ bodies=$(h5dump -H -d /Aggregates/AggregateIDs "$work/full/$last" | sed -n 's/.*
   fail "expected aggregates in $last, found '${bodies:-none}'"
 grep -q "^aggregates: .* merges" "$work/full.log" && pass "aggregate summary printed" ||
   fail "no aggregate summary"
+h5dump -a /Collisions/FrozenOverlapCount "$work/full/$last" > /dev/null 2>&1 &&
+  pass "frozen overlaps counted in /Collisions" || fail "no FrozenOverlapCount in $last"
 
 # Half the run, a restart, the other half: bitwise the run in one go, bodies included.
 rp 0 run "$scene" "${args[@]}" --set run.orbits=0.05 --output "$work/half" > "$work/half.log" 2>&1 ||

@@ -26,6 +26,11 @@ struct CollisionCensus {
   double deepest_overlap = 0;          // (R1 + R2 - d) / min(R1, R2)
   double overlap_volume_fraction = 0;  // overlapped / particle volume
   std::uint64_t collisions_last_step = 0, collisions_total = 0;
+  // With aggregates: overlaps frozen inside aggregates (not in the counts above), written as
+  // FrozenOverlapCount and DeepestFrozenOverlap.
+  bool aggregates = false;
+  std::uint64_t frozen_overlaps = 0;
+  double deepest_frozen_overlap = 0;
 };
 
 struct StateHeader {
