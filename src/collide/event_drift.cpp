@@ -602,7 +602,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
       bp = side(p, p.radius * n, Vec3::Zero());
       bq = side(q, -q.radius * n, shift);
       const aggregate::Impulse j = aggregate::rigid_impact(bp, bq, n, eps_n);
-      auto apply = [&](Mover& m, std::uint32_t index, const Vec3& dv, const Vec3& dspin) {
+      auto apply = [&](Mover& m, const Vec3& dv, const Vec3& dspin) {
         if (!m.is_member()) {
           m.velocity += dv;
           return;
@@ -613,10 +613,9 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
         body.spin = body.orientation.transpose() * (body.space_spin() + dspin);
         sync_members(b);
         add(bodies.bodies[b].movers);
-        (void)index;
       };
-      apply(p, e.a, j.dv1, j.dspin1);
-      apply(q, e.b, j.dv2, j.dspin2);
+      apply(p, j.dv1, j.dspin1);
+      apply(q, j.dv2, j.dspin2);
     }
   }
   // Bookkeeping of every mover whose path changed: P_y (eq. (2.2)), envelope, history, events.
