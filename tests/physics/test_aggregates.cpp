@@ -366,3 +366,64 @@ TEST(Aggregates, MembersOfAFileAreUnwrappedAlongTheirContacts) {
 
 }  // namespace
 }  // namespace ringpatch::aggregate
+
+namespace ringpatch::aggregate {
+namespace {
+
+// The first logged contact of a spinning dumbbell's member with a sphere at rest, for one choice of
+// prediction and refinement (Perrine (2011) §2.3.5, §2.3.6 footnote 5).
+double first_contact(const char* prediction, bool refine, double omega) {
+  ParticleStore all;
+  all.append(sphere(0, 0, {-1, 0, 0}, {0, omega, 0}));
+  all.append(sphere(1, 0, {1, 0, 0}, {0, -omega, 0}));  // spin -omega z: member 1 turns clockwise
+  all.append(sphere(2, -1, {0, -2.5, 0}, {0, 0, 0}));
+  char toml[1024];
+  std::snprintf(toml, sizeof toml,
+                "[scene]\nframe = \"inertial\"\n[run]\ndt = 20.0\n[collisions]\nenabled = true\n"
+                "restitution = \"constant\"\neps_n = 1.0\n[aggregates]\nenabled = true\n"
+                "limit_units = \"m/s\"\nmerge_limit = 0\nfrag_limit = 1e9\nprediction = \"%s\"\n"
+                "refine_contacts = %s\n[output]\ncollision_log = true\n",
+                prediction, refine ? "true" : "false");
+  const auto params = config::Params::parse(toml, "t");
+  BodyRun run;
+  run.scene = Scene::from(params);
+  run.sim = std::make_unique<Simulation>(run.scene, world(), all, all.size(), 0.0, 0);
+  auto module = std::make_unique<collide::Collisions>(run.scene, world(), params);
+  collide::Collisions* collisions = module.get();
+  run.sim->set_drift(std::move(module));
+  run.aggregates = std::make_shared<Aggregates>(run.scene, params);
+  run.aggregates->adopt(run.sim->particles(), 0.0, nullptr);
+  run.sim->set_aggregates(run.aggregates);
+  collisions->attach(run.aggregates);
+  run.sim->rebalance();
+  run.sim->advance();
+  const auto log = collisions->take_log();
+  return log.empty() ? -1.0 : log.front().time;
+}
+
+TEST(Aggregates, ContactsOfASpinningBodyArePredictedAndRefinedToTheExactTime) {
+  // Member 1 at arm 1 m turns clockwise into a sphere centred 2.5 m from the COM: contact at
+  // |arm - P| = 2, sin(theta) = (2.5^2 - 3) / (2 * 2.5). The members' orbital angular momentum
+  // 2 m omega (1 m)^2 spins a body of I = 2 m + 2 (2/5) m (the spheres' own inertia) at
+  // omega / 1.4.
+  const double omega = 0.05, spin = omega / 1.4, exact = std::asin(0.65) / spin;
+  const double refined = first_contact("quadratic", true, omega);
+  const double quadratic = first_contact("quadratic", false, omega);
+  const double quartic = first_contact("quartic", false, omega);
+  const double refined_quartic = first_contact("quartic", true, omega);
+  std::printf(
+      "spinning dumbbell (%.2f rad/s, %.2f rad to contact): exact %.9f s; refined %.9f "
+      "(quartic start %.9f); predicted only: quadratic %.6f, quartic %.6f\n",
+      spin, spin * exact, exact, refined, refined_quartic, quadratic, quartic);
+  // Refinement finds the contact on the exact path to its tolerance (1e-8 of R1 + R2 in
+  // distance; the contact point approaches at ~0.02 m/s).
+  EXPECT_NEAR(refined, exact, 1e-6);
+  EXPECT_NEAR(refined_quartic, exact, 1e-6);
+  // The expansions alone are off by their truncation (the arm turns 0.7 rad before contact).
+  EXPECT_GT(std::abs(quadratic - exact), 1e-3);
+  EXPECT_LT(std::abs(quadratic - exact), 0.2 * exact);
+  EXPECT_LT(std::abs(quartic - exact), 0.2 * exact);
+}
+
+}  // namespace
+}  // namespace ringpatch::aggregate
