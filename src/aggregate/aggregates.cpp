@@ -19,8 +19,10 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-Aggregates::Aggregates(const Scene& scene, const config::Params& params)
+Aggregates::Aggregates(const Scene& scene, const parallel::Communicator& comm,
+                       const config::Params& params)
     : scene_(scene),
+      comm_(comm),
       boundary_(scene),
       frame_rate_(scene.has_hill_terms() ? scene.omega : 0.0),
       tides_(scene.has_hill_terms() ? TidalField{scene.omega, scene.omega_z} : TidalField{}),
@@ -36,11 +38,21 @@ Aggregates::Aggregates(const Scene& scene, const config::Params& params)
 void Aggregates::index_particles(const ParticleStore& p) {
   std::uint64_t largest = 0;
   for (std::uint64_t id : p.id) largest = std::max(largest, id);
-  if (index_of_id_.size() <= largest) index_of_id_.resize(largest + 1);
+  for (const RigidBody& b : bodies_)
+    for (const Member& m : b.members) largest = std::max(largest, m.id);
+  index_of_id_.assign(largest + 1, npos);
   for (std::size_t i = 0; i < p.size(); ++i) index_of_id_[p.id[i]] = i;
 }
 
-void Aggregates::adopt(ParticleStore& p, double time, const AggregateTable* stored) {
+void Aggregates::adopt(ParticleStore& local, double time, const AggregateTable* stored) {
+  // Every rank builds every body, from all ranks' members.
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < local.size(); ++i)
+    if (local.aggregate_id[i] >= 0) mine.push_back(local.record(i));
+  ParticleStore p;
+  for (const ParticleRecord& r : comm_.all_gather(mine)) p.append(r);
+  p.sort_by_id();
+  bodies_.clear();
   index_particles(p);
   std::map<std::int64_t, std::vector<std::size_t>> groups;  // id -> particle indices
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -48,16 +60,12 @@ void Aggregates::adopt(ParticleStore& p, double time, const AggregateTable* stor
   std::map<std::int64_t, const RigidBody*> known;
   if (stored)
     for (const RigidBody& b : stored->bodies) known[b.id] = &b;
-  bodies_.clear();
   next_id_ = stored ? stored->next_id : 0;
   for (auto& [id, members] : groups) {
     next_id_ = std::max(next_id_, id + 1);
     std::sort(members.begin(), members.end(),
               [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
-    if (members.size() < 2) {
-      p.aggregate_id[members[0]] = -1;  // a lone particle is free
-      continue;
-    }
+    if (members.size() < 2) continue;  // a lone particle is free (set below)
     const auto found = known.find(id);
     if (found != known.end() && found->second->members.size() == members.size()) {
       // Exact: offsets, attitude and spin as stored; masses and radii are the particles'.
@@ -130,7 +138,9 @@ void Aggregates::adopt(ParticleStore& p, double time, const AggregateTable* stor
   if (scene_.has_boundaries()) boundary_.wrap(c, time);
   take_centres(c);
   loads_.assign(bodies_.size(), BodyLoad{});
-  place_members(p, time, false);
+  index_particles(local);
+  std::fill(local.aggregate_id.begin(), local.aggregate_id.end(), -1);
+  place_members(local, time, false);
 }
 
 ParticleStore Aggregates::centres() const {
@@ -166,6 +176,7 @@ void Aggregates::place_members(ParticleStore& p, double time, bool drifting) {
     const Vec3 w = b.patch_spin(frame_rate_), spin = b.space_spin();
     for (std::size_t k = 0; k < b.members.size(); ++k) {
       const std::size_t i = index_of(b.members[k].id);
+      if (i == npos) continue;  // another rank's
       const Vec3 arm = b.arm(k), unwrapped = b.centre + arm;
       const auto [bx, by] = boundary_.box_of(unwrapped, time);
       const Vec3 position = unwrapped - boundary_.image_offset(bx, by, time);
@@ -215,8 +226,9 @@ void Aggregates::drift(ParticleStore& p, double time, double dt) {
   place_members(p, time + dt, true);
 }
 
-collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers, double time,
-                                             double dt) {
+collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers,
+                                             const ParticleStore& store, double time, double dt) {
+  index_particles(store);
   collide::DriftBodies view;
   view.frame_rate = frame_rate_;
   view.dt = dt;
@@ -232,6 +244,10 @@ collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers
     const Vec3 w = d.body.patch_spin(frame_rate_);
     for (std::size_t k = 0; k < d.body.members.size(); ++k) {
       const std::size_t i = index_of(d.body.members[k].id);
+      if (i == npos)
+        throw Error(ExitCode::internal, "aggregates: member " +
+                                            std::to_string(d.body.members[k].id) +
+                                            " is not in the drift's particles");
       collide::Mover& m = movers[i];
       const Vec3 arm = d.body.arm(k), unwrapped = d.body.centre + arm;
       const auto [bx, by] = boundary_.box_of(unwrapped, time);
@@ -258,7 +274,8 @@ const std::vector<double>& Aggregates::extra_reach(const ParticleStore& p, doubl
   for (const RigidBody& b : bodies_) {
     const double turn = 1.5 * b.patch_spin(frame_rate_).norm() * dt;
     for (std::size_t k = 0; k < b.members.size(); ++k)
-      extra_reach_[index_of(b.members[k].id)] = b.arm(k).norm() * std::min(3.0, 2 * turn);
+      if (index_of(b.members[k].id) != npos)
+        extra_reach_[index_of(b.members[k].id)] = b.arm(k).norm() * std::min(3.0, 2 * turn);
   }
   return extra_reach_;
 }
@@ -277,7 +294,8 @@ void Aggregates::end_drift(collide::DriftBodies&& result, ParticleStore& p) {
   std::fill(p.aggregate_id.begin(), p.aggregate_id.end(), -1);
   index_particles(p);
   for (const RigidBody& b : bodies_)
-    for (const Member& m : b.members) p.aggregate_id[index_of(m.id)] = b.id;
+    for (const Member& m : b.members)
+      if (index_of(m.id) != npos) p.aggregate_id[index_of(m.id)] = b.id;
   loads_.assign(bodies_.size(), BodyLoad{});  // filled by take_loads before they are used
 }
 
@@ -291,18 +309,31 @@ void Aggregates::after_wrap(double time) {
 void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc) {
   const auto start = std::chrono::steady_clock::now();
   index_particles(p);
+  first_member_.assign(bodies_.size() + 1, 0);
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    first_member_[b + 1] = first_member_[b] + bodies_[b].members.size();
+  // Each member's acceleration from the rank that holds it; the others add zeros, so the sum is
+  // that value exactly on every rank.
+  std::vector<double> table(3 * first_member_.back(), 0.0);
+  if (!acc.empty())
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+      for (std::size_t k = 0; k < bodies_[b].members.size(); ++k) {
+        const std::size_t i = index_of(bodies_[b].members[k].id);
+        if (i == npos) continue;
+        for (int c = 0; c < 3; ++c) table[3 * (first_member_[b] + k) + c] = acc.a[c][i];
+      }
+  if (!acc.empty() && comm_.size() > 1) comm_.sum_in_place(table);
+  member_accelerations_.resize(first_member_.back());
+  for (std::size_t m = 0; m < member_accelerations_.size(); ++m)
+    member_accelerations_[m] = Vec3(table[3 * m], table[3 * m + 1], table[3 * m + 2]);
   loads_.assign(bodies_.size(), BodyLoad{});
   com_accelerations_.zero(bodies_.size());
   std::vector<Vec3> member_acc;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const RigidBody& body = bodies_[b];
-    member_acc.assign(body.members.size(), Vec3::Zero());
-    if (!acc.empty())
-      for (std::size_t k = 0; k < body.members.size(); ++k) {
-        const std::size_t i = index_of(body.members[k].id);
-        member_acc[k] = Vec3(acc.a[0][i], acc.a[1][i], acc.a[2][i]);
-      }
-    loads_[b] = body_load(body, member_acc, tides_);
+    member_acc.assign(
+        member_accelerations_.begin() + static_cast<std::ptrdiff_t>(first_member_[b]),
+        member_accelerations_.begin() + static_cast<std::ptrdiff_t>(first_member_[b + 1]));
+    loads_[b] = body_load(bodies_[b], member_acc, tides_);
     for (int c = 0; c < 3; ++c) com_accelerations_.a[c][b] = loads_[b].acceleration[c];
   }
   totals_.seconds += seconds_since(start);
@@ -317,8 +348,7 @@ void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, dou
     const Vec3 alpha = angular_acceleration(body, loads_[b].torque);
     std::vector<std::size_t> leaving;
     for (std::size_t k = 0; k < body.members.size(); ++k) {
-      const std::size_t i = index_of(body.members[k].id);
-      const Vec3 a = acc.empty() ? Vec3::Zero() : Vec3(acc.a[0][i], acc.a[1][i], acc.a[2][i]);
+      const Vec3& a = member_accelerations_[first_member_[b] + k];
       if (strength_.fails(body, k, bond_load(body, k, a, loads_[b], alpha, tides_)))
         leaving.push_back(k);
     }
@@ -331,6 +361,7 @@ void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, dou
     Breakup parts = break_up(body, leaving, frame_rate_, next_id_);
     for (const MemberState& s : parts.freed) {
       const std::size_t i = index_of(s.id);
+      if (i == npos) continue;  // another rank's: it frees it the same way
       const auto [bx, by] = boundary_.box_of(s.position, time);
       const Vec3 position = s.position - boundary_.image_offset(bx, by, time);
       const Vec3 velocity = s.velocity - boundary_.image_velocity_shift(bx);

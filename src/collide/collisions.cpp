@@ -49,6 +49,7 @@ Collisions::Collisions(const Scene& scene, const parallel::Communicator& comm,
                        const config::Params& params)
     : scene_(scene),
       comm_(comm),
+      self_(parallel::Communicator::self()),
       settings_(settings_from(scene, params)),
       search_margin_(params.real("collisions.search_margin")),
       keep_log_(params.boolean("output.collision_log")) {}
@@ -81,21 +82,55 @@ bool Collisions::histories_agree(const KnownSet& known) const {
 void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   settings_.dt = dt;
+  // With aggregates on several ranks every rank runs the whole drift on all particles: an event
+  // moves a whole body, wherever its members are, and the bodies are the same on every rank.
+  // (Correct and rank-count independent; the collision work is then not divided.)
+  const bool replicated = aggregates_ && comm_.size() > 1;
+  ParticleStore everyone;
+  std::vector<std::int32_t> owner_of;  // in `everyone`
+  std::vector<std::size_t> mover_of_local(p.size());
+  if (replicated) {
+    struct Owned {
+      ParticleRecord particle;
+      std::int32_t owner;
+    };
+    std::vector<Owned> mine(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) mine[i] = {p.record(i), comm_.rank()};
+    std::vector<Owned> all = comm_.all_gather(mine);
+    std::sort(all.begin(), all.end(),
+              [](const Owned& a, const Owned& b) { return a.particle.id < b.particle.id; });
+    everyone.reserve(all.size());
+    for (const Owned& o : all) {
+      everyone.append(o.particle);
+      owner_of.push_back(o.owner);
+    }
+    std::vector<std::pair<std::uint64_t, std::size_t>> local_ids(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) local_ids[i] = {p.id[i], i};
+    std::sort(local_ids.begin(), local_ids.end());
+    std::size_t k = 0;
+    for (std::size_t m = 0; m < everyone.size() && k < local_ids.size(); ++m)
+      if (everyone.id[m] == local_ids[k].first) mover_of_local[local_ids[k++].second] = m;
+  } else {
+    for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = i;
+  }
+  const ParticleStore& drifting = replicated ? everyone : p;
+  const parallel::Communicator& search = replicated ? self_ : comm_;
   double margin = search_margin_;
   KnownSet known;
   DriftBodies bodies;
-  const std::vector<double>* extra_reach = aggregates_ ? &aggregates_->extra_reach(p, dt) : nullptr;
+  const std::vector<double>* extra_reach =
+      aggregates_ ? &aggregates_->extra_reach(drifting, dt) : nullptr;
   for (int attempt = 0;; ++attempt) {
     if (attempt == max_attempts)
       throw Error(ExitCode::internal, "collisions: the drift did not verify after " +
                                           std::to_string(max_attempts) + " widenings");
     const auto gather_start = std::chrono::steady_clock::now();
     known = gather_known_set(
-        comm_, p, scene_,
+        search, drifting, scene_,
         {time, dt, margin, settings_.overlap == OverlapStrategy::backstep, extra_reach});
     settings_.images = known.images;
     if (aggregates_) {
-      bodies = aggregates_->begin_drift(known.movers, time, dt);
+      bodies = aggregates_->begin_drift(known.movers, drifting, time, dt);
       settings_.bodies = &bodies;
     }
     const auto events_start = std::chrono::steady_clock::now();
@@ -103,14 +138,19 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     engine_.run(known.movers, known.appearances, settings_);
     totals_.events_seconds += seconds_since(events_start);
     bool redo = engine_.envelope_exceeded();
-    if (comm_.size() > 1) redo = !histories_agree(known) || redo;
+    if (comm_.size() > 1 && !replicated) redo = !histories_agree(known) || redo;
     if (!comm_.any(redo)) break;
     ++totals_.retries;
     margin = 2 * margin + 2;
   }
-  // Write back this rank's particles (the first movers, in the store's order).
+  if (replicated)  // from here on each rank speaks for its own particles (counts, log, census)
+    for (std::size_t m = 0; m < known.movers.size(); ++m) {
+      known.movers[m].local = owner_of[m] == comm_.rank();
+      known.movers[m].owner = owner_of[m];
+    }
+  // Write back this rank's particles.
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Mover& m = known.movers[i];
+    const Mover& m = known.movers[mover_of_local[i]];
     const Vec3 end = m.at(dt);
     for (int k = 0; k < 3; ++k) {
       p.position[k][i] = end[k];
@@ -121,6 +161,9 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   }
   if (aggregates_) aggregates_->end_drift(std::move(bodies), p);
   settings_.bodies = nullptr;
+  local_of_mover_.assign(known.movers.size(), -1);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    local_of_mover_[mover_of_local[i]] = static_cast<std::int64_t>(i);
   std::uint64_t resolved = 0;
   const auto& events = engine_.events();
   const auto& event_movers = engine_.event_movers();
@@ -136,7 +179,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   stats.collisions = comm_.sum(resolved);
   StepStats census;
   const std::vector<OverlapPair> final_pairs = engine_.final_overlaps();
-  take_census(known, final_pairs, p, census);
+  take_census(known, final_pairs, p, census, &local_of_mover_);
   drift_census_ = census;
   ++totals_.steps;
   totals_.last_step = stats.collisions;
@@ -147,7 +190,12 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
 }
 
 void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
-                             const ParticleStore& p, StepStats& stats) {
+                             const ParticleStore& p, StepStats& stats,
+                             const std::vector<std::int64_t>* local_of_mover) {
+  // Local movers are the store's particles in order, unless a map says where they are.
+  auto local_index = [&](std::uint32_t m) {
+    return local_of_mover ? static_cast<std::size_t>((*local_of_mover)[m]) : std::size_t{m};
+  };
   OverlapStats local;
   contacts_.clear();
   for (const OverlapPair& pair : pairs) {
@@ -156,9 +204,9 @@ void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPai
     if (a.aggregate >= 0 && a.aggregate == b.aggregate) continue;
     if (a.local) {
       local.add(a.radius, b.radius, pair.separation.norm());
-      contacts_.push_back({pair.a, pair.separation, b.mass, b.radius});
+      contacts_.push_back({local_index(pair.a), pair.separation, b.mass, b.radius});
     }
-    if (b.local) contacts_.push_back({pair.b, -pair.separation, a.mass, a.radius});
+    if (b.local) contacts_.push_back({local_index(pair.b), -pair.separation, a.mass, a.radius});
   }
   double volume = 0;
   for (double r : p.radius) volume += 4.0 / 3.0 * constants::pi * r * r * r;

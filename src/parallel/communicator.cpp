@@ -44,6 +44,15 @@ Communicator Communicator::world() {
   return c;
 }
 
+Communicator Communicator::self() {
+  Communicator c;
+  MPI_Comm comm = MPI_COMM_SELF;
+  std::memcpy(&c.handle_, &comm, sizeof comm);
+  c.rank_ = 0;
+  c.size_ = 1;
+  return c;
+}
+
 // One all-reduce of a single value; a single rank skips MPI entirely.
 template <class T>
 T all_reduce(const Communicator& c, T v, MPI_Datatype type, MPI_Op op, const char* what) {

@@ -278,14 +278,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   }
   std::shared_ptr<aggregate::Aggregates> aggregates;
   if (scene.enabled.aggregates) {
-    // Members of one aggregate must share a rank (the event drift moves whole bodies); until
-    // aggregates are owned by ranks, they run on one.
-    if (comm.size() > 1)
-      throw config_error(params.origin("aggregates.enabled") +
-                         ": aggregates.enabled = true runs on one rank in this version (members "
-                         "of an aggregate are not yet kept on one rank); run without mpirun or "
-                         "with -np 1");
-    aggregates = std::make_shared<aggregate::Aggregates>(scene, params);
+    aggregates = std::make_shared<aggregate::Aggregates>(scene, comm, params);
     aggregates->adopt(sim.particles(), sim.time(), &initial.aggregates);
     sim.set_aggregates(aggregates);
     if (collisions) collisions->attach(aggregates);

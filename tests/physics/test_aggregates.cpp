@@ -9,7 +9,8 @@
 //  4. Fig. 2.2: an aggregate straddling the sheared radial boundary moves exactly like the same
 //     aggregate in the middle of the patch, shifted by the uniform shear flow;
 //  5. a dumbbell in the tidal field librates about the radial direction at Omega sqrt(3(B-A)/C).
-// One rank: aggregates are not yet distributed (the module refuses several ranks).
+// Runs on 1, 2 and 3 ranks (ctest): the particles start on rank 0 and are spread by the ORB;
+// every check reads all ranks' particles.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,7 +63,8 @@ BodyRun start(const std::string& toml, const ParticleStore& all,
   const auto params = config::Params::parse(toml, "test_aggregates");
   BodyRun run;
   run.scene = Scene::from(params);
-  run.sim = std::make_unique<Simulation>(run.scene, world(), all, all.size(), 0.0, 0);
+  run.sim = std::make_unique<Simulation>(
+      run.scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
   if (run.scene.has_boundaries()) ShearedBoundary(run.scene).wrap(run.sim->particles(), 0.0);
   collide::Collisions* collisions = nullptr;
   if (run.scene.enabled.collisions) {
@@ -70,7 +72,7 @@ BodyRun start(const std::string& toml, const ParticleStore& all,
     collisions = module.get();
     run.sim->set_drift(std::move(module));
   }
-  run.aggregates = std::make_shared<Aggregates>(run.scene, params);
+  run.aggregates = std::make_shared<Aggregates>(run.scene, world(), params);
   run.aggregates->adopt(run.sim->particles(), 0.0, stored);
   run.sim->set_aggregates(run.aggregates);
   if (collisions) collisions->attach(run.aggregates);
@@ -78,12 +80,23 @@ BodyRun start(const std::string& toml, const ParticleStore& all,
   return run;
 }
 
+// All ranks' particles, in id order, on every rank.
+ParticleStore everyone(const ParticleStore& local) {
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < local.size(); ++i) mine.push_back(local.record(i));
+  ParticleStore all;
+  for (const ParticleRecord& r : world().all_gather(mine)) all.append(r);
+  all.sort_by_id();
+  return all;
+}
+
 // Inertial-frame totals of the particles (members carry their rigid velocity and the body spin).
 struct Totals {
   Vec3 momentum = Vec3::Zero(), angular = Vec3::Zero();
   double energy = 0;
 };
-Totals totals(const ParticleStore& p) {
+Totals totals(const ParticleStore& local) {
+  const ParticleStore p = everyone(local);
   Totals t;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 r = p.position_of(i), v = p.velocity_of(i);
@@ -132,10 +145,12 @@ TEST(Aggregates, TwoSlowSpheresStickAndKeepTheirMomenta) {
       "apart\n",
       b.space_spin().norm(), (after.momentum - before.momentum).norm() / before.momentum.norm(),
       (after.angular - before.angular).norm() / before.angular.norm(),
-      (run.sim->particles().position_of(0) - run.sim->particles().position_of(1)).norm());
+      (everyone(run.sim->particles()).position_of(0) -
+       everyone(run.sim->particles()).position_of(1))
+          .norm());
   expect_conserved(before, after, false);
   // Stuck where they touched (to the refinement's tolerance) and rigid since.
-  const ParticleStore& p = run.sim->particles();
+  const ParticleStore p = everyone(run.sim->particles());
   EXPECT_NEAR((p.position_of(0) - p.position_of(1)).norm(), 2.0, 1e-7);
   EXPECT_EQ(p.aggregate_id[0], p.aggregate_id[1]);
   EXPECT_GE(p.aggregate_id[0], 0);
@@ -171,7 +186,7 @@ TEST(Aggregates, FastImpactsLiberateMembersAndTheRestSplitsWithoutHoles) {
   const Totals before = totals(run.sim->particles());
   for (int s = 0; s < 200; ++s) run.sim->advance();
   const Totals after = totals(run.sim->particles());
-  const ParticleStore& p = run.sim->particles();
+  const ParticleStore p = everyone(run.sim->particles());
   std::vector<std::int64_t> ids(6);
   for (std::size_t i = 0; i < p.size(); ++i) ids[p.id[i]] = p.aggregate_id[i];
   std::printf(
@@ -227,7 +242,7 @@ TEST(Aggregates, BodyAcrossTheRadialBoundaryMovesLikeOneInTheMiddle) {
   }
   const ShearedBoundary boundary(scene);
   double worst_position = 0, worst_attitude = 0;
-  int straddling = 0;
+  int straddling = 0, split_between_ranks = 0;
   for (int s = 1; s <= 10000; ++s) {  // ~1 orbit
     middle.sim->advance();
     edge.sim->advance();
@@ -240,19 +255,27 @@ TEST(Aggregates, BodyAcrossTheRadialBoundaryMovesLikeOneInTheMiddle) {
     worst_position = std::max(worst_position, d.norm());
     for (std::size_t k = 0; k < 3; ++k)  // members' arms (sign conventions of Lambda aside)
       worst_attitude = std::max(worst_attitude, (b.arm(k) - a.arm(k)).norm());
-    const ParticleStore& p = edge.sim->particles();
+    const ParticleStore p = everyone(edge.sim->particles());
     double lo = 1e300, hi = -1e300;
     for (std::size_t k = 0; k < p.size(); ++k) {
       lo = std::min(lo, p.position[0][k]);
       hi = std::max(hi, p.position[0][k]);
     }
     if (hi - lo > 0.5 * lx) ++straddling;  // members on both sides of the boundary
+    // On several ranks: steps in which the central body's members are on more than one rank.
+    const double holders = world().sum(middle.sim->particles().empty() ? 0.0 : 1.0);
+    if (holders > 1) ++split_between_ranks;
   }
   std::printf(
       "Fig. 2.2: COM difference from the shear flow %.2e m, member arms differ by %.2e m over "
       "an orbit; the body straddled the radial boundary in %d of 10000 steps\n",
       worst_position, worst_attitude, straddling);
   EXPECT_GT(straddling, 100);
+  std::printf("on %d rank(s): the central body had members on several ranks in %d steps\n",
+              world().size(), split_between_ranks);
+  if (world().size() > 1) {
+    EXPECT_GT(split_between_ranks, 100);
+  }
   EXPECT_LT(worst_position, 1e-8);
   EXPECT_LT(worst_attitude, 1e-9);
 }
@@ -387,18 +410,21 @@ double first_contact(const char* prediction, bool refine, double omega) {
   const auto params = config::Params::parse(toml, "t");
   BodyRun run;
   run.scene = Scene::from(params);
-  run.sim = std::make_unique<Simulation>(run.scene, world(), all, all.size(), 0.0, 0);
+  run.sim = std::make_unique<Simulation>(
+      run.scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
   auto module = std::make_unique<collide::Collisions>(run.scene, world(), params);
   collide::Collisions* collisions = module.get();
   run.sim->set_drift(std::move(module));
-  run.aggregates = std::make_shared<Aggregates>(run.scene, params);
+  run.aggregates = std::make_shared<Aggregates>(run.scene, world(), params);
   run.aggregates->adopt(run.sim->particles(), 0.0, nullptr);
   run.sim->set_aggregates(run.aggregates);
   collisions->attach(run.aggregates);
   run.sim->rebalance();
   run.sim->advance();
+  // Each collision is logged by the rank owning its first particle.
   const auto log = collisions->take_log();
-  return log.empty() ? -1.0 : log.front().time;
+  const double first = world().min(log.empty() ? 1e300 : log.front().time);
+  return first < 1e300 ? first : -1.0;
 }
 
 TEST(Aggregates, ContactsOfASpinningBodyArePredictedAndRefinedToTheExactTime) {

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Aggregates from the command line (issue 5): a run whose particles stick and break writes
-# /Aggregates and AggregateIDs; half a run + restart continues bit for bit (particles and bodies);
-# a snapshot read back as initial conditions reproduces the aggregates exactly; several ranks and
-# contradictory limits are refused with a clear message.
+# /Aggregates and AggregateIDs; the same run on 1, 2 and 3 ranks ends in the same bits (bodies
+# whose members sit on several ranks included); half a run + restart continues bit for bit
+# (particles and bodies); a snapshot read back as initial conditions reproduces the aggregates
+# exactly; contradictory limits are refused with a clear message.
 source "$(dirname "$0")/lib.sh"
 scene="$RINGPATCH_SOURCE_DIR/params/fig2_1.toml"
 args=(--set run.orbits=0.1 --set output.snapshot_every=1029.0 --set output.log_every=500)
@@ -37,11 +38,16 @@ h5diff -q "$work/full/$last" "$work/again/snapshot_00000.h5" /Aggregates /Aggreg
 h5diff -q "$work/full/$last" "$work/again/snapshot_00000.h5" /PartType1/AggregateIDs /PartType1/AggregateIDs &&
   pass "and its AggregateIDs" || fail "AggregateIDs read back differ"
 
-# Refusals: several ranks (not yet), frag_limit below merge_limit.
-rp 2 run "$scene" --output "$work/np2" > "$work/np2.log" 2>&1
-code=$?
-[ "$code" = 78 ] && grep -q "aggregates.enabled = true runs on one rank" "$work/np2.log" &&
-  pass "two ranks refused (exit 78)" || { fail "two ranks: exit $code"; cat "$work/np2.log"; }
+# Several ranks: the same bits (no self-gravity here, so nothing depends on the rank count).
+for np in 2 3; do
+  rp "$np" run "$scene" "${args[@]}" --output "$work/np$np" > "$work/np$np.log" 2>&1 ||
+    { fail "aggregates on $np ranks"; cat "$work/np$np.log"; }
+  same_particles "$work/full/$last" "$work/np$np/$last" "aggregates: np=1 vs np=$np"
+  h5diff -q "$work/full/$last" "$work/np$np/$last" /Aggregates /Aggregates &&
+    pass "aggregates: /Aggregates np=1 vs np=$np" || fail "aggregates: /Aggregates differ on $np ranks"
+done
+
+# Refusal: frag_limit below merge_limit.
 rp 0 run "$scene" --set aggregates.frag_limit=0.1 --output "$work/bad" > "$work/bad.log" 2>&1
 code=$?
 [ "$code" = 78 ] && grep -q "frag_limit = 0.100000 is below aggregates.merge_limit" "$work/bad.log" &&

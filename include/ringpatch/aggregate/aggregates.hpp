@@ -13,8 +13,13 @@
 // Runge-Kutta; the Runge-Kutta integrates eqs. (2.3), (2.4) either way.
 //
 // Work on an aggregate is proportional to its member count; the per-step passes over all
-// particles are one id -> index table. One rank only for now: members of an aggregate must live
-// on one rank (Scene rejects aggregates on several).
+// particles are one id -> index table.
+//
+// Several ranks: the bodies are replicated — every rank holds all of them and changes them in the
+// same way — while members are particles like any other, owned by the rank of their position.
+// The members' accelerations are summed into a table every rank holds (one all-reduce), so loads,
+// torques and stress decisions are the same bits everywhere; each rank places its own members.
+// With aggregates the collision drift itself is replicated (collide/collisions.cpp).
 #pragma once
 
 #include <cstdint>
@@ -30,6 +35,7 @@
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
+#include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/scene/scene.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
 
@@ -49,7 +55,7 @@ struct AggregateTotals {
 
 class Aggregates {
  public:
-  Aggregates(const Scene& scene, const config::Params& params);
+  Aggregates(const Scene& scene, const parallel::Communicator& comm, const config::Params& params);
 
   // Bodies from the particles' AggregateIDs: from `stored` when it describes them (exact), else
   // assembled from the members' positions, velocities and spins. Members are then placed on their
@@ -60,10 +66,12 @@ class Aggregates {
   // The drift when no collision module runs.
   void drift(ParticleStore& particles, double time, double dt);
   // The collision drift's view of the bodies at the start of the drift; attaches members to the
-  // movers (the first movers are the store's particles, in order).
-  collide::DriftBodies begin_drift(std::vector<collide::Mover>& movers, double time, double dt);
-  // How far each particle may stray from its straight drift path (members: 2 |arm| + turn).
-  const std::vector<double>& extra_reach(const ParticleStore& particles, double dt);
+  // movers (the first movers are the particles of `store`, in order; every member must be there).
+  collide::DriftBodies begin_drift(std::vector<collide::Mover>& movers, const ParticleStore& store,
+                                   double time, double dt);
+  // How far each particle of `store` may stray from its straight drift path (members: their arm's
+  // turn).
+  const std::vector<double>& extra_reach(const ParticleStore& store, double dt);
   // Takes back the bodies after the drift and writes the members' aggregate ids.
   void end_drift(collide::DriftBodies&& result, ParticleStore& particles);
   void after_wrap(double time);
@@ -80,8 +88,12 @@ class Aggregates {
   collide::OverlapStats frozen() const;
 
  private:
+  // id -> index in `particles`, npos for ids not there (another rank's).
   void index_particles(const ParticleStore& particles);
-  std::size_t index_of(std::uint64_t id) const { return index_of_id_[id]; }
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  std::size_t index_of(std::uint64_t id) const {
+    return id < index_of_id_.size() ? index_of_id_[id] : npos;
+  }
   // Members' positions (wrapped, "#1"), velocities (rigid; `drift_velocity` picks the COM's), spin,
   // P_y and aggregate id from their bodies.
   void place_members(ParticleStore& particles, double time, bool drifting);
@@ -93,6 +105,7 @@ class Aggregates {
   void stress_test(ParticleStore& particles, const AccelerationField& accelerations, double time);
 
   Scene scene_;
+  const parallel::Communicator& comm_;
   ShearedBoundary boundary_;
   double frame_rate_;
   TidalField tides_;
@@ -102,6 +115,9 @@ class Aggregates {
   std::unique_ptr<RotationIntegrator> rotation_;
   std::vector<RigidBody> bodies_;
   std::vector<BodyLoad> loads_;
+  // The members' accelerations, body after body (all ranks' members, summed over ranks).
+  std::vector<Vec3> member_accelerations_;
+  std::vector<std::size_t> first_member_;  // of body b in member_accelerations_
   AccelerationField com_accelerations_;
   std::int64_t next_id_ = 0;
   std::vector<std::size_t> index_of_id_;

@@ -77,10 +77,13 @@ class Collisions : public DriftModule {
   bool histories_agree(const KnownSet& known) const;
   // The census (and, for repulsion, the contacts) from overlapping pairs of a known set.
   void take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
-                   const ParticleStore& particles, StepStats& stats);
+                   const ParticleStore& particles, StepStats& stats,
+                   const std::vector<std::int64_t>* local_of_mover = nullptr);
 
   Scene scene_;
   const parallel::Communicator& comm_;
+  parallel::Communicator self_;               // this rank alone: the replicated drift of aggregates
+  std::vector<std::int64_t> local_of_mover_;  // the last drift's movers -> local index (-1)
   DriftSettings settings_;
   double search_margin_;
   bool keep_log_;

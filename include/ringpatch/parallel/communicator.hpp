@@ -26,6 +26,8 @@ class MpiSession {
 class Communicator {
  public:
   static Communicator world();
+  // This rank alone (MPI_COMM_SELF): for work every rank repeats on data all ranks hold.
+  static Communicator self();
 
   int rank() const { return rank_; }
   int size() const { return size_; }
@@ -61,6 +63,12 @@ class Communicator {
     std::vector<T> received(in.size() / sizeof(T));
     if (!in.empty()) std::memcpy(received.data(), in.data(), in.size());
     return received;
+  }
+
+  // Every rank's `mine`, concatenated in rank order, on every rank.
+  template <class T>
+  std::vector<T> all_gather(const std::vector<T>& mine) const {
+    return exchange(std::vector<std::vector<T>>(static_cast<std::size_t>(size_), mine));
   }
 
   // Opaque MPI_Comm, for parallel/ only.
