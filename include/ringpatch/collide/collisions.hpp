@@ -9,6 +9,10 @@
 // particle's events must have the history its owner computed, and no particle may have left its
 // envelope. If either fails anywhere, all ranks redo the drift with wider envelopes (a bounded
 // number of times), so the result is the one sequential time-ordered processing gives.
+//
+// With rigid aggregates attached on several ranks the drift is replicated instead: every rank
+// gathers all particles and runs the whole drift (an event moves a whole body, wherever its
+// members are), then keeps its own particles' results; counts, log and census stay per owner.
 #pragma once
 
 #include <memory>
