@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <map>
 
 #include "ringpatch/core/error.hpp"
@@ -62,17 +61,15 @@ void Aggregates::adopt(ParticleStore& local, double time, const AggregateTable* 
     for (const RigidBody& b : stored->bodies) known[b.id] = &b;
   next_id_ = stored ? stored->next_id : 0;
   for (auto& [id, members] : groups) {
-    next_id_ = std::max(next_id_, id + 1);
-    std::sort(members.begin(), members.end(),
-              [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
-    if (members.size() < 2) continue;  // a lone particle is free (set below)
+    next_id_ = std::max(next_id_, id + 1);  // members are in id order: p is
+    if (members.size() < 2) continue;       // a lone particle is free (set below)
     const auto found = known.find(id);
     if (found != known.end() && found->second->members.size() == members.size()) {
       // Exact: offsets, attitude and spin as stored; masses and radii are the particles'.
       RigidBody b = *found->second;
       bool same = true;
       for (Member& m : b.members) {
-        if (m.id >= index_of_id_.size() || p.aggregate_id[index_of(m.id)] != id) {
+        if (index_of(m.id) == npos || p.aggregate_id[index_of(m.id)] != id) {
           same = false;
           break;
         }
@@ -134,9 +131,7 @@ void Aggregates::adopt(ParticleStore& local, double time, const AggregateTable* 
     b.momentum_y = b.velocity[1] + 2 * frame_rate_ * b.centre[0];
     bodies_.push_back(std::move(b));
   }
-  ParticleStore c = centres();
-  if (scene_.has_boundaries()) boundary_.wrap(c, time);
-  take_centres(c);
+  after_wrap(time);  // COMs into the patch
   loads_.assign(bodies_.size(), BodyLoad{});
   index_particles(local);
   std::fill(local.aggregate_id.begin(), local.aggregate_id.end(), -1);
@@ -171,25 +166,32 @@ void Aggregates::take_centres(const ParticleStore& c) {
   }
 }
 
+Aggregates::Wrapped Aggregates::wrap_point(const Vec3& unwrapped, const Vec3& velocity,
+                                           double time) const {
+  const auto [bx, by] = boundary_.box_of(unwrapped, time);
+  Wrapped w{unwrapped - boundary_.image_offset(bx, by, time),
+            velocity - boundary_.image_velocity_shift(bx), bx, by, 0.0};
+  w.momentum_y = w.velocity[1] + 2 * frame_rate_ * w.position[0];
+  return w;
+}
+
 void Aggregates::place_members(ParticleStore& p, double time, bool drifting) {
   for (const RigidBody& b : bodies_) {
     const Vec3 w = b.patch_spin(frame_rate_), spin = b.space_spin();
     for (std::size_t k = 0; k < b.members.size(); ++k) {
       const std::size_t i = index_of(b.members[k].id);
       if (i == npos) continue;  // another rank's
-      const Vec3 arm = b.arm(k), unwrapped = b.centre + arm;
-      const auto [bx, by] = boundary_.box_of(unwrapped, time);
-      const Vec3 position = unwrapped - boundary_.image_offset(bx, by, time);
-      const Vec3 velocity = b.velocity + w.cross(arm) - boundary_.image_velocity_shift(bx);
+      const Vec3 arm = b.arm(k);
+      const Wrapped m = wrap_point(b.centre + arm, b.velocity + w.cross(arm), time);
       for (int c = 0; c < 3; ++c) {
-        p.position[c][i] = position[c];
-        p.velocity[c][i] = velocity[c];
+        p.position[c][i] = m.position[c];
+        p.velocity[c][i] = m.velocity[c];
         p.spin[c][i] = spin[c];
       }
       p.aggregate_id[i] = b.id;
       // At a step boundary the velocity is physical: P_y = v_y + 2 Omega x. During the drift the
       // members' P_y is not used (their body's is).
-      if (!drifting) p.momentum_y[i] = velocity[1] + 2 * frame_rate_ * position[0];
+      if (!drifting) p.momentum_y[i] = m.momentum_y;
     }
   }
 }
@@ -249,15 +251,15 @@ collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers
                                             std::to_string(d.body.members[k].id) +
                                             " is not in the drift's particles");
       collide::Mover& m = movers[i];
-      const Vec3 arm = d.body.arm(k), unwrapped = d.body.centre + arm;
-      const auto [bx, by] = boundary_.box_of(unwrapped, time);
+      const Vec3 arm = d.body.arm(k);
+      const Wrapped placed = wrap_point(d.body.centre + arm, d.body.velocity + w.cross(arm), time);
       m.body = static_cast<std::int32_t>(b);
       m.member = static_cast<std::int32_t>(k);
-      m.box_x = static_cast<std::int8_t>(bx);
-      m.box_y = static_cast<std::int8_t>(by);
+      m.box_x = static_cast<std::int8_t>(placed.box_x);
+      m.box_y = static_cast<std::int8_t>(placed.box_y);
       m.aggregate = d.body.id;
-      m.position = unwrapped - boundary_.image_offset(bx, by, time);
-      m.velocity = d.body.velocity + w.cross(arm) - boundary_.image_velocity_shift(bx);
+      m.position = placed.position;
+      m.velocity = placed.velocity;
       d.movers.push_back(static_cast<std::uint32_t>(i));
     }
     view.bodies.push_back(std::move(d));
@@ -362,15 +364,13 @@ void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, dou
     for (const MemberState& s : parts.freed) {
       const std::size_t i = index_of(s.id);
       if (i == npos) continue;  // another rank's: it frees it the same way
-      const auto [bx, by] = boundary_.box_of(s.position, time);
-      const Vec3 position = s.position - boundary_.image_offset(bx, by, time);
-      const Vec3 velocity = s.velocity - boundary_.image_velocity_shift(bx);
+      const Wrapped freed = wrap_point(s.position, s.velocity, time);
       for (int c = 0; c < 3; ++c) {
-        p.position[c][i] = position[c];
-        p.velocity[c][i] = velocity[c];
+        p.position[c][i] = freed.position[c];
+        p.velocity[c][i] = freed.velocity[c];
         p.spin[c][i] = s.spin[c];
       }
-      p.momentum_y[i] = velocity[1] + 2 * frame_rate_ * position[0];
+      p.momentum_y[i] = freed.momentum_y;
       p.aggregate_id[i] = -1;
     }
     for (RigidBody& part : parts.parts) {
@@ -380,9 +380,7 @@ void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, dou
   }
   if (!changed) return;
   bodies_ = std::move(kept);
-  ParticleStore c = centres();
-  if (scene_.has_boundaries()) boundary_.wrap(c, time);
-  take_centres(c);
+  after_wrap(time);  // new COMs into the patch
   take_loads(p, acc);
 }
 

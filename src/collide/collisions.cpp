@@ -100,16 +100,13 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     std::sort(all.begin(), all.end(),
               [](const Owned& a, const Owned& b) { return a.particle.id < b.particle.id; });
     everyone.reserve(all.size());
+    std::vector<std::size_t> index_of_id(all.size());  // ids are 0..N-1
     for (const Owned& o : all) {
+      index_of_id[o.particle.id] = everyone.size();
       everyone.append(o.particle);
       owner_of.push_back(o.owner);
     }
-    std::vector<std::pair<std::uint64_t, std::size_t>> local_ids(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) local_ids[i] = {p.id[i], i};
-    std::sort(local_ids.begin(), local_ids.end());
-    std::size_t k = 0;
-    for (std::size_t m = 0; m < everyone.size() && k < local_ids.size(); ++m)
-      if (everyone.id[m] == local_ids[k].first) mover_of_local[local_ids[k++].second] = m;
+    for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = index_of_id[p.id[i]];
   } else {
     for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = i;
   }
@@ -161,9 +158,9 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   }
   if (aggregates_) aggregates_->end_drift(std::move(bodies), p);
   settings_.bodies = nullptr;
-  local_of_mover_.assign(known.movers.size(), -1);
+  std::vector<std::int64_t> local_of_mover(known.movers.size(), -1);
   for (std::size_t i = 0; i < p.size(); ++i)
-    local_of_mover_[mover_of_local[i]] = static_cast<std::int64_t>(i);
+    local_of_mover[mover_of_local[i]] = static_cast<std::int64_t>(i);
   std::uint64_t resolved = 0;
   const auto& events = engine_.events();
   const auto& event_movers = engine_.event_movers();
@@ -179,7 +176,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   stats.collisions = comm_.sum(resolved);
   StepStats census;
   const std::vector<OverlapPair> final_pairs = engine_.final_overlaps();
-  take_census(known, final_pairs, p, census, &local_of_mover_);
+  take_census(known, final_pairs, p, census, &local_of_mover);
   drift_census_ = census;
   ++totals_.steps;
   totals_.last_step = stats.collisions;

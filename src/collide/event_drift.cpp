@@ -621,12 +621,18 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   // Bookkeeping of every mover whose path changed: P_y (eq. (2.2)), envelope, history, events.
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-  for (std::size_t b = 0; b < bodies.bodies.size(); ++b) {
-    DriftBody& d = bodies.bodies[b];
-    if (!d.alive || d.since != t) continue;
-    d.body.momentum_y = s.hill ? momentum_y_after_event(d.body.velocity[0], d.body.velocity[1],
-                                                        d.body.centre[0], t, s.dt, s.omega)
-                               : d.body.velocity[1];
+  // The bodies whose COM velocity may have changed are those of the touched members: O(members).
+  std::vector<std::int32_t> changed_bodies;
+  for (std::uint32_t k : touched)
+    if (movers[k].is_member()) changed_bodies.push_back(movers[k].body);
+  std::sort(changed_bodies.begin(), changed_bodies.end());
+  changed_bodies.erase(std::unique(changed_bodies.begin(), changed_bodies.end()),
+                       changed_bodies.end());
+  for (std::int32_t b : changed_bodies) {
+    aggregate::RigidBody& body = bodies.bodies[static_cast<std::size_t>(b)].body;
+    body.momentum_y = s.hill ? momentum_y_after_event(body.velocity[0], body.velocity[1],
+                                                      body.centre[0], t, s.dt, s.omega)
+                             : body.velocity[1];
   }
   for (std::uint32_t k : touched) {
     Mover& m = movers[k];

@@ -97,6 +97,14 @@ class Aggregates {
   // Members' positions (wrapped, "#1"), velocities (rigid; `drift_velocity` picks the COM's), spin,
   // P_y and aggregate id from their bodies.
   void place_members(ParticleStore& particles, double time, bool drifting);
+  // A body's point (unwrapped, with its velocity) put back into the patch at time t: the wrapped
+  // ("#1") position and velocity, the box it was in, and P_y = v_y + 2 Omega x at a step boundary.
+  struct Wrapped {
+    Vec3 position, velocity;
+    int box_x, box_y;
+    double momentum_y;
+  };
+  Wrapped wrap_point(const Vec3& unwrapped, const Vec3& velocity, double time) const;
   // COM store for the leapfrog kernels, and back.
   ParticleStore centres() const;
   void take_centres(const ParticleStore& centres);

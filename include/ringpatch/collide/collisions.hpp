@@ -86,8 +86,7 @@ class Collisions : public DriftModule {
 
   Scene scene_;
   const parallel::Communicator& comm_;
-  parallel::Communicator self_;               // this rank alone: the replicated drift of aggregates
-  std::vector<std::int64_t> local_of_mover_;  // the last drift's movers -> local index (-1)
+  parallel::Communicator self_;  // this rank alone: the replicated drift of aggregates
   DriftSettings settings_;
   double search_margin_;
   bool keep_log_;
