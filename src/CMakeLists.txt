@@ -8,6 +8,7 @@ add_library(ringpatch
   core/particle_store.cpp
   core/progress.cpp
   core/random.cpp
+  core/units.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp
   collide/brute_force.cpp
   collide/cell_grid.cpp

@@ -78,35 +78,31 @@ RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, s
 
 void for_each_close_pair(const RigidBody& body, double reach_factor,
                          const std::function<void(std::size_t, std::size_t)>& f) {
+  // Sweep and prune along the body's longest extent: members sorted by that coordinate, each
+  // compared only with those ahead of it within the largest reach (a slab a few radii thick).
   const std::size_t n = body.members.size();
+  if (n < 2) return;
+  Vec3 low = body.members[0].offset, high = low;
   double largest = 0;
-  for (const Member& m : body.members) largest = std::max(largest, m.radius);
-  const double cell = 2 * largest * reach_factor;
-  auto key = [&](const Vec3& r, int dx, int dy, int dz) {
-    const auto c = [&](double x, int d) {
-      return static_cast<std::int64_t>(std::floor(x / cell)) + d;
-    };
-    // 21 bits per axis: offsets span far fewer cells than that.
-    return ((c(r[0], dx) & 0x1fffff) << 42) | ((c(r[1], dy) & 0x1fffff) << 21) |
-           (c(r[2], dz) & 0x1fffff);
-  };
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
-  grid.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) grid[key(body.members[k].offset, 0, 0, 0)].push_back(k);
-  for (std::size_t k = 0; k < n; ++k) {
-    const Member& a = body.members[k];
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(key(a.offset, dx, dy, dz));
-          if (it == grid.end()) continue;
-          for (std::size_t j : it->second) {
-            if (j <= k) continue;
-            const Member& b = body.members[j];
-            const double reach = (a.radius + b.radius) * reach_factor;
-            if ((a.offset - b.offset).squaredNorm() < reach * reach) f(k, j);
-          }
-        }
+  for (const Member& m : body.members) {
+    low = low.cwiseMin(m.offset);
+    high = high.cwiseMax(m.offset);
+    largest = std::max(largest, m.radius);
+  }
+  int axis = 0;
+  (high - low).maxCoeff(&axis);
+  std::vector<std::pair<double, std::size_t>> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = {body.members[k].offset[axis], k};
+  std::sort(order.begin(), order.end());
+  const double slab = 2 * largest * reach_factor;
+  for (std::size_t u = 0; u < n; ++u) {
+    const Member& a = body.members[order[u].second];
+    for (std::size_t w = u + 1; w < n && order[w].first - order[u].first < slab; ++w) {
+      const Member& b = body.members[order[w].second];
+      const double reach = (a.radius + b.radius) * reach_factor;
+      if ((a.offset - b.offset).squaredNorm() < reach * reach)
+        f(std::min(order[u].second, order[w].second), std::max(order[u].second, order[w].second));
+    }
   }
 }
 
@@ -157,8 +153,31 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
     out.freed.insert(out.freed.end(), rest.begin(), rest.end());
     return out;
   }
-  const RigidBody remaining = assemble(rest, frame_rate, body.id);
-  const auto groups = connected_components(remaining);
+  // A member touching at most one other is a leaf of the contact graph: no path between two
+  // others runs through it, so without it the rest stays one body (bodies are connected: built
+  // by merges at contact and split into connected parts). The common case costs one pass.
+  auto touches = [&](std::size_t j, std::size_t k) {
+    const double reach =
+        (body.members[j].radius + body.members[k].radius) * (1 + touching_tolerance);
+    return (body.members[j].offset - body.members[k].offset).squaredNorm() < reach * reach;
+  };
+  bool leaves_only = true;
+  for (std::size_t k : leaving) {
+    int neighbours = 0;
+    for (std::size_t j = 0; j < body.members.size() && neighbours < 2; ++j)
+      if (j != k && touches(j, k)) ++neighbours;
+    leaves_only = leaves_only && neighbours < 2;
+  }
+  std::vector<std::vector<std::size_t>> groups;
+  if (leaves_only) {
+    groups.emplace_back(rest.size());
+    std::iota(groups[0].begin(), groups[0].end(), 0);
+  } else {
+    RigidBody shape;  // the remaining members' offsets are all the split needs
+    for (std::size_t k = 0; k < body.members.size(); ++k)
+      if (!leaves[k]) shape.members.push_back(body.members[k]);
+    groups = connected_components(shape);
+  }
   std::size_t largest = 0;
   for (std::size_t g = 1; g < groups.size(); ++g)
     if (groups[g].size() > groups[largest].size()) largest = g;

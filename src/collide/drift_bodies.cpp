@@ -4,13 +4,13 @@
 
 #include <cmath>
 
-#include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/units.hpp"
 
 namespace ringpatch::collide {
 
 double StickingRules::scale(double m1, double r1, double m2, double r2) const {
   if (!in_escape_speeds) return 1.0;
-  return std::sqrt(2 * constants::gravitational_constant * (m1 + m2) / (r1 + r2));
+  return units::mutual_escape_speed(m1, r1, m2, r2);
 }
 
 StickingRules StickingRules::from(const config::Params& params) {
@@ -19,6 +19,7 @@ StickingRules StickingRules::from(const config::Params& params) {
   r.merge_limit = params.real("aggregates.merge_limit");
   r.frag_limit = params.real("aggregates.frag_limit");
   r.in_escape_speeds = params.text("aggregates.limit_units") == "v_esc";
+  r.total_speed = params.text("aggregates.impact_speed") == "total";
   return r;
 }
 

@@ -124,8 +124,8 @@ bool EventDrift::holds(const Capsule& outer, const Capsule& inner) {
 void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
   for (const Partner& p : partners_[a])
     if (p.mover == b && p.image_x == ix && p.image_y == iy) return;
-  partners_.push(a, {b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0});
-  partners_.push(b, {a, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0});
+  partners_.push(a, {b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0, false});
+  partners_.push(b, {a, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0, false});
   ++candidates_;
 }
 
@@ -260,14 +260,18 @@ void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Out
   records_.push_back({time, h, previous});
 }
 
+EventDrift::Partner* EventDrift::pair_of(const Pending& e) {
+  for (Partner& partner : partners_[e.a])
+    if (partner.mover == e.b && partner.image_x == e.image_x && partner.image_y == e.image_y)
+      return &partner;
+  return nullptr;
+}
+
 double EventDrift::restitution_of(const Pending& e, double normal_speed) {
   // Inelastic collapse guard (the "TC model" of Luding & McNamara 1998): a pair that has
   // already collided collapse_limit times in this step bounces elastically.
-  std::uint32_t* repeats = nullptr;
-  for (Partner& partner : partners_[e.a])
-    if (partner.mover == e.b && partner.image_x == e.image_x && partner.image_y == e.image_y)
-      repeats = &partner.collisions;
-  const bool collapsing = repeats && (*repeats)++ >= collapse_limit;
+  Partner* pair = pair_of(e);
+  const bool collapsing = pair && pair->collisions++ >= collapse_limit;
   return collapsing ? 1.0 : settings_->restitution(normal_speed);
 }
 
@@ -571,20 +575,29 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   }
   const double normal_speed = -un;
   const double scale = bodies.rules.scale(p.mass, p.radius, q.mass, q.radius);
+  const double impact_speed =
+      bodies.rules.impact_speed(q.velocity + shift - p.velocity, normal_speed);
   const bool bonded = p.is_member() || q.is_member();
   std::vector<std::uint32_t> touched{e.a, e.b};
+  std::vector<std::uint32_t> fresh;  // movers to search afresh (liberate)
   Outcome kind = e.kind;
   auto add = [&](const std::vector<std::uint32_t>& more) {
     touched.insert(touched.end(), more.begin(), more.end());
   };
-  if (bodies.rules.enabled && normal_speed < bodies.rules.merge_limit * scale) {
+  // A pair sticks or breaks at its first impact of the step; touching again within the step
+  // (a sliding contact, or the freed member against its old neighbours) it bounces. Otherwise a
+  // member freed by a grazing hit re-sticks and is freed again, at one instant, without end.
+  Partner* pair = pair_of(e);
+  const bool decides = bodies.rules.enabled && !(pair && pair->settled);
+  if (pair && decides) pair->settled = true;
+  if (decides && impact_speed < bodies.rules.merge_limit * scale) {
     kind = Outcome::merge;
     add(merge(e.a, e.b, e.image_x, e.image_y, t));
   } else {
-    if (bodies.rules.enabled && bonded && normal_speed > bodies.rules.frag_limit * scale) {
+    if (decides && bonded && impact_speed > bodies.rules.frag_limit * scale) {
       kind = Outcome::liberation;
-      if (p.is_member()) add(liberate(e.a, t));
-      if (q.is_member()) add(liberate(e.b, t));
+      if (p.is_member()) add(liberate(e.a, t, fresh));
+      if (q.is_member()) add(liberate(e.b, t, fresh));
     }
     const double eps_n = restitution_of(e, normal_speed);
     if (!p.is_member() && !q.is_member()) {
@@ -655,7 +668,10 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   }
   events_.push_back({t, p.id, q.id, normal_speed, kind, e.image_x, e.image_y});
   event_movers_.push_back({e.a, e.b});
-  for (std::uint32_t k : touched) search(k, t, true);
+  // A member whose new path stays inside the capsule it was listed with has every partner it
+  // can reach (a big body barely changes when it is hit); only pairs across a split are new.
+  std::sort(fresh.begin(), fresh.end());
+  for (std::uint32_t k : touched) search(k, t, std::binary_search(fresh.begin(), fresh.end(), k));
   for (std::uint32_t k : touched)
     for (const Partner& partner : partners_[k]) predict(k, partner);
 }
@@ -733,7 +749,8 @@ std::vector<std::uint32_t> EventDrift::merge(std::uint32_t a, std::uint32_t b, i
   return touched;
 }
 
-std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t) {
+std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
+                                                std::vector<std::uint32_t>& fresh) {
   // The member leaves with its rigid-body velocity and the body's spin; the rest of the body
   // falls into its connected groups ("no holes", aggregate::break_up).
   std::vector<Mover>& movers = *movers_;
@@ -752,7 +769,16 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t) {
   auto find = [&](std::uint64_t id) {
     return std::lower_bound(mover_of.begin(), mover_of.end(), std::make_pair(id, 0u))->second;
   };
+  // Pairs across the split were never partners: every freed member and every part but the
+  // largest is searched afresh (the largest part's pairs with them are found from their side).
+  std::size_t largest = 0;
+  for (std::size_t k = 1; k < parts.parts.size(); ++k)
+    if (parts.parts[k].members.size() > parts.parts[largest].members.size()) largest = k;
+  for (std::size_t k = 0; k < parts.parts.size(); ++k)
+    if (k != largest)
+      for (const auto& member : parts.parts[k].members) fresh.push_back(find(member.id));
   for (const aggregate::MemberState& freed : parts.freed) {
+    fresh.push_back(find(freed.id));
     Mover& m = movers[find(freed.id)];
     m.body = m.member = -1;
     m.aggregate = -1;

@@ -157,6 +157,10 @@ std::vector<ParamSpec> build_schema() {
            "Impacts faster than this liberate the impacted particle (fiducial 1 or 2 v_esc)."),
       choice("aggregates", "limit_units", "v_esc", {"v_esc", "m/s"},
              "Units of merge_limit and frag_limit."),
+      choice("aggregates", "impact_speed", "total", {"total", "normal"},
+             "Speed compared with merge_limit and frag_limit: the full relative speed of the two "
+             "particles' centres (grazing shear encounters do not stick, Perrine (2011) §4.5) or "
+             "only its component along the line of centres."),
       real("aggregates", "strength_tensile", 100.0, "Pa", 0, inf, open,
            "Tensile bond strength (parameter strength, beta = 2; inf = unbreakable)."),
       real("aggregates", "strength_shear", 100.0, "Pa", 0, inf, open,

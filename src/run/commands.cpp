@@ -15,6 +15,7 @@
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/core/progress.hpp"
+#include "ringpatch/core/units.hpp"
 #include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/io/collision_log.hpp"
@@ -349,6 +350,47 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   return 0;
 }
 
+namespace {
+
+// The scales of Perrine (2011) §1.4 and Appendix A for the scene's particles (of the random
+// population's mean radius; a file's particles are not read here).
+std::string characteristic_scales(const config::Params& params, const Scene& scene) {
+  if (params.text("initial.source") != "random" || scene.frame != Frame::patch) return "";
+  const RandomRingSpec spec = RandomRingSpec::from(params);
+  const double radius = 0.5 * (spec.radius_min + spec.radius_max);
+  const double mass = 4.0 / 3.0 * constants::pi * radius * radius * radius * spec.density;
+  const double v_esc = units::escape_speed(mass, radius);
+  const double v_shear = units::shear_speed(scene.omega, 2 * radius);
+  const double lambda = units::critical_wavelength(spec.surface_density, scene.omega);
+  const double planet = scene.central_gm / constants::gravitational_constant;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "\n# scales (Perrine (2011) §1.4, R = %g m): v_esc %.4g mm/s, v_shear %.4g mm/s "
+                "(v_esc / v_shear %.3g), lambda_crit %.4g m (patch %.3g x %.3g lambda_crit), "
+                "r_h %.3g",
+                radius, 1e3 * v_esc, 1e3 * v_shear, v_esc / v_shear, lambda, scene.lx / lambda,
+                scene.ly / lambda,
+                units::hill_radius_ratio(mass, mass, planet, scene.orbit_radius, 2 * radius));
+  std::string out = line;
+  if (params.boolean("aggregates.enabled")) {
+    const double unit = params.text("aggregates.limit_units") == "v_esc" ? v_esc : 1.0;
+    const double frag = params.real("aggregates.frag_limit") * unit;
+    const double strength = params.real("aggregates.strength_tensile");
+    // Appendix A.2: contact time 0.01 s; pkdgrav's beta = 2 and the frost layers' 1e-3.
+    std::snprintf(line, sizeof line,
+                  "\n# aggregates: merge limit %.4g mm/s, frag limit %.4g mm/s (impact pressure "
+                  "%.3g Pa at beta = 2, eq. (A.8), contact 0.01 s); tensile strength %g Pa = "
+                  "%.3g Pa in the lab at beta_lab = 1e-3 (eq. (1.2))",
+                  1e3 * params.real("aggregates.merge_limit") * unit, 1e3 * frag,
+                  units::impact_pressure(radius, spec.density, frag, 2.0, 0.01), strength,
+                  units::lab_strength(strength, 1e-3));
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace
+
 int validate(const parallel::Communicator& comm, const std::string& path,
              const std::vector<std::string>& overrides) {
   const config::Params params = load_params(comm, path, overrides);
@@ -358,6 +400,7 @@ int validate(const parallel::Communicator& comm, const std::string& path,
     << scene.orbital_period() << " s, " << final_step(params, scene, 0.0) << " steps";
   if (params.text("initial.source") == "random")
     s << ", " << RandomRingSpec::from(params).particle_count(scene) << " particles";
+  s << characteristic_scales(params, scene);
   say(comm, s.str());
   return 0;
 }

@@ -16,6 +16,10 @@ void reject_unavailable(const config::Params& p, const char* name, const char* i
                        "available in this version of ringpatch yet (" + issue + ")");
 }
 
+bool from_command_line(const config::Params& p, const char* name) {
+  return p.origin(name).starts_with("--set");
+}
+
 }  // namespace
 
 double Scene::orbital_period() const {
@@ -53,7 +57,8 @@ Scene Scene::from(const config::Params& p) {
     throw config_error(p.origin("output.accelerations") +
                        ": output.accelerations = true writes "
                        "self-gravity accelerations, but gravity.enabled is false");
-  if (p.is_set("run.orbits") && p.is_set("run.t_end"))
+  if (p.is_set("run.orbits") && p.is_set("run.t_end") &&
+      from_command_line(p, "run.orbits") == from_command_line(p, "run.t_end"))
     throw config_error(p.origin("run.t_end") + ": run.t_end and run.orbits (" +
                        p.origin("run.orbits") + ") both give the length of the run; keep one");
   // Hill's equations are linearised in r/a (Perrine (2011) §1.3): a patch comparable to its orbit
@@ -71,8 +76,11 @@ Scene Scene::from(const config::Params& p) {
 }
 
 std::int64_t final_step(const config::Params& p, const Scene& scene, double start_time) {
-  const double span = p.is_set("run.t_end") ? p.real("run.t_end") - start_time
-                                            : p.real("run.orbits") * scene.orbital_period();
+  // One length key: run.t_end, or run.orbits; a --set of either overrides the file's other.
+  const bool by_end =
+      p.is_set("run.t_end") && (!p.is_set("run.orbits") || from_command_line(p, "run.t_end"));
+  const double span =
+      by_end ? p.real("run.t_end") - start_time : p.real("run.orbits") * scene.orbital_period();
   if (span < 0)
     throw config_error(
         p.origin("run.t_end") + ": run.t_end = " + std::to_string(p.real("run.t_end")) +

@@ -156,6 +156,31 @@ TEST(Aggregates, TwoSlowSpheresStickAndKeepTheirMomenta) {
   EXPECT_GE(p.aggregate_id[0], 0);
 }
 
+// A grazing impact: 1 mm/s past a sphere at impact parameter 1.9 m (contact at 2 m), so the
+// normal speed at contact is 1e-3 sqrt(1 - 0.95^2) = 0.31 mm/s. With the merge limit at 0.5 mm/s
+// the full relative speed (the default, Perrine (2011) §4.5) bounces, the normal speed sticks.
+TEST(Aggregates, GrazingImpactsCompareTheFullRelativeSpeed) {
+  for (const char* measure : {"total", "normal"}) {
+    ParticleStore all;
+    all.append(sphere(0, -1, {0, 0, 0}, {0, 0, 0}));
+    all.append(sphere(1, -1, {-6, 1.9, 0}, {1e-3, 0, 0}));
+    const std::string toml =
+        std::string(inertial_toml(5e-4, 1.0)) + "impact_speed = \"" + measure + "\"\n";
+    BodyRun run = start(toml, all);
+    for (int s = 0; s < 8000; ++s) run.sim->advance();
+    const bool total = std::string(measure) == "total";
+    std::printf(
+        "grazing 1 mm/s, normal 0.31 mm/s, merge limit 0.5 mm/s, impact_speed %s: %zu "
+        "aggregates, %llu merges\n",
+        measure, run.aggregates->bodies().size(),
+        static_cast<unsigned long long>(run.aggregates->totals().merges));
+    EXPECT_EQ(run.aggregates->bodies().size(), total ? 0u : 1u) << measure;
+    EXPECT_EQ(run.aggregates->totals().merges, total ? 0u : 1u) << measure;
+    // They did meet: the struck sphere moves off along the line of centres.
+    EXPECT_GT(everyone(run.sim->particles()).velocity_of(0).norm(), 1e-4) << measure;
+  }
+}
+
 TEST(Aggregates, SphereBouncingOffADumbbellsEndKeepsEnergyAndMomenta) {
   ParticleStore all;
   all.append(sphere(0, 7, {-1, 0, 0}, {0, 0, 0}));

@@ -17,6 +17,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <numeric>
 #include <vector>
 
 #include "ringpatch/aggregate/loads.hpp"
@@ -343,6 +345,86 @@ TEST(RigidBody, LiberationSplitsTheRestIntoTouchingGroups) {
   EXPECT_EQ(connected_components(assemble(pair, 0, 0)).size(), 1u);
   pair[1].position[0] = 2.0 * 1.02;
   EXPECT_EQ(connected_components(assemble(pair, 0, 0)).size(), 2u);
+}
+
+// A random connected cluster grown by sticking each new sphere (radius 0.8-1.2 m) onto a random
+// earlier one, where it touches nothing it would overlap; then every member in turn leaves. The
+// split must equal the components of the rest found by brute force (all pairs, union-find), and
+// the close pairs must be exactly the brute-force ones.
+TEST(RigidBody, SplitsEqualTheBruteForceComponentsOfARandomCluster) {
+  Random random(2011);
+  std::vector<MemberState> grown;
+  while (grown.size() < 60) {
+    const double radius = random.uniform(0.8, 1.2);
+    const MemberState& onto =
+        grown.empty()
+            ? sphere_at(0, {0, 0, 0})
+            : grown[static_cast<std::size_t>(random.uniform(0, static_cast<double>(grown.size())))];
+    Vec3 direction(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1));
+    if (grown.empty()) {
+      grown.push_back(sphere_at(0, {0, 0, 0}, radius));
+      continue;
+    }
+    if (direction.norm() < 0.1) continue;
+    const Vec3 at = onto.position + direction.normalized() * (onto.radius + radius);
+    bool clear = true;
+    for (const MemberState& m : grown)
+      clear = clear && (m.position - at).norm() >= (m.radius + radius) * (1 - 1e-9);
+    if (clear) grown.push_back(sphere_at(grown.size(), at, radius));
+  }
+  const RigidBody cluster = assemble(grown, 0.0, 0);
+  const std::size_t n = cluster.members.size();
+  auto touch = [&](std::size_t j, std::size_t k, double factor) {
+    const double reach = (cluster.members[j].radius + cluster.members[k].radius) * factor;
+    return (cluster.members[j].offset - cluster.members[k].offset).squaredNorm() < reach * reach;
+  };
+  std::vector<std::pair<std::size_t, std::size_t>> swept, brute;
+  for_each_close_pair(cluster, 1 + touching_tolerance,
+                      [&](std::size_t j, std::size_t k) { swept.emplace_back(j, k); });
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t k = j + 1; k < n; ++k)
+      if (touch(j, k, 1 + touching_tolerance)) brute.emplace_back(j, k);
+  std::sort(swept.begin(), swept.end());
+  EXPECT_EQ(swept, brute);
+  int leaves = 0, splits = 0;
+  for (std::size_t gone = 0; gone < n; ++gone) {
+    std::vector<std::size_t> parent(n);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto root = [&](std::size_t k) {
+      while (parent[k] != k) k = parent[k];
+      return k;
+    };
+    for (const auto& [j, k] : brute)
+      if (j != gone && k != gone) parent[root(k)] = root(j);
+    std::map<std::size_t, std::vector<std::uint64_t>> groups;
+    for (std::size_t k = 0; k < n; ++k)
+      if (k != gone) groups[root(k)].push_back(cluster.members[k].id);
+    std::vector<std::vector<std::uint64_t>> expected, found;
+    for (auto& [r, ids] : groups)
+      if (ids.size() > 1) expected.push_back(ids);
+    std::int64_t next_id = 1;
+    const Breakup parts = break_up(cluster, {gone}, 0.0, next_id);
+    for (const RigidBody& part : parts.parts) {
+      std::vector<std::uint64_t> ids;
+      for (const Member& m : part.members) ids.push_back(m.id);
+      std::sort(ids.begin(), ids.end());
+      found.push_back(ids);
+    }
+    std::sort(expected.begin(), expected.end());
+    std::sort(found.begin(), found.end());
+    EXPECT_EQ(found, expected) << "member " << gone << " leaving";
+    EXPECT_EQ(
+        parts.freed.size(), n - 1 - [&] {
+          std::size_t held = 0;
+          for (const auto& ids : expected) held += ids.size();
+          return held;
+        }() + 1);
+    (groups.size() == 1 ? leaves : splits) += 1;
+  }
+  std::printf("random cluster of %zu: %d members leave it whole, %d split it; all as brute force\n",
+              n, leaves, splits);
+  EXPECT_GT(splits, 0);
+  EXPECT_GT(leaves, 0);
 }
 
 }  // namespace

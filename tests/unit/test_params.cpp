@@ -88,6 +88,18 @@ TEST(Params, InfinityIsAValidStrength) {
   EXPECT_TRUE(std::isinf(p.real("aggregates.strength_tensile")));
 }
 
+TEST(Params, ALengthOnTheCommandLineOverridesTheFilesOther) {
+  // A file that says run.orbits, continued for a given time with --set run.t_end (and back).
+  const Params by_end = Params::parse("[run]\ndt = 5.0\norbits = 3\n", "n.toml", {"run.t_end=100"});
+  const Scene a = Scene::from(by_end);
+  EXPECT_EQ(final_step(by_end, a, 50.0), 10);
+  const Params by_orbits =
+      Params::parse("[run]\ndt = 5.0\nt_end = 100\n", "o.toml", {"run.orbits=0.001"});
+  const Scene b = Scene::from(by_orbits);
+  EXPECT_EQ(final_step(by_orbits, b, 50.0),
+            static_cast<std::int64_t>(std::ceil(0.001 * b.orbital_period() / 5.0 - 1e-9)));
+}
+
 TEST(Params, ContradictionsAreConfigErrors) {
   EXPECT_NE(config_message([] {
               Scene::from(Params::parse("[run]\norbits = 1\nt_end = 5.0\n", "k.toml"));

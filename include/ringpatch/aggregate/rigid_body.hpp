@@ -80,17 +80,18 @@ struct RigidBody {
 RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, std::int64_t id);
 
 // The groups of members that touch one another (centre distance <= (R_i + R_j)(1 + tolerance)),
-// found with a hash grid on the body-frame offsets: O(members). Each group lists member indices in
-// ascending order; groups are ordered by their first member.
-// Relative tolerance of the touching test (the "no holes" split): members stuck where a predicted
-// contact left a small gap or overlap still count as touching.
+// found by sweep and prune on the body-frame offsets: O(members log members). Each group lists
+// member indices in ascending order; groups are ordered by their first member. Relative tolerance
+// of the touching test (the "no holes" split): members stuck where a predicted contact left a small
+// gap or overlap still count as touching.
 constexpr double touching_tolerance = 1e-2;
 
 std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
                                                            double tolerance = touching_tolerance);
 
 // Calls f(j, k) (j < k) for every pair of members whose centres are closer than
-// (R_j + R_k) * reach_factor, with a hash grid on the body-frame offsets: O(members).
+// (R_j + R_k) * reach_factor, by sweep and prune along the longest extent of the body-frame
+// offsets: O(members log members) and a slab of neighbours each.
 void for_each_close_pair(const RigidBody& body, double reach_factor,
                          const std::function<void(std::size_t, std::size_t)>& f);
 

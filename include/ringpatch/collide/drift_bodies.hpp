@@ -26,8 +26,15 @@ struct StickingRules {
   bool enabled = false;
   double merge_limit = 0, frag_limit = 0;
   bool in_escape_speeds = true;  // limits in multiples of the mutual escape speed, else m/s
+  bool total_speed = true;       // compare the full relative speed of the centres, else normal
   // The limits for a pair of particles: mutual escape speed sqrt(2 G (m1 + m2) / (R1 + R2)).
   double scale(double m1, double r1, double m2, double r2) const;
+  // The speed compared with the limits: |relative velocity of the two particles' centres| (the
+  // "impact speed" whose floor is the shear speed, Perrine (2011) §4.5) or its component along
+  // the line of centres.
+  double impact_speed(const Vec3& relative_velocity, double normal_speed) const {
+    return total_speed ? relative_velocity.norm() : normal_speed;
+  }
   static StickingRules from(const config::Params& params);
 };
 

@@ -105,6 +105,7 @@ class EventDrift {
     std::uint32_t mover;
     std::int8_t image_x, image_y;  // of the partner relative to this mover
     std::uint32_t collisions;      // of the pair in this step (counted on one side)
+    bool settled = false;          // the pair stuck or broke at an impact of this step
   };
   // Each mover's partners as a linked list in one flat array (few per mover; no allocations).
   class PartnerLists {
@@ -181,9 +182,13 @@ class EventDrift {
   void move_to(std::uint32_t mover, double t);
   double exact_gap(const Pending& e, double t) const;
   void resolve_with_bodies(const Pending& e);
+  Partner* pair_of(const Pending& e);  // the pair's entry on its lower id's side
   double restitution_of(const Pending& e, double normal_speed);
   std::vector<std::uint32_t> merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t);
-  std::vector<std::uint32_t> liberate(std::uint32_t mover, double t);
+  // Frees `mover` from its body and splits the rest; returns the movers whose paths changed and
+  // adds to `fresh` those with pairs that were never partners.
+  std::vector<std::uint32_t> liberate(std::uint32_t mover, double t,
+                                      std::vector<std::uint32_t>& fresh);
   void finish_bodies();
   void adjust_overlaps();
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
