@@ -44,6 +44,7 @@ ringpatch_script(stop_resume "regression;mpi")
 ringpatch_script(collisions_cli "regression;mpi")
 ringpatch_script(cli "regression")
 ringpatch_script(aggregates_cli "regression")
+ringpatch_script(run_suite "regression")
 
 # Kernel benchmarks (not tests): build/release/bin/bench_leapfrog.
 if(RINGPATCH_BUILD_BENCHMARKS)

@@ -96,12 +96,18 @@ double RandomRingSpec::radius_for(double u) const {
 
 RandomRingSpec RandomRingSpec::from(const config::Params& p) {
   RandomRingSpec s;
-  const bool poly = p.is_set("initial.radius_min") || p.is_set("initial.radius_max");
-  if (poly) {
-    if (p.is_set("initial.radius"))
+  bool poly = p.is_set("initial.radius_min") || p.is_set("initial.radius_max");
+  if (poly && p.is_set("initial.radius")) {
+    // One form on the command line over the file's other (a suite's polydisperse runs).
+    const bool poly_on_line =
+        p.on_command_line("initial.radius_min") || p.on_command_line("initial.radius_max");
+    if (poly_on_line == p.on_command_line("initial.radius"))
       throw config_error(p.origin("initial.radius") +
                          ": initial.radius (monodisperse) and "
                          "initial.radius_min/radius_max (polydisperse) contradict; keep one");
+    poly = poly_on_line;
+  }
+  if (poly) {
     if (!p.is_set("initial.radius_min") || !p.is_set("initial.radius_max"))
       throw config_error(std::string(p.is_set("initial.radius_min")
                                          ? p.origin("initial.radius_min")

@@ -16,10 +16,6 @@ void reject_unavailable(const config::Params& p, const char* name, const char* i
                        "available in this version of ringpatch yet (" + issue + ")");
 }
 
-bool from_command_line(const config::Params& p, const char* name) {
-  return p.origin(name).starts_with("--set");
-}
-
 }  // namespace
 
 double Scene::orbital_period() const {
@@ -58,7 +54,7 @@ Scene Scene::from(const config::Params& p) {
                        ": output.accelerations = true writes "
                        "self-gravity accelerations, but gravity.enabled is false");
   if (p.is_set("run.orbits") && p.is_set("run.t_end") &&
-      from_command_line(p, "run.orbits") == from_command_line(p, "run.t_end"))
+      p.on_command_line("run.orbits") == p.on_command_line("run.t_end"))
     throw config_error(p.origin("run.t_end") + ": run.t_end and run.orbits (" +
                        p.origin("run.orbits") + ") both give the length of the run; keep one");
   // Hill's equations are linearised in r/a (Perrine (2011) §1.3): a patch comparable to its orbit
@@ -78,7 +74,7 @@ Scene Scene::from(const config::Params& p) {
 std::int64_t final_step(const config::Params& p, const Scene& scene, double start_time) {
   // One length key: run.t_end, or run.orbits; a --set of either overrides the file's other.
   const bool by_end =
-      p.is_set("run.t_end") && (!p.is_set("run.orbits") || from_command_line(p, "run.t_end"));
+      p.is_set("run.t_end") && (!p.is_set("run.orbits") || p.on_command_line("run.t_end"));
   const double span =
       by_end ? p.real("run.t_end") - start_time : p.real("run.orbits") * scene.orbital_period();
   if (span < 0)

@@ -100,6 +100,17 @@ TEST(Params, ALengthOnTheCommandLineOverridesTheFilesOther) {
             static_cast<std::int64_t>(std::ceil(0.001 * b.orbital_period() / 5.0 - 1e-9)));
 }
 
+TEST(Params, APopulationOnTheCommandLineOverridesTheFilesOther) {
+  const RandomRingSpec poly = RandomRingSpec::from(Params::parse(
+      "[initial]\nradius = 1\n", "p.toml", {"initial.radius_min=0.8", "initial.radius_max=1.2"}));
+  EXPECT_EQ(poly.radius_min, 0.8);
+  EXPECT_EQ(poly.radius_max, 1.2);
+  const RandomRingSpec mono = RandomRingSpec::from(Params::parse(
+      "[initial]\nradius_min = 0.8\nradius_max = 1.2\n", "q.toml", {"initial.radius=2"}));
+  EXPECT_TRUE(mono.monodisperse());
+  EXPECT_EQ(mono.radius_min, 2.0);
+}
+
 TEST(Params, ContradictionsAreConfigErrors) {
   EXPECT_NE(config_message([] {
               Scene::from(Params::parse("[run]\norbits = 1\nt_end = 5.0\n", "k.toml"));

@@ -26,6 +26,12 @@ TEST(Units, EscapeSpeedOfTheFiducialParticle) {
   EXPECT_NEAR(mutual_escape_speed(mass, 1.0, mass, 1.0), escape_speed(mass, 1.0), 1e-18);
 }
 
+TEST(Units, OrbitalPeriodsOfTheTwoRings) {
+  // §3.1: 8.96 and 14.3 hours at 100,000 and 136,530 km (three digits).
+  EXPECT_NEAR(constants::two_pi / omega_at(1.0e8) / 3600, 8.96, 0.005);
+  EXPECT_NEAR(constants::two_pi / omega_at(1.3653e8) / 3600, 14.3, 0.05);
+}
+
 TEST(Units, CriticalWavelengthsOfThePatches) {
   // §3.1: 880 x 350 m (A ring, Sigma 500, a = 136,530 km) and 695 x 280 m (B ring, Sigma 1000,
   // a = 100,000 km) are 10 x 4 critical wavelengths ("approximately": the third digit).

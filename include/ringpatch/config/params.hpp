@@ -26,6 +26,9 @@ class Params {
   bool has(std::string_view name) const;            // a value exists (set or defaulted)
   bool is_set(std::string_view name) const;         // given by the user
   std::string origin(std::string_view name) const;  // "demo.toml:12", "--set", "default"
+  // Given with --set: a key that says on the command line what the file says with another (run
+  // length, population) replaces the file's one.
+  bool on_command_line(std::string_view name) const { return origin(name).starts_with("--set"); }
 
   bool boolean(std::string_view name) const;
   std::int64_t integer(std::string_view name) const;

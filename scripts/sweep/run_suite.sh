@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# scripts/sweep/run_suite.sh SUITE [--scale small|paper] [--jobs N] [--out DIR] [-- RINGPATCH-ARGS]
+#
+# Runs every row of params/suites/perrine2011.csv (Perrine (2011) Tables 3.1-3.4) whose suite or
+# index is SUITE ("A-M1-mono", "B-F-mono-3", or "all"): the ring's fiducial scene
+# (params/a_ring.toml for A and a-mono rows, params/b_ring.toml for B rows) with the row's columns
+# set on top. Each run writes OUT/INDEX (default OUT = out/suites/SUITE).
+#   --scale paper  the tables' runs: 4 x 10 critical wavelengths, 15 (A) / 24 (B) orbits;
+#   --scale small  (default) a patch of a quarter of each side (1 x 2.5 lambda_crit, 1/16 of the
+#                  particles) for 1 orbit, so that a whole suite finishes on a laptop; it prints
+#                  what it changed. Populations there are not equilibrated: a preview, not a result.
+#   --jobs N       runs N at once (each one process; RINGPATCH_LAUNCH="mpirun -np 2" to go wider).
+# Resumable: a finished run (OUT/INDEX/done) is skipped; a killed or stopped one continues from
+# its last checkpoint (--restart auto). Arguments after "--" go to every `ringpatch run`.
+# Exit status: 0 when every run finished, 75 when some stopped (run again to continue), 1 else.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+[ $# -ge 1 ] || usage 64
+case $1 in -h|--help) usage 0 ;; esac
+suite=$1
+shift
+scale=small jobs=1 out="" extra=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --scale) scale=${2:?--scale needs small or paper}; shift 2 ;;
+    --jobs) jobs=${2:?--jobs needs a number}; shift 2 ;;
+    --out) out=${2:?--out needs a folder}; shift 2 ;;
+    --) shift; extra=("$@"); break ;;
+    -h|--help) usage 0 ;;
+    *) echo "run_suite.sh: unknown argument '$1' (expected --scale, --jobs, --out or --)" >&2; exit 64 ;;
+  esac
+done
+case $scale in small|paper) ;; *) echo "run_suite.sh: --scale '$scale': expected small or paper" >&2; exit 64 ;; esac
+[[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "run_suite.sh: --jobs '$jobs': expected a positive number" >&2; exit 64; }
+csv=${RINGPATCH_SUITES:-$root/params/suites/perrine2011.csv}
+exe=${RINGPATCH_EXE:-$root/build/release/bin/ringpatch}
+[ -x "$exe" ] || { echo "run_suite.sh: no ringpatch executable at $exe (scripts/build.sh release, or set RINGPATCH_EXE)" >&2; exit 1; }
+out=${out:-out/suites/$suite}
+mkdir -p "$out"
+
+# The rows of the suite, as "index|--set ...|note" lines.
+rows=$(awk -F, -v want="$suite" -v scale="$scale" -v root="$root" '
+  /^#/ || $1 == "index" { next }
+  want != "all" && $1 != want && $3 != want { next }
+  {
+    base = substr($1, 1, 1) == "B" ? root "/params/b_ring.toml" : root "/params/a_ring.toml"
+    lx = $10; ly = $11; orbits = $12
+    note = ""
+    if (scale == "small") {
+      note = sprintf("scale small: patch %s x %s m -> %.1f x %.1f m (a quarter of each side), %s -> 1 orbits", lx, ly, lx / 4, ly / 4, orbits)
+      lx = sprintf("%.2f", lx / 4); ly = sprintf("%.2f", ly / 4); orbits = 1
+    }
+    sets = "--set scene.orbit_radius=" $8 "e3 --set patch.lx=" lx " --set patch.ly=" ly \
+           " --set initial.surface_density=" $7 " --set run.orbits=" orbits
+    if ($13 == "true")
+      sets = sets " --set aggregates.enabled=true --set aggregates.merge_limit=" $4 \
+             " --set aggregates.frag_limit=" $5 " --set aggregates.strength_tensile=" $6 \
+             " --set aggregates.strength_shear=" $6
+    else
+      sets = sets " --set aggregates.enabled=false"
+    if ($9 == "poly")  # Perrine (2011) §3.1: 0.8-1.2 m, alpha = -3
+      sets = sets " --set initial.radius_min=0.8 --set initial.radius_max=1.2 --set initial.size_slope=-3"
+    printf "%s|%s|%s|%s\n", $1, base, sets, note
+    found++
+  }
+  END { if (!found) exit 3 }' "$csv") || {
+  echo "run_suite.sh: no run '$suite' in $csv (a suite such as A-M1-mono, an index such as A-M1-mono-7, or all)" >&2
+  exit 64
+}
+
+run_one() {  # run_one "index|base|sets|note"
+  local index base sets note dir status
+  IFS='|' read -r index base sets note <<< "$1"
+  dir=$out/$index
+  if [ -e "$dir/done" ]; then
+    echo "$index: finished already, skipped"
+    return 0
+  fi
+  [ -z "$note" ] || echo "$index: $note"
+  mkdir -p "$dir"
+  # shellcheck disable=SC2086  # $sets is a list of --set words without spaces inside
+  set +e
+  ${RINGPATCH_LAUNCH:-} "$exe" run "$base" $sets --set "output.dir=$dir" "${extra[@]}" \
+    --output "$dir" --restart auto > "$dir/run.log" 2>&1
+  status=$?
+  set -e
+  case $status in
+    0) touch "$dir/done"; echo "$index: $(grep -E '^done:' "$dir/run.log" | head -1)" ;;
+    75) echo "$index: stopped (exit 75), run again to continue from its checkpoint" ;;
+    *) echo "$index: failed (exit $status); last lines of $dir/run.log:"; tail -n 5 "$dir/run.log" | sed 's/^/  /' ;;
+  esac
+  return $status
+}
+
+status=0 stopped=0 running=0
+pids=()
+while IFS= read -r row; do
+  run_one "$row" &
+  pids+=($!)
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || { s=$?; [ $s -eq 75 ] && stopped=1 || status=1; }
+    running=$((running - 1))
+  fi
+done <<< "$rows"
+while [ "$running" -gt 0 ]; do
+  wait -n || { s=$?; [ $s -eq 75 ] && stopped=1 || status=1; }
+  running=$((running - 1))
+done
+[ $status -ne 0 ] && exit 1
+[ $stopped -ne 0 ] && exit 75
+exit 0
