@@ -4,7 +4,9 @@
 # Runs every row of params/suites/perrine2011.csv (Perrine (2011) Tables 3.1-3.4) whose suite or
 # index is SUITE ("A-M1-mono", "B-F-mono-3", or "all"): the ring's fiducial scene
 # (params/a_ring.toml for A and a-mono rows, params/b_ring.toml for B rows) with the row's columns
-# set on top. Each run writes OUT/INDEX (default OUT = out/suites/SUITE).
+# set on top. Each run writes OUT/INDEX (default OUT = out/suites, shared by all suites, so that
+# rows which are the same simulation, e.g. A-M1-mono-7 = A-F-mono-3 = A-Sig-mono-5, run once: the
+# later ones are links to the first).
 #   --scale paper  the tables' runs: 4 x 10 critical wavelengths, 15 (A) / 24 (B) orbits;
 #   --scale small  (default) a patch of a quarter of each side (1 x 2.5 lambda_crit, 1/16 of the
 #                  particles) for 1 orbit, so that a whole suite finishes on a laptop; it prints
@@ -36,43 +38,57 @@ case $scale in small|paper) ;; *) echo "run_suite.sh: --scale '$scale': expected
 csv=${RINGPATCH_SUITES:-$root/params/suites/perrine2011.csv}
 exe=${RINGPATCH_EXE:-$root/build/release/bin/ringpatch}
 [ -x "$exe" ] || { echo "run_suite.sh: no ringpatch executable at $exe (scripts/build.sh release, or set RINGPATCH_EXE)" >&2; exit 1; }
-out=${out:-out/suites/$suite}
+out=${out:-out/suites}
 mkdir -p "$out"
 
-# The rows of the suite, as "index|--set ...|note" lines.
+# The runs of the suite, one line each: "run|base|--set ...|note|aliases". A row that is the same
+# simulation as an earlier one (column same_as) is run once, under the first row's index; the
+# others become links to it.
 rows=$(awk -F, -v want="$suite" -v scale="$scale" -v root="$root" '
-  /^#/ || $1 == "index" { next }
-  want != "all" && $1 != want && $3 != want { next }
+  /^#/ { next }
+  !header { for (k = 1; k <= NF; k++) col[$k] = k; header = 1; next }
+  want != "all" && $col["index"] != want && $col["suite"] != want { next }
   {
-    base = substr($1, 1, 1) == "B" ? root "/params/b_ring.toml" : root "/params/a_ring.toml"
-    lx = $10; ly = $11; orbits = $12
-    note = ""
+    index_ = $col["index"]; run = $col["same_as"]
+    if (run in seen) { aliases[run] = aliases[run] " " index_; next }
+    seen[run] = ++n; order[n] = run
+    if (run != index_) aliases[run] = aliases[run] " " index_
+    base = substr(run, 1, 1) == "B" ? root "/params/b_ring.toml" : root "/params/a_ring.toml"
+    lx = $col["lx"]; ly = $col["ly"]; orbits = $col["orbits"]
+    note[run] = ""
     if (scale == "small") {
-      note = sprintf("scale small: patch %s x %s m -> %.1f x %.1f m (a quarter of each side), %s -> 1 orbits", lx, ly, lx / 4, ly / 4, orbits)
+      note[run] = sprintf("scale small: patch %s x %s m -> %.1f x %.1f m (a quarter of each side), %s -> 1 orbits", lx, ly, lx / 4, ly / 4, orbits)
       lx = sprintf("%.2f", lx / 4); ly = sprintf("%.2f", ly / 4); orbits = 1
     }
-    sets = "--set scene.orbit_radius=" $8 "e3 --set patch.lx=" lx " --set patch.ly=" ly \
-           " --set initial.surface_density=" $7 " --set run.orbits=" orbits
-    if ($13 == "true")
-      sets = sets " --set aggregates.enabled=true --set aggregates.merge_limit=" $4 \
-             " --set aggregates.frag_limit=" $5 " --set aggregates.strength_tensile=" $6 \
-             " --set aggregates.strength_shear=" $6
+    sets = "--set scene.orbit_radius=" $col["orbit_radius_km"] "e3 --set patch.lx=" lx " --set patch.ly=" ly \
+           " --set initial.surface_density=" $col["surface_density"] " --set run.orbits=" orbits \
+           " --set initial.seed=" $col["seed"]
+    if ($col["aggregates"] == "true")
+      sets = sets " --set aggregates.enabled=true --set aggregates.merge_limit=" $col["merge_limit_vesc"] \
+             " --set aggregates.frag_limit=" $col["frag_limit_vesc"] " --set aggregates.strength_tensile=" \
+             $col["strength_pa"] " --set aggregates.strength_shear=" $col["strength_pa"]
     else
       sets = sets " --set aggregates.enabled=false"
-    if ($9 == "poly")  # Perrine (2011) §3.1: 0.8-1.2 m, alpha = -3
+    if ($col["population"] == "poly")  # Perrine (2011) §3.1: 0.8-1.2 m, alpha = -3
       sets = sets " --set initial.radius_min=0.8 --set initial.radius_max=1.2 --set initial.size_slope=-3"
-    printf "%s|%s|%s|%s\n", $1, base, sets, note
-    found++
+    line[run] = run "|" base "|" sets
   }
-  END { if (!found) exit 3 }' "$csv") || {
+  END {
+    if (!n) exit 3
+    for (k = 1; k <= n; k++) printf "%s|%s|%s\n", line[order[k]], note[order[k]], aliases[order[k]]
+  }' "$csv") || {
   echo "run_suite.sh: no run '$suite' in $csv (a suite such as A-M1-mono, an index such as A-M1-mono-7, or all)" >&2
   exit 64
 }
 
-run_one() {  # run_one "index|base|sets|note"
-  local index base sets note dir status
-  IFS='|' read -r index base sets note <<< "$1"
+run_one() {  # run_one "index|base|sets|note|aliases"
+  local index base sets note aliases alias dir status
+  IFS='|' read -r index base sets note aliases <<< "$1"
   dir=$out/$index
+  for alias in $aliases; do
+    [ -e "$out/$alias" ] || ln -s "$index" "$out/$alias"
+    echo "$alias: the same simulation as $index (run once; $out/$alias links to it)"
+  done
   if [ -e "$dir/done" ]; then
     echo "$index: finished already, skipped"
     return 0

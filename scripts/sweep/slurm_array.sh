@@ -7,7 +7,7 @@
 # the same way). SLURM sends SIGUSR1 five minutes before the time limit; the task then drops a
 # STOP file into its run folder, ringpatch writes a checkpoint and exits 75, and the task requeues
 # itself (scontrol requeue) to continue from there. Submit with `sbatch SUITE.sbatch`.
-# Defaults: --scale paper, --out out/suites/SUITE (relative to the submit folder), --time 24:00:00,
+# Defaults: --scale paper, --out out/suites (relative to the submit folder), --time 24:00:00,
 # --ranks 1 (MPI ranks per run, launched with srun).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -29,9 +29,12 @@ while [ $# -gt 0 ]; do
 done
 [[ $ranks =~ ^[1-9][0-9]*$ ]] || { echo "slurm_array.sh: --ranks '$ranks': expected a positive number" >&2; exit 64; }
 csv=${RINGPATCH_SUITES:-$root/params/suites/perrine2011.csv}
-out=${out:-out/suites/$suite}
-mapfile -t indices < <(awk -F, -v want="$suite" '/^#/ || $1 == "index" {next}
-  want == "all" || $1 == want || $3 == want {print $1}' "$csv")
+out=${out:-out/suites}
+# One task per distinct simulation (rows that are the same simulation share the first's run).
+mapfile -t indices < <(awk -F, -v want="$suite" '/^#/ {next}
+  !header { for (k = 1; k <= NF; k++) col[$k] = k; header = 1; next }
+  (want == "all" || $col["index"] == want || $col["suite"] == want) && !seen[$col["same_as"]]++ {
+    print $col["same_as"] }' "$csv")
 [ ${#indices[@]} -gt 0 ] || { echo "slurm_array.sh: no run '$suite' in $csv" >&2; exit 64; }
 cat <<SCRIPT
 #!/usr/bin/env bash

@@ -22,6 +22,10 @@ param() { h5dump -a "/RunParameters/$1" "$work/s/A-M1-poly-4/checkpoint_00000.h5
 bash "$suite" A-M1-poly --out "$work/s" "${short[@]}" > "$work/again.log" 2>&1
 [ "$(grep -c 'finished already, skipped' "$work/again.log")" = 7 ] && pass "a second call skips all 7" ||
   { fail "second call did not skip"; cat "$work/again.log"; }
+# A-F-poly-3 is the same simulation as A-M1-poly-6 (same_as): linked to it, not run again.
+bash "$suite" A-F-poly-3 --out "$work/s" "${short[@]}" > "$work/dup.log" 2>&1
+[ "$(readlink "$work/s/A-F-poly-3")" = A-M1-poly-6 ] && grep -q "A-M1-poly-6: finished already" "$work/dup.log" &&
+  pass "A-F-poly-3 = A-M1-poly-6 runs once" || { fail "duplicate rows"; cat "$work/dup.log"; }
 # A run stopped before its end (the wall-clock limit: exit 75) continues from its checkpoint.
 bash "$suite" A-M1-poly-2 --out "$work/r" "${short[@]}" --set run.max_wall_seconds=1e-6 > "$work/stop.log" 2>&1
 code=$?
