@@ -288,6 +288,7 @@ void Aggregates::end_drift(collide::DriftBodies&& result, ParticleStore& p) {
   totals_.liberations += result.liberations;
   totals_.refinements += result.refinements;
   totals_.misses += result.misses;
+  totals_.jammed += result.jammed;
   next_id_ = result.next_id;
   bodies_.clear();
   for (collide::DriftBody& d : result.bodies)

@@ -267,12 +267,12 @@ EventDrift::Partner* EventDrift::pair_of(const Pending& e) {
   return nullptr;
 }
 
-double EventDrift::restitution_of(const Pending& e, double normal_speed) {
+double EventDrift::restitution_of(const Pending& e, double normal_speed, double collapsed) {
   // Inelastic collapse guard (the "TC model" of Luding & McNamara 1998): a pair that has
-  // already collided collapse_limit times in this step bounces elastically.
+  // already collided collapse_limit times in this step bounces with `collapsed` instead.
   Partner* pair = pair_of(e);
   const bool collapsing = pair && pair->collisions++ >= collapse_limit;
-  return collapsing ? 1.0 : settings_->restitution(normal_speed);
+  return collapsing ? collapsed : settings_->restitution(normal_speed);
 }
 
 void EventDrift::resolve(const Pending& e) {
@@ -431,6 +431,15 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     queue_.pop_back();
     if (versions_[e.a] != e.version_a || versions_[e.b] != e.version_b) continue;
     resolve(e);
+    if (events_.size() > event_limit_per_mover * n + 100000) {
+      const CollisionEvent& last = events_.back();
+      throw Error(
+          ExitCode::internal,
+          "the collision drift resolved " + std::to_string(events_.size()) + " events among " +
+              std::to_string(n) + " particles in one step without ending (last: particles " +
+              std::to_string(last.first) + " and " + std::to_string(last.second) +
+              " at drift time " + std::to_string(last.time) + " s); please report this state");
+    }
   }
   if (bodies_) finish_bodies();
 }
@@ -499,6 +508,14 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   std::vector<Mover>& movers = *movers_;
   const DriftSettings& s = *settings_;
   DriftBodies& bodies = *bodies_;
+  // A pair still meeting after twice the guard's count in this step is jammed between others
+  // (a sphere squeezed between two closing bodies: each plastic contact moves the heavy bodies
+  // only by m/M, so the events would run to ~M/m per decade of speed). It is left to overlap for
+  // the rest of the step; the census counts it and the overlap strategy separates it.
+  if (const Partner* pair = pair_of(e); pair && pair->collisions >= 2 * collapse_limit) {
+    ++bodies.jammed;
+    return;
+  }
   double t = e.time;
   const bool curved = movers[e.a].is_member() || movers[e.b].is_member();
   if (curved && bodies.refine && e.kind == Outcome::bounce) {
@@ -599,7 +616,10 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
       if (p.is_member()) add(liberate(e.a, t, fresh));
       if (q.is_member()) add(liberate(e.b, t, fresh));
     }
-    const double eps_n = restitution_of(e, normal_speed);
+    // A sphere wedged in a body's pocket touches several members at once; bouncing elastically
+    // (the guard of the hard-sphere drift, or Borderies below v*) it would rattle there forever
+    // at one instant. Past the guard's count the contact is plastic: resting contact.
+    const double eps_n = restitution_of(e, normal_speed, 0.0);
     if (!p.is_member() && !q.is_member()) {
       const Vec3 frame_spin = s.hill ? Vec3(0, 0, s.omega) : Vec3::Zero();
       const Sphere sp{p.mass, p.radius, p.velocity, p.spin};

@@ -49,7 +49,8 @@ struct AggregateTable {
 };
 
 struct AggregateTotals {
-  std::uint64_t merges = 0, liberations = 0, stress_liberations = 0, refinements = 0, misses = 0;
+  std::uint64_t merges = 0, liberations = 0, stress_liberations = 0, refinements = 0, misses = 0,
+                jammed = 0;
   double seconds = 0;
 };
 

@@ -55,7 +55,7 @@ struct DriftBodies {
   bool quartic = false;  // full quartic prediction instead of the quadratic
   aggregate::RotationIntegrator* rotation = nullptr;
   // Counters of the drift.
-  std::uint64_t merges = 0, liberations = 0, refinements = 0, misses = 0;
+  std::uint64_t merges = 0, liberations = 0, refinements = 0, misses = 0, jammed = 0;
 
   // How far member k of body b may stray, between drift time `from` (its body's time) and the end
   // of the drift, from the straight line through its position at the COM's velocity: its arm

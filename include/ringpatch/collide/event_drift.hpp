@@ -90,6 +90,9 @@ class EventDrift {
   static constexpr double search_pad = 0.01;
   // Collisions of one pair in one step after which it bounces elastically (inelastic collapse).
   static constexpr std::uint32_t collapse_limit = 32;
+  // A drift that resolves more events than this per particle (and 1e5) has a contact that never
+  // ends; it stops with an internal error instead of filling the memory.
+  static constexpr std::size_t event_limit_per_mover = 64;
   // Revisions of one predicted contact of a rotating aggregate before it is taken as it is.
   static constexpr std::uint32_t max_revisions = 8;
 
@@ -183,7 +186,7 @@ class EventDrift {
   double exact_gap(const Pending& e, double t) const;
   void resolve_with_bodies(const Pending& e);
   Partner* pair_of(const Pending& e);  // the pair's entry on its lower id's side
-  double restitution_of(const Pending& e, double normal_speed);
+  double restitution_of(const Pending& e, double normal_speed, double collapsed = 1.0);
   std::vector<std::uint32_t> merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t);
   // Frees `mover` from its body and splits the rest; returns the movers whose paths changed and
   // adds to `fresh` those with pairs that were never partners.

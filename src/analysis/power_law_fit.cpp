@@ -1,0 +1,56 @@
+// src/analysis/power_law_fit.cpp — binned log-log slope of a size distribution (Perrine (2011)
+// §3.2, Fig. 3.1).
+#include "ringpatch/analysis/power_law_fit.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace ringpatch::analysis {
+
+SlopeFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  SlopeFit fit;
+  fit.bins = static_cast<int>(x.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (x.size() < 3) {
+    fit.slope = fit.error = nan;
+    return fit;
+  }
+  const double n = static_cast<double>(x.size());
+  double mx = 0, my = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    mx += x[k] / n;
+    my += y[k] / n;
+  }
+  double sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxy += (x[k] - mx) * (y[k] - my);
+  }
+  fit.slope = sxy / sxx;
+  double residuals = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double r = y[k] - (my + fit.slope * (x[k] - mx));
+    residuals += r * r;
+  }
+  fit.error = std::sqrt(residuals / (n - 2) / sxx);
+  return fit;
+}
+
+SlopeFit fit_binned_power_law(const std::vector<double>& values, double bin_width, double minimum) {
+  std::map<long, int> counts;
+  for (double v : values) {
+    const long bin = static_cast<long>(std::floor(v / bin_width));
+    // Leaves out every bin that holds values below the minimum (its lower edge is below it).
+    if (bin * bin_width < minimum - 1e-9 * bin_width) continue;
+    ++counts[bin];
+  }
+  std::vector<double> x, y;
+  for (const auto& [bin, count] : counts) {
+    x.push_back(std::log10((static_cast<double>(bin) + 0.5) * bin_width));
+    y.push_back(std::log10(static_cast<double>(count)));
+  }
+  return fit_line(x, y);
+}
+
+}  // namespace ringpatch::analysis

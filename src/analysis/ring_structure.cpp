@@ -1,0 +1,139 @@
+// src/analysis/ring_structure.cpp — optical depths, scale height, dispersion, filling factor and
+// Toomre's Q of a snapshot (Perrine (2011) §3.2).
+#include "ringpatch/analysis/ring_structure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/random.hpp"
+#include "ringpatch/core/units.hpp"
+
+namespace ringpatch::analysis {
+
+double physical_optical_depth(const ParticleStore& p, const PatchGeometry& g, std::uint64_t rays,
+                              std::uint64_t seed) {
+  if (p.empty() || rays == 0) return 0;
+  // Discs in a uniform grid of the patch plane; each disc is entered with its images in the
+  // eight neighbour boxes that reach into the patch (x images shifted by s(t) in y).
+  double largest = 0;
+  for (double r : p.radius) largest = std::max(largest, r);
+  const int nx = std::max(1, static_cast<int>(g.lx / (2 * largest)));
+  const int ny = std::max(1, static_cast<int>(g.ly / (2 * largest)));
+  const double cx = g.lx / nx, cy = g.ly / ny;
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx) * ny);
+  struct Disc {
+    double x, y, r2;
+  };
+  std::vector<Disc> discs;
+  auto cell_of = [&](double v, double origin, double size, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - origin) / size)), 0, n - 1);
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    for (int ix = -1; ix <= 1; ++ix) {
+      // The image in box (ix, iy) sits at (x + ix lx, y + iy ly - ix s(t)) (ShearedBoundary).
+      const double x = p.position[0][i] + ix * g.lx;
+      if (x + r < -0.5 * g.lx || x - r > 0.5 * g.lx) continue;
+      double base = p.position[1][i] - ix * g.shear_offset;
+      base -= g.ly * std::floor((base + 0.5 * g.ly) / g.ly);
+      for (int iy = -1; iy <= 1; ++iy) {
+        const double y = base + iy * g.ly;
+        if (y + r < -0.5 * g.ly || y - r > 0.5 * g.ly) continue;
+        const auto k = static_cast<std::uint32_t>(discs.size());
+        discs.push_back({x, y, r * r});
+        const int x0 = cell_of(x - r, -0.5 * g.lx, cx, nx),
+                  x1 = cell_of(x + r, -0.5 * g.lx, cx, nx);
+        const int y0 = cell_of(y - r, -0.5 * g.ly, cy, ny),
+                  y1 = cell_of(y + r, -0.5 * g.ly, cy, ny);
+        for (int a = x0; a <= x1; ++a)
+          for (int b = y0; b <= y1; ++b) cells[static_cast<std::size_t>(a) * ny + b].push_back(k);
+      }
+    }
+  }
+  Random random(seed);
+  std::uint64_t passed = 0;
+  for (std::uint64_t n = 0; n < rays; ++n) {
+    const double x = g.lx * (random.uniform() - 0.5), y = g.ly * (random.uniform() - 0.5);
+    bool blocked = false;
+    for (std::uint32_t k : cells[static_cast<std::size_t>(cell_of(x, -0.5 * g.lx, cx, nx)) * ny +
+                                 cell_of(y, -0.5 * g.ly, cy, ny)]) {
+      const double dx = x - discs[k].x, dy = y - discs[k].y;
+      if (dx * dx + dy * dy < discs[k].r2) {
+        blocked = true;
+        break;
+      }
+    }
+    if (!blocked) ++passed;
+  }
+  if (passed == 0) return std::numeric_limits<double>::infinity();
+  return -std::log(static_cast<double>(passed) / static_cast<double>(rays));
+}
+
+double dynamical_optical_depth(const ParticleStore& p, const PatchGeometry& g) {
+  double area = 0;
+  for (double r : p.radius) area += constants::pi * r * r;
+  return area / (g.lx * g.ly);
+}
+
+double scale_height(const ParticleStore& p) {
+  if (p.empty()) return 0;
+  double sum = 0;
+  for (double z : p.position[2]) sum += z * z;
+  return std::sqrt(sum / static_cast<double>(p.size()));
+}
+
+double Dispersion::sigma_x() const {
+  return std::sqrt(xx);
+}
+double Dispersion::sigma_y() const {
+  return std::sqrt(yy);
+}
+double Dispersion::sigma_z() const {
+  return std::sqrt(zz);
+}
+
+Dispersion velocity_dispersion(const ParticleStore& p, const PatchGeometry& g) {
+  Dispersion d;
+  const std::size_t n = p.size();
+  if (n == 0) return d;
+  double mean[3] = {0, 0, 0};
+  auto u = [&](std::size_t i, int k) {
+    return p.velocity[k][i] + (k == 1 ? 1.5 * g.omega * p.position[0][i] : 0.0);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) mean[k] += u(i, k) / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = u(i, 0) - mean[0], y = u(i, 1) - mean[1], z = u(i, 2) - mean[2];
+    d.xx += x * x;
+    d.yy += y * y;
+    d.zz += z * z;
+    d.xy += x * y;
+  }
+  for (double* v : {&d.xx, &d.yy, &d.zz, &d.xy}) *v /= static_cast<double>(n);
+  return d;
+}
+
+double filling_factor(const ParticleStore& p, const PatchGeometry& g, double half_thickness) {
+  // Volume of a sphere of radius R centred at height z between -h and h: the integral of
+  // pi (R^2 - (u - z)^2) over the overlap of [z - R, z + R] with [-h, h].
+  double inside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i], z = p.position[2][i];
+    const double lo = std::max(-half_thickness, z - r) - z,
+                 hi = std::min(half_thickness, z + r) - z;
+    if (hi <= lo) continue;
+    inside += constants::pi * (r * r * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3);
+  }
+  return inside / (g.lx * g.ly * 2 * half_thickness);
+}
+
+double toomre_q(const ParticleStore& p, const PatchGeometry& g, const Dispersion& d) {
+  double mass = 0;
+  for (double m : p.mass) mass += m;
+  return units::toomre_q(d.sigma_x(), g.omega, mass / (g.lx * g.ly));
+}
+
+}  // namespace ringpatch::analysis
