@@ -208,7 +208,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
       gsl_poly_complex_workspace_free(w);
       if (status == 0)
         for (int k = 0; k < 4; ++k)
-          if (std::abs(z[2 * k + 1]) <= 1e-9 * std::abs(z[2 * k]) && z[2 * k] > 0)
+          if (std::abs(z[2 * k + 1]) <= 1e-9 * std::abs(z[2 * k]) && z[2 * k] >= 0)
             tau = std::min(tau, z[2 * k]);
     } else if (std::abs(a2) * horizon < 1e-12 * std::abs(rv)) {
       if (rv < 0) tau = gap / (-2 * rv);
@@ -217,7 +217,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
       if (disc < 0) return;
       const double qq = -0.5 * (2 * rv + std::copysign(std::sqrt(disc), rv));
       for (double root : {qq / a2, qq != 0 ? gap / qq : -1.0})
-        if (root > 0) tau = std::min(tau, root);
+        if (root >= 0) tau = std::min(tau, root);  // 0: touching and closing now
     }
     if (!(tau <= horizon)) return;
     t = t0 + tau;

@@ -181,6 +181,38 @@ TEST(Aggregates, GrazingImpactsCompareTheFullRelativeSpeed) {
   }
 }
 
+// A sphere squeezed between two rods of 21 members (along y) that close on it, perfectly plastic
+// contacts: each contact moves a rod by only m/M of the closing speed, so the sequence runs to
+// ~M/m contacts per decade of speed (inelastic collapse; McNamara & Young 1994). Past twice the
+// collapse guard the pair is left to overlap for the rest of the step: the step ends, momentum
+// kept.
+TEST(Aggregates, SphereSqueezedBetweenClosingBodiesEndsTheStep) {
+  ParticleStore all;
+  std::uint64_t id = 0;
+  all.append(sphere(id++, -1, {0, 0, 0}, {0, 0, 0}));
+  for (int k = -10; k <= 10; ++k) {
+    all.append(sphere(id++, 7, {-2 - 1e-6, 2.0 * k, 0}, {1e-3, 0, 0}));
+    all.append(sphere(id++, 8, {2 + 1e-6, 2.0 * k, 0}, {-1e-3, 0, 0}));
+  }
+  std::string toml = inertial_toml(0.0, 1e9);
+  toml.replace(toml.find("eps_n = 1.0"), 11, "eps_n = 0.0");
+  BodyRun run = start(toml, all);
+  const Totals before = totals(run.sim->particles());
+  const StepStats stats = run.sim->advance();
+  const Totals after = totals(run.sim->particles());
+  std::printf("squeezed sphere: %llu collisions, %llu jammed contacts left to overlap, |dp| %.1e\n",
+              static_cast<unsigned long long>(stats.collisions),
+              static_cast<unsigned long long>(run.aggregates->totals().jammed),
+              (after.momentum - before.momentum).norm());
+  // The rods stop each other through the sphere: their closing speed falls by orders of magnitude.
+  {
+    const ParticleStore q = everyone(run.sim->particles());
+    EXPECT_LT(q.velocity[0][1] - q.velocity[0][2], 1e-2 * 2e-3);
+  }
+  EXPECT_GT(run.aggregates->totals().jammed, 0u);
+  EXPECT_LT((after.momentum - before.momentum).norm(), 1e-12 * all.mass[0] * 1e-3 * 4);
+}
+
 TEST(Aggregates, SphereBouncingOffADumbbellsEndKeepsEnergyAndMomenta) {
   ParticleStore all;
   all.append(sphere(0, 7, {-1, 0, 0}, {0, 0, 0}));
