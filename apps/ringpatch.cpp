@@ -41,10 +41,17 @@ int main(int argc, char** argv) {
   auto* info_cmd = app.add_subcommand("info", "Summarise a snapshot file");
   info_cmd->add_option("snapshot", info_path, "Snapshot (HDF5)")->required();
 
-  std::vector<std::string> analyze_inputs;
-  auto* analyze_cmd = app.add_subcommand("analyze", "Population statistics of snapshots (issue 6)");
-  analyze_cmd->add_option("snapshots", analyze_inputs, "Snapshots (HDF5)");
-  analyze_cmd->allow_extras();
+  run::AnalyzeRequest analyze_request;
+  double equilibrium_start = -1;
+  auto* analyze_cmd = app.add_subcommand(
+      "analyze", "One row of population and ring statistics per snapshot (Perrine (2011) §3.2)");
+  analyze_cmd->add_option("snapshots", analyze_request.snapshots, "Snapshots (HDF5)")->required();
+  analyze_cmd->add_option("--out", analyze_request.out,
+                          "Table (CSV; the same columns in its .h5 twin); stdout if not given");
+  analyze_cmd->add_option("--equilibrium-start", equilibrium_start,
+                          "Also the time averages (mean, 1 sigma) from this time on (orbits)");
+  analyze_cmd->add_option("--rays", analyze_request.rays,
+                          "Vertical test rays for the physical optical depth (default 100000)");
 
   try {
     app.parse(argc, argv);
@@ -70,9 +77,8 @@ int main(int argc, char** argv) {
     if (*params_cmd) return run::list_params(comm, markdown);
     if (*info_cmd) return run::info(comm, info_path);
     if (*analyze_cmd) {
-      if (comm.is_root())
-        std::cerr << "ringpatch: analyze is not available in this version yet (issue 6)\n";
-      return static_cast<int>(ExitCode::usage);
+      if (equilibrium_start >= 0) analyze_request.equilibrium_start = equilibrium_start;
+      return run::analyze(comm, analyze_request);
     }
   } catch (const Error& e) {
     if (comm.is_root()) std::cerr << "ringpatch: error: " << e.what() << "\n";

@@ -5,6 +5,10 @@ add_library(ringpatch
   aggregate/rigid_body.cpp
   aggregate/rigid_impact.cpp
   aggregate/rotation.cpp
+  analysis/body_sizes.cpp
+  analysis/power_law_fit.cpp
+  analysis/ring_structure.cpp
+  analysis/snapshot_analysis.cpp
   core/particle_store.cpp
   core/progress.cpp
   core/random.cpp

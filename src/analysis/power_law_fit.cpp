@@ -42,7 +42,7 @@ SlopeFit fit_binned_power_law(const std::vector<double>& values, double bin_widt
   for (double v : values) {
     const long bin = static_cast<long>(std::floor(v / bin_width));
     // Leaves out every bin that holds values below the minimum (its lower edge is below it).
-    if (bin * bin_width < minimum - 1e-9 * bin_width) continue;
+    if (static_cast<double>(bin) * bin_width < minimum - 1e-9 * bin_width) continue;
     ++counts[bin];
   }
   std::vector<double> x, y;

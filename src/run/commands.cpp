@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "ringpatch/analysis/snapshot_analysis.hpp"
 #include "ringpatch/collide/collisions.hpp"
 #include "ringpatch/collide/overlap_repulsion.hpp"
 #include "ringpatch/core/constants.hpp"
@@ -436,6 +437,59 @@ int info(const parallel::Communicator& comm, const std::string& snapshot) {
   s << ", step " << h.step << ", patch " << h.lx << " x " << h.ly << " m, Omega " << h.omega
     << " 1/s";
   say(comm, s.str());
+  return 0;
+}
+
+int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
+  using analysis::Row;
+  analysis::AnalysisOptions options;
+  options.rays = request.rays;
+  // Snapshot k goes to rank k mod size, read whole on that rank.
+  std::vector<Row> mine;
+  parallel::collective(comm, [&] {
+    for (std::size_t k = static_cast<std::size_t>(comm.rank()); k < request.snapshots.size();
+         k += static_cast<std::size_t>(comm.size())) {
+      const std::string& path = request.snapshots[k];
+      if (!fs::exists(path)) throw input_error("'" + path + "' does not exist");
+      io::StateFile state = io::read_state_file(parallel::Communicator::self(), path);
+      const io::StateHeader header = io::read_header(path);  // Omega and the patch
+      state.header.omega = header.omega;
+      state.header.lx = header.lx;
+      state.header.ly = header.ly;
+      mine.push_back(analysis::analyze_snapshot(state, options).row);
+    }
+  });
+  std::vector<Row> rows = comm.all_gather(mine);
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a[0] < b[0]; });
+  std::optional<std::array<analysis::Average, analysis::column_names.size()>> averages;
+  if (request.equilibrium_start)
+    averages = analysis::time_averages(rows, *request.equilibrium_start);
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    const std::string table = analysis::rows_csv(rows);
+    if (request.out.empty()) {
+      std::cout << table;
+    } else {
+      const fs::path out(request.out);
+      io::write_text_atomically(out, table);
+      fs::path h5 = out;
+      h5.replace_extension(".h5");
+      analysis::write_rows_hdf5(h5.string(), rows, averages ? &*averages : nullptr);
+      std::cout << "analyze: " << rows.size() << " snapshot(s) -> " << out.string() << ", "
+                << h5.string() << "\n";
+    }
+    if (averages) {
+      const std::string text = analysis::averages_csv(*averages, *request.equilibrium_start);
+      if (!request.out.empty()) {
+        fs::path path(request.out);
+        path.replace_filename(path.stem().string() + "_averages.csv");
+        io::write_text_atomically(path, text);
+        std::cout << text;
+      } else {
+        std::cerr << text;  // stdout holds the table
+      }
+    }
+  });
   return 0;
 }
 

@@ -30,4 +30,15 @@ int validate(const parallel::Communicator& comm, const std::string& path,
 int list_params(const parallel::Communicator& comm, bool markdown);
 int info(const parallel::Communicator& comm, const std::string& snapshot);
 
+// `ringpatch analyze`: one row per snapshot (snapshots shared out over the ranks), as CSV on
+// stdout or in `out` (+ the same columns in OUT's .h5 twin); with an equilibrium start (orbits)
+// also the time averages (printed, and in OUT_averages.csv).
+struct AnalyzeRequest {
+  std::vector<std::string> snapshots;
+  std::string out;
+  std::optional<double> equilibrium_start;
+  std::uint64_t rays = 100000;
+};
+int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request);
+
 }  // namespace ringpatch::run

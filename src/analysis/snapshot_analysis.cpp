@@ -1,0 +1,191 @@
+// src/analysis/snapshot_analysis.cpp — the per-snapshot row of `ringpatch analyze`, time
+// averages and the tables (Perrine (2011) §3.2).
+#include "ringpatch/analysis/snapshot_analysis.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "ringpatch/aggregate/aggregates.hpp"
+#include "ringpatch/analysis/power_law_fit.hpp"
+#include "ringpatch/analysis/ring_structure.hpp"
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/io/hdf5_handle.hpp"
+#include "ringpatch/scene/sheared_boundary.hpp"
+
+namespace ringpatch::analysis {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+std::size_t column(const char* name) {
+  for (std::size_t k = 0; k < column_names.size(); ++k)
+    if (std::string(column_names[k]) == name) return k;
+  return column_names.size();
+}
+
+// The scene a snapshot describes, as far as the analysis needs it (frame, Omega, patch).
+Scene scene_of(const io::StateHeader& h) {
+  Scene s;
+  s.frame = h.omega > 0 ? Frame::patch : (h.lx > 0 ? Frame::periodic : Frame::inertial);
+  s.omega = s.omega_z = h.omega;
+  s.lx = h.lx;
+  s.ly = h.ly;
+  return s;
+}
+
+}  // namespace
+
+SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOptions& options) {
+  const io::StateHeader& h = state.header;
+  const ParticleStore& p = state.particles;
+  const Scene scene = scene_of(h);
+  std::vector<aggregate::RigidBody> bodies;
+  if (std::any_of(p.aggregate_id.begin(), p.aggregate_id.end(), [](auto a) { return a >= 0; })) {
+    // The module's own assembly: exact from /Aggregates, else unwrapped along contacts.
+    aggregate::Aggregates assembly(scene, parallel::Communicator::self(),
+                                   config::Params::defaults());
+    ParticleStore copy = p;
+    assembly.adopt(copy, h.time, state.aggregates.bodies.empty() ? nullptr : &state.aggregates);
+    bodies = assembly.bodies();
+  }
+  SnapshotAnalysis out;
+  out.bodies = body_sizes(p, bodies);
+  Row& row = out.row;
+  row.fill(nan);
+  auto set = [&](const char* name, double value) { row[column(name)] = value; };
+  const double n = static_cast<double>(p.size());
+  set("time", h.time);
+  set("orbits", h.time * h.omega / constants::two_pi);
+  set("n_particles", n);
+  std::size_t free = 0;
+  for (auto a : p.aggregate_id) free += a < 0 ? 1 : 0;
+  set("free_percent", n > 0 ? 100.0 * static_cast<double>(free) / n : nan);
+  set("n_aggregates", static_cast<double>(bodies.size()));
+  double r_max = nan, r_max_members = nan, min_density = nan;
+  std::vector<double> radii;
+  radii.reserve(out.bodies.size());
+  for (const BodySize& b : out.bodies) {
+    radii.push_back(b.radius);
+    if (b.aggregate < 0) continue;
+    if (!(b.radius <= r_max)) {
+      r_max = b.radius;
+      r_max_members = static_cast<double>(b.members);
+    }
+    if (!(b.density() >= min_density)) min_density = b.density();
+  }
+  set("r_max", r_max);
+  set("r_max_members", r_max_members);
+  set("min_density", min_density);
+  const SlopeFit fit = fit_binned_power_law(radii, options.bin_width, options.fit_minimum);
+  set("alpha", fit.slope);
+  set("alpha_err", fit.error);
+  set("alpha_bins", fit.bins);
+  if (h.lx > 0 && h.ly > 0) {
+    PatchGeometry g{h.lx, h.ly, h.omega, 0.0};
+    if (scene.frame == Frame::patch) g.shear_offset = ShearedBoundary(scene).shear_offset(h.time);
+    set("tau_phys", physical_optical_depth(p, g, options.rays, options.seed));
+    set("tau_dyn", dynamical_optical_depth(p, g));
+    const Dispersion d = velocity_dispersion(p, g);
+    set("sigma_x", d.sigma_x());
+    set("sigma_y", d.sigma_y());
+    set("sigma_z", d.sigma_z());
+    set("sigma_xy", d.xy);
+    double mean_radius = 0;
+    for (double r : p.radius) mean_radius += r / n;
+    set("filling_factor", filling_factor(p, g, options.midplane_fraction * mean_radius));
+    if (h.omega > 0) set("toomre_q", toomre_q(p, g, d));
+  }
+  set("scale_height", scale_height(p));
+  return out;
+}
+
+std::array<Average, column_names.size()> time_averages(const std::vector<Row>& rows,
+                                                       double start_orbits) {
+  std::array<Average, column_names.size()> out{};
+  const std::size_t orbits = column("orbits"), alpha = column("alpha"),
+                    alpha_err = column("alpha_err");
+  for (std::size_t k = 0; k < column_names.size(); ++k) {
+    std::vector<double> values, errors;
+    for (const Row& r : rows)
+      if (r[orbits] >= start_orbits && std::isfinite(r[k])) {
+        values.push_back(r[k]);
+        if (k == alpha) errors.push_back(std::isfinite(r[alpha_err]) ? r[alpha_err] : 0.0);
+      }
+    Average& a = out[k];
+    a.samples = values.size();
+    if (values.empty()) {
+      a.mean = a.sigma = nan;
+      continue;
+    }
+    for (double v : values) a.mean += v / static_cast<double>(values.size());
+    double variance = 0;
+    for (double v : values) variance += (v - a.mean) * (v - a.mean);
+    variance = values.size() > 1 ? variance / static_cast<double>(values.size() - 1) : 0.0;
+    double fit = 0;
+    for (double e : errors) fit += e * e / static_cast<double>(errors.size());
+    a.sigma = std::sqrt(variance + fit);
+  }
+  return out;
+}
+
+namespace {
+std::string number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
+}  // namespace
+
+std::string rows_csv(const std::vector<Row>& rows) {
+  std::ostringstream s;
+  for (std::size_t k = 0; k < column_names.size(); ++k) s << (k ? "," : "") << column_names[k];
+  s << "\n";
+  for (const Row& r : rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) s << (k ? "," : "") << number(r[k]);
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string averages_csv(const std::array<Average, column_names.size()>& averages,
+                         double start_orbits) {
+  std::ostringstream s;
+  s << "# time averages from orbit " << number(start_orbits)
+    << " on (alpha's sigma includes the fit errors)\nquantity,mean,sigma,samples\n";
+  for (std::size_t k = 0; k < column_names.size(); ++k)
+    s << column_names[k] << "," << number(averages[k].mean) << "," << number(averages[k].sigma)
+      << "," << averages[k].samples << "\n";
+  return s.str();
+}
+
+void write_rows_hdf5(const std::string& path, const std::vector<Row>& rows,
+                     const std::array<Average, column_names.size()>* averages) {
+  io::write_hdf5_atomically(parallel::Communicator::self(), path, [&](hid_t file, hid_t xfer) {
+    io::Hdf5Handle g(H5Gcreate2(file, "/Analysis", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Gclose);
+    if (!g.valid()) throw std::runtime_error("cannot create group /Analysis");
+    for (std::size_t k = 0; k < column_names.size(); ++k) {
+      std::vector<double> values;
+      for (const Row& r : rows) values.push_back(r[k]);
+      io::write_rows(g.get(), column_names[k], rows.size(), 1, 0, values, xfer);
+    }
+    if (!averages) return;
+    io::Hdf5Handle a(H5Gcreate2(g.get(), "Averages", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Gclose);
+    if (!a.valid()) throw std::runtime_error("cannot create group /Analysis/Averages");
+    for (std::size_t k = 0; k < column_names.size(); ++k)
+      io::write_attribute(a.get(), column_names[k],
+                          std::vector<double>{(*averages)[k].mean, (*averages)[k].sigma,
+                                              static_cast<double>((*averages)[k].samples)});
+  });
+}
+
+}  // namespace ringpatch::analysis

@@ -1,0 +1,176 @@
+// tests/unit/test_analysis.cpp — `ringpatch analyze`'s measures against hand-made truth: body
+// sizes of known aggregates (the equivalent ellipsoid of their moments), a power-law population,
+// a lattice of known optical depth (across the sheared boundary), a slab of known RMS height, a
+// known velocity dispersion and filling factor, and the time averages of §3.2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "ringpatch/analysis/body_sizes.hpp"
+#include "ringpatch/analysis/power_law_fit.hpp"
+#include "ringpatch/analysis/ring_structure.hpp"
+#include "ringpatch/analysis/snapshot_analysis.hpp"
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/random.hpp"
+
+namespace ringpatch::analysis {
+namespace {
+
+constexpr double pi = constants::pi;
+
+ParticleRecord ball(std::uint64_t id, std::int64_t aggregate, const Vec3& r, double radius = 1.0) {
+  ParticleRecord p{};
+  p.id = id;
+  p.aggregate_id = aggregate;
+  p.radius = radius;
+  p.mass = 4.0 / 3.0 * pi * 500 * radius * radius * radius;
+  for (int k = 0; k < 3; ++k) p.position[k] = r[k];
+  return p;
+}
+
+TEST(Analysis, KnownAggregatesHaveTheirEllipsoidRadii) {
+  // A rod of n touching spheres along x: b = c = R and a^2 = R^2 + 5 <x^2> (I_xx = n (2/5) m R^2,
+  // I_yy = I_zz = I_xx + m sum x^2): a dumbbell has a = sqrt(6) R, a rod of five sqrt(41) R.
+  io::StateFile state;
+  state.header.time = 0;
+  state.header.omega = 1.2e-4;
+  state.header.lx = state.header.ly = 100;
+  std::uint64_t id = 0;
+  for (int k = 0; k < 2; ++k) state.particles.append(ball(id++, 3, {2.0 * k - 1, 20, 0}));
+  for (int k = 0; k < 5; ++k) state.particles.append(ball(id++, 9, {2.0 * k - 4, -20, 0}));
+  for (int k = 0; k < 10; ++k) state.particles.append(ball(id++, -1, {-40, 4.0 * k - 20, 0}));
+  const SnapshotAnalysis a = analyze_snapshot(state, AnalysisOptions{});
+  auto value = [&](const char* name) {
+    for (std::size_t k = 0; k < column_names.size(); ++k)
+      if (std::string(column_names[k]) == name) return a.row[k];
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  EXPECT_EQ(value("n_aggregates"), 2);
+  EXPECT_NEAR(value("free_percent"), 100.0 * 10 / 17, 1e-12);
+  EXPECT_NEAR(value("r_max"), std::cbrt(std::sqrt(41.0)), 1e-9);
+  EXPECT_EQ(value("r_max_members"), 5);
+  int found = 0;
+  for (const BodySize& b : a.bodies) {
+    if (b.aggregate == 3) {
+      EXPECT_NEAR(b.a, std::sqrt(6.0), 1e-9);
+      EXPECT_NEAR(b.b, 1.0, 1e-9);
+      EXPECT_NEAR(b.c, 1.0, 1e-9);
+      ++found;
+    } else if (b.aggregate < 0) {
+      EXPECT_DOUBLE_EQ(b.radius, 1.0);  // a lone sphere is its own radius
+      EXPECT_NEAR(b.density(), 500, 1e-9);
+    }
+  }
+  EXPECT_EQ(found, 1);
+}
+
+TEST(Analysis, PowerLawPopulationGivesItsSlope) {
+  // 10^6 radii drawn from n(R) ~ R^-3 on [1.2, 3] m plus 10^5 free 1 m particles (left out with
+  // every bin below 1.2 m): the 0.1 m log-log fit returns -3 within 3 sigma of its own error and
+  // the bias of the bins' curvature (< 0.01).
+  Random random(3);
+  std::vector<double> radii(100000, 1.0);
+  const double lo = 1.2, hi = 3.0, alpha = -3;
+  for (int k = 0; k < 1000000; ++k) {
+    const double u = random.uniform();
+    const double a1 = alpha + 1;
+    radii.push_back(std::pow(std::pow(lo, a1) + u * (std::pow(hi, a1) - std::pow(lo, a1)), 1 / a1));
+  }
+  const SlopeFit fit = fit_binned_power_law(radii, 0.1, 1.2);
+  std::printf("power law -3: alpha = %.4f +- %.4f over %d bins\n", fit.slope, fit.error, fit.bins);
+  EXPECT_EQ(fit.bins, 18);
+  EXPECT_NEAR(fit.slope, alpha, 3 * fit.error + 0.01);
+  // A perfect line: exact slope, no error.
+  const SlopeFit line = fit_line({0, 1, 2, 3}, {1, -1, -3, -5});
+  EXPECT_NEAR(line.slope, -2, 1e-14);
+  EXPECT_NEAR(line.error, 0, 1e-14);
+  EXPECT_TRUE(std::isnan(fit_line({0, 1}, {0, 1}).slope));
+}
+
+TEST(Analysis, LatticeAcrossTheShearedBoundaryHasItsOpticalDepth) {
+  // Discs of 1 m on a 4 m square lattice in a 40 m patch, centred on the edges x = -20 and
+  // y = -20 so that half of them stick out; with the shear offset s = 8 m (two lattice cells) the
+  // images continue the lattice: coverage pi/16 exactly, tau = -ln(1 - pi/16) = 0.2183.
+  ParticleStore p;
+  std::uint64_t id = 0;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) p.append(ball(id++, -1, {-20.0 + 4 * i, -20.0 + 4 * j, 0}));
+  const PatchGeometry g{40, 40, 1.2e-4, 8.0};
+  const std::uint64_t rays = 1000000;
+  const double tau = physical_optical_depth(p, g, rays, 11);
+  const double expected = -std::log(1 - pi / 16);
+  const double pass = std::exp(-expected);
+  const double sigma = std::sqrt((1 - pass) / (pass * static_cast<double>(rays)));
+  std::printf("lattice: tau_phys %.5f (expected %.5f +- %.5f)\n", tau, expected, sigma);
+  EXPECT_NEAR(tau, expected, 4 * sigma);
+  EXPECT_NEAR(dynamical_optical_depth(p, g), 100 * pi / 1600, 1e-12);
+  // The images follow ShearedBoundary: box (1, 0) is offset by (lx, -s). A disc half out of the
+  // left edge at (-19.5, 0) has its image at (20.5, -s); a disc at (19.5, -s) overlaps it by the
+  // lens of two unit circles 1 m apart, 2 acos(1/2) - (1/2) sqrt(3) = 1.2284 m^2, which only the
+  // right offset sees.
+  ParticleStore pair;
+  pair.append(ball(0, -1, {-19.5, 0, 0}));
+  pair.append(ball(1, -1, {19.5, -8, 0}));
+  const double lens = 2 * std::acos(0.5) - 0.5 * std::sqrt(3.0);
+  const double with_lens = -std::log(1 - (2 * pi - lens) / 1600);
+  const double pass2 = std::exp(-with_lens);
+  const double sigma2 = std::sqrt((1 - pass2) / (pass2 * static_cast<double>(rays)));
+  const double seen = physical_optical_depth(pair, g, rays, 5);
+  const PatchGeometry mirrored{40, 40, 1.2e-4, -8.0};
+  const double unseen = physical_optical_depth(pair, mirrored, rays, 5);
+  std::printf("edge pair: tau_phys %.6f (expected %.6f +- %.6f); offset of the wrong sign %.6f\n",
+              seen, with_lens, sigma2, unseen);
+  EXPECT_NEAR(seen, with_lens, 4 * sigma2);
+  EXPECT_NEAR(unseen, -std::log(1 - 2 * pi / 1600), 4 * sigma2);
+}
+
+TEST(Analysis, SlabHeightDispersionAndFillingFactor) {
+  // z evenly spread over [-H, H]: <z^2> = (H^2 / 3)(1 - 1/N^2). Velocities: the shear flow plus
+  // +-a in x alternately and b z / H in z, so sigma_x = a, sigma_y = 0, sigma_z^2 = b^2 <z^2>/H^2.
+  const int n = 1000;
+  const double h = 5, a = 2e-4, b = 1e-4, omega = 1.2e-4;
+  ParticleStore p;
+  for (int k = 0; k < n; ++k) {
+    const double z = -h + (k + 0.5) * 2 * h / n, x = 0.01 * k - 5;
+    ParticleRecord r = ball(static_cast<std::uint64_t>(k), -1, {x, 0, z});
+    r.velocity[0] = k % 2 ? a : -a;
+    r.velocity[1] = -1.5 * omega * x;
+    r.velocity[2] = b * z / h;
+    p.append(r);
+  }
+  const double mean_z2 = h * h / 3 * (1 - 1.0 / (n * n));
+  EXPECT_NEAR(scale_height(p), std::sqrt(mean_z2), 1e-12);
+  const PatchGeometry g{100, 100, omega, 0};
+  const Dispersion d = velocity_dispersion(p, g);
+  EXPECT_NEAR(d.sigma_x(), a, 1e-15);
+  EXPECT_NEAR(d.sigma_y(), 0, 1e-15);
+  EXPECT_NEAR(d.sigma_z(), b * std::sqrt(mean_z2) / h, 1e-15);
+  // One sphere at the midplane in a slab of half-thickness R/2: (11/12) pi R^3 inside.
+  ParticleStore one;
+  one.append(ball(0, -1, {0, 0, 0}));
+  EXPECT_NEAR(filling_factor(one, g, 0.5), 11.0 / 12.0 * pi / (100 * 100 * 1.0), 1e-15);
+  // Toomre: Sigma = m / (lx ly).
+  EXPECT_NEAR(toomre_q(one, g, d), a * omega / (3.36 * 6.67430e-11 * one.mass[0] / 1e4), 1e-9);
+}
+
+TEST(Analysis, TimeAveragesCombineScatterAndFitErrors) {
+  // Fig. 3.3: mean and 1 sigma over the equilibrated rows; alpha's sigma = sqrt(var + <err^2>).
+  std::vector<Row> rows(4);
+  const double alphas[4] = {-9, -3, -2, -4}, errors[4] = {0, 0.3, 0.4, 0.0};
+  for (int k = 0; k < 4; ++k) {
+    rows[k].fill(0);
+    rows[k][1] = k;  // orbits
+    rows[k][6] = alphas[k];
+    rows[k][7] = errors[k];
+  }
+  const auto av = time_averages(rows, 1.0);  // the first row is before equilibrium
+  EXPECT_EQ(av[6].samples, 3u);
+  EXPECT_NEAR(av[6].mean, -3, 1e-14);
+  const double var = (0 + 1 + 1) / 2.0, fit = (0.09 + 0.16 + 0) / 3;
+  EXPECT_NEAR(av[6].sigma, std::sqrt(var + fit), 1e-14);
+  EXPECT_NEAR(av[1].mean, 2, 1e-14);
+}
+
+}  // namespace
+}  // namespace ringpatch::analysis
