@@ -53,6 +53,16 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("--rays", analyze_request.rays,
                           "Vertical test rays for the physical optical depth (default 100000)");
 
+  run::ConvertRequest convert_request;
+  auto* convert_cmd = app.add_subcommand(
+      "convert", "pkdgrav ss file (.ss, standard or reduced) to a snapshot (.h5), or back");
+  convert_cmd->add_option("in", convert_request.in, "Input (.ss or .h5)")->required();
+  convert_cmd->add_option("out", convert_request.out, "Output (.h5 or .ss)")->required();
+  convert_cmd->add_option("--params", convert_request.params,
+                          "Parameter file giving the patch (Omega, lx, ly) for an ss input");
+  convert_cmd->add_flag("--reduced", convert_request.reduced,
+                        "Write the reduced ss format (floats, no velocities or spins)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -76,6 +86,7 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return run::validate(comm, validate_path, validate_overrides);
     if (*params_cmd) return run::list_params(comm, markdown);
     if (*info_cmd) return run::info(comm, info_path);
+    if (*convert_cmd) return run::convert(comm, convert_request);
     if (*analyze_cmd) {
       if (equilibrium_start >= 0) analyze_request.equilibrium_start = equilibrium_start;
       return run::analyze(comm, analyze_request);

@@ -44,6 +44,7 @@ add_library(ringpatch
   io/collision_log.cpp
   io/hdf5_handle.cpp
   io/run_directory.cpp
+  io/ss_file.cpp
   io/state_file.cpp
   run/commands.cpp
   run/initial_state.cpp

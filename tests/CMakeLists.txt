@@ -47,6 +47,7 @@ ringpatch_script(cli "regression")
 ringpatch_script(aggregates_cli "regression")
 ringpatch_script(run_suite "regression")
 ringpatch_script(analyze_cli "regression;mpi")
+ringpatch_script(convert_cli "regression")
 
 # Kernel benchmarks (not tests): build/release/bin/bench_leapfrog.
 if(RINGPATCH_BUILD_BENCHMARKS)

@@ -41,4 +41,12 @@ struct AnalyzeRequest {
 };
 int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request);
 
+// `ringpatch convert IN OUT`: a pkdgrav ss file (.ss) to a snapshot (.h5) or back; `params`
+// gives the patch (Omega, lx, ly) an ss file does not carry; `reduced` writes the reduced format.
+struct ConvertRequest {
+  std::string in, out, params;
+  bool reduced = false;
+};
+int convert(const parallel::Communicator& comm, const ConvertRequest& request);
+
 }  // namespace ringpatch::run
