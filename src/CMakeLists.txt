@@ -9,6 +9,7 @@ add_library(ringpatch
   analysis/power_law_fit.cpp
   analysis/ring_structure.cpp
   analysis/snapshot_analysis.cpp
+  analysis/touching_groups.cpp
   core/particle_store.cpp
   core/progress.cpp
   core/random.cpp

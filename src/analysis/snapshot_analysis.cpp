@@ -13,6 +13,7 @@
 #include "ringpatch/aggregate/aggregates.hpp"
 #include "ringpatch/analysis/power_law_fit.hpp"
 #include "ringpatch/analysis/ring_structure.hpp"
+#include "ringpatch/analysis/touching_groups.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/io/hdf5_handle.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
@@ -100,6 +101,23 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
     for (double r : p.radius) mean_radius += r / n;
     set("filling_factor", filling_factor(p, g, options.midplane_fraction * mean_radius));
     if (h.omega > 0) set("toomre_q", toomre_q(p, g, d));
+    // Gravitational aggregates: touching groups, bonded or not, sized and fitted the same way.
+    TouchingGroups touching = touching_groups(p, g, options.touching);
+    std::vector<double> group_radii;
+    double largest = nan;
+    for (const BodySize& b : touching.groups) {
+      group_radii.push_back(b.radius);
+      if (!(b.radius <= largest)) largest = b.radius;
+    }
+    for (const BodySize& b : touching.singles) group_radii.push_back(b.radius);
+    const SlopeFit group_fit =
+        fit_binned_power_law(group_radii, options.bin_width, options.fit_minimum);
+    set("n_gravitational", static_cast<double>(touching.groups.size()));
+    set("r_max_gravitational", largest);
+    set("alpha_gravitational", group_fit.slope);
+    set("alpha_gravitational_err", group_fit.error);
+    set("percolating_groups", static_cast<double>(touching.percolating));
+    out.gravitational = std::move(touching.groups);
   }
   set("scale_height", scale_height(p));
   return out;

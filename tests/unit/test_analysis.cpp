@@ -11,6 +11,7 @@
 #include "ringpatch/analysis/power_law_fit.hpp"
 #include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/analysis/snapshot_analysis.hpp"
+#include "ringpatch/analysis/touching_groups.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
 
@@ -152,6 +153,34 @@ TEST(Analysis, SlabHeightDispersionAndFillingFactor) {
   EXPECT_NEAR(filling_factor(one, g, 0.5), 11.0 / 12.0 * pi / (100 * 100 * 1.0), 1e-15);
   // Toomre: Sigma = m / (lx ly).
   EXPECT_NEAR(toomre_q(one, g, d), a * omega / (3.36 * 6.67430e-11 * one.mass[0] / 1e4), 1e-9);
+}
+
+TEST(Analysis, TouchingGroupsAcrossTheShearedBoundary) {
+  // A rod of three touching spheres cut by the radial boundary x = +-20 of a 40 x 40 patch with
+  // shear offset s = 7 m: its third sphere is at x = 21 - 40, y = 3 + 7 (where the wrap puts it,
+  // box (1, 0) being offset by (lx, -s)). One group, sized as the rod of three:
+  // a = sqrt(1 + 5 <x^2>) = sqrt(43/3), b = c = 1. A pair 1.5% apart is no group at 1%; a column
+  // of touching spheres along y closes on itself through the azimuthal boundary: percolating.
+  ParticleStore p;
+  std::uint64_t id = 0;
+  p.append(ball(id++, -1, {17, 3, 0}));
+  p.append(ball(id++, -1, {19, 3, 0}));
+  p.append(ball(id++, -1, {21 - 40, 3 + 7, 0}));
+  p.append(ball(id++, -1, {0, 10, 5}));
+  p.append(ball(id++, -1, {2.03, 10, 5}));
+  for (int k = 0; k < 20; ++k) p.append(ball(id++, 7, {-10, -20 + 2.0 * k, -6}));
+  const PatchGeometry g{40, 40, 1.2e-4, 7.0};
+  const TouchingGroups t = touching_groups(p, g, 0.01);
+  ASSERT_EQ(t.groups.size(), 1u);
+  EXPECT_EQ(t.groups[0].members, 3u);
+  EXPECT_NEAR(t.groups[0].a, std::sqrt(43.0 / 3.0), 1e-9);
+  EXPECT_NEAR(t.groups[0].b, 1.0, 1e-9);
+  EXPECT_EQ(t.singles.size(), 2u);
+  EXPECT_EQ(t.percolating, 1u);
+  // With the wrong shear offset the third sphere is not at the rod's end: no group of three.
+  const TouchingGroups wrong = touching_groups(p, PatchGeometry{40, 40, 1.2e-4, 0.0}, 0.01);
+  ASSERT_EQ(wrong.groups.size(), 1u);
+  EXPECT_EQ(wrong.groups[0].members, 2u);
 }
 
 TEST(Analysis, TimeAveragesCombineScatterAndFitErrors) {

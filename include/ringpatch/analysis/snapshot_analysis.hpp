@@ -14,11 +14,31 @@
 namespace ringpatch::analysis {
 
 // The columns, in table order (DESIGN.md's first, then ours).
-inline constexpr std::array<const char*, 20> column_names = {
-    "time",         "orbits",   "n_particles", "free_percent",  "n_aggregates",
-    "r_max",        "alpha",    "alpha_err",   "tau_phys",      "tau_dyn",
-    "scale_height", "sigma_x",  "sigma_y",     "sigma_z",       "filling_factor",
-    "toomre_q",     "sigma_xy", "alpha_bins",  "r_max_members", "min_density"};
+inline constexpr std::array<const char*, 25> column_names = {"time",
+                                                             "orbits",
+                                                             "n_particles",
+                                                             "free_percent",
+                                                             "n_aggregates",
+                                                             "r_max",
+                                                             "alpha",
+                                                             "alpha_err",
+                                                             "tau_phys",
+                                                             "tau_dyn",
+                                                             "scale_height",
+                                                             "sigma_x",
+                                                             "sigma_y",
+                                                             "sigma_z",
+                                                             "filling_factor",
+                                                             "toomre_q",
+                                                             "sigma_xy",
+                                                             "alpha_bins",
+                                                             "r_max_members",
+                                                             "min_density",
+                                                             "n_gravitational",
+                                                             "r_max_gravitational",
+                                                             "alpha_gravitational",
+                                                             "alpha_gravitational_err",
+                                                             "percolating_groups"};
 using Row = std::array<double, column_names.size()>;
 
 struct AnalysisOptions {
@@ -27,11 +47,13 @@ struct AnalysisOptions {
   std::uint64_t rays = 100000;  // vertical test rays for tau_phys
   std::uint64_t seed = 1;
   double midplane_fraction = 0.25;  // half-thickness of the midplane slab in mean radii
+  double touching = 0.01;  // gravitational aggregates: touching within this fraction of R_i + R_j
 };
 
 struct SnapshotAnalysis {
   Row row{};
-  std::vector<BodySize> bodies;  // free particles and aggregates
+  std::vector<BodySize> bodies;         // free particles and aggregates
+  std::vector<BodySize> gravitational;  // groups of touching particles (bonded or not)
 };
 
 // A snapshot read on one rank: bodies from /Aggregates (exact) or assembled from the members.
