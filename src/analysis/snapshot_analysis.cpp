@@ -49,8 +49,9 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
   std::vector<aggregate::RigidBody> bodies;
   if (std::any_of(p.aggregate_id.begin(), p.aggregate_id.end(), [](auto a) { return a >= 0; })) {
     // The module's own assembly: exact from /Aggregates, else unwrapped along contacts.
-    aggregate::Aggregates assembly(scene, parallel::Communicator::self(),
-                                   config::Params::defaults());
+    // The module keeps a reference to its communicator: a named one that outlives it.
+    const parallel::Communicator self = parallel::Communicator::self();
+    aggregate::Aggregates assembly(scene, self, config::Params::defaults());
     ParticleStore copy = p;
     assembly.adopt(copy, h.time, state.aggregates.bodies.empty() ? nullptr : &state.aggregates);
     bodies = assembly.bodies();

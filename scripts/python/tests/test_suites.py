@@ -6,6 +6,7 @@ suite's first row), in the DESIGN.md column layout; duplicates must point at the
 the same simulation.
 """
 import csv
+import os
 import re
 from pathlib import Path
 
@@ -15,7 +16,9 @@ from conftest import repository_root
 
 ROOT = repository_root()
 CSV = ROOT / "params" / "suites" / "perrine2011.csv"
-SEED = ROOT.parent / "shared" / "seeds" / "000_0cc7ff57af9a269c.txt"
+# The dissertation's text: RINGPATCH_DISSERTATION, else ../shared/seeds beside the repository.
+SEED = Path(os.environ.get("RINGPATCH_DISSERTATION",
+                           ROOT.parent / "shared" / "seeds" / "000_0cc7ff57af9a269c.txt"))
 CONTRACT = ["index", "merge_limit_vesc", "frag_limit_vesc", "strength_pa", "surface_density",
             "orbit_radius_km", "population"]
 
