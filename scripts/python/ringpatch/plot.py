@@ -89,6 +89,13 @@ def plot_face_on(snapshot: SnapshotLike, png_path: PathLike, *, dpi: int = 150,
     figure = Figure(figsize=(width_inches, height_inches), layout="constrained")
     FigureCanvasAgg(figure)
     draw_face_on(snapshot, figure.add_subplot())
+    save_png(figure, png_path, dpi=dpi)
+    return png_path
+
+
+def save_png(figure, png_path: PathLike, *, dpi: int = 120) -> Path:
+    """Writes `figure` to `png_path` completely or not at all (a temporary name, then a rename)."""
+    png_path = Path(png_path)
     # Opened with "x" rather than mkstemp so the PNG gets the usual umask permissions.
     temporary = png_path.with_name(f".{png_path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
     try:

@@ -8,10 +8,10 @@ scripts/sweep/collect.py writes.
 from __future__ import annotations
 
 import csv
-import os
-import tempfile
 from pathlib import Path
 from typing import Optional, Union
+
+from .plot import save_png
 
 PathLike = Union[str, Path]
 
@@ -55,14 +55,7 @@ def plot_suite(table_path: PathLike, png_path: PathLike, *, parameter: str = "me
         ax.set_xlabel(LABELS.get(parameter, parameter))
     fig.suptitle(title or str(table_path))
     fig.tight_layout()
-    png_path = Path(png_path)
-    handle, temporary = tempfile.mkstemp(suffix=".png", dir=png_path.parent or ".")
-    os.close(handle)
     try:
-        fig.savefig(temporary, dpi=dpi)
-        os.replace(temporary, png_path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        save_png(fig, png_path, dpi=dpi)
     finally:
         plt.close(fig)

@@ -6,13 +6,12 @@ against time. The full analysis of issue 6 (size distributions, optical depth, .
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Dict, List, Union
 
 import numpy as np
 
+from .plot import save_png
 from .series import snapshot_paths
 from .snapshot import Snapshot, load
 
@@ -72,14 +71,7 @@ def plot_population(run_dir: PathLike, png_path: PathLike, *, dpi: int = 120) ->
     axes[2].set_xlabel("time (orbits)")
     fig.suptitle(str(run_dir))
     fig.tight_layout()
-    png_path = Path(png_path)
-    handle, temporary = tempfile.mkstemp(suffix=".png", dir=png_path.parent or ".")
-    os.close(handle)
     try:
-        fig.savefig(temporary, dpi=dpi)
-        os.replace(temporary, png_path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        save_png(fig, png_path, dpi=dpi)
     finally:
         plt.close(fig)
