@@ -387,6 +387,16 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
         if (H5Aexists(h.get(), "Time") > 0)
           out.header.time = read_attribute_double(h.get(), "Time");
         if (H5Aexists(h.get(), "Step") > 0) out.header.step = read_attribute_int(h.get(), "Step");
+        // The patch, when the file says (snapshots do; initial conditions need not).
+        if (H5Aexists(h.get(), "OrbitalFrequency") > 0)
+          out.header.omega = read_attribute_double(h.get(), "OrbitalFrequency");
+        if (H5Aexists(h.get(), "PatchSize") > 0) {
+          const auto size = read_attribute_doubles(h.get(), "PatchSize");
+          if (size.size() >= 2) {
+            out.header.lx = size[0];
+            out.header.ly = size[1];
+          }
+        }
       }
       if (has_link(file.get(), "/Checkpoint")) {
         Hdf5Handle c(H5Gopen2(file.get(), "/Checkpoint", H5P_DEFAULT), H5Gclose);

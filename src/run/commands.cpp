@@ -450,13 +450,8 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
   parallel::collective(comm, [&] {
     for (std::size_t k = static_cast<std::size_t>(comm.rank()); k < request.snapshots.size();
          k += static_cast<std::size_t>(comm.size())) {
-      const std::string& path = request.snapshots[k];
-      if (!fs::exists(path)) throw input_error("'" + path + "' does not exist");
-      io::StateFile state = io::read_state_file(parallel::Communicator::self(), path);
-      const io::StateHeader header = io::read_header(path);  // Omega and the patch
-      state.header.omega = header.omega;
-      state.header.lx = header.lx;
-      state.header.ly = header.ly;
+      const io::StateFile state =
+          io::read_state_file(parallel::Communicator::self(), request.snapshots[k]);
       mine.push_back(analysis::analyze_snapshot(state, options).row);
     }
   });

@@ -81,7 +81,8 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
                       const aggregate::AggregateTable* aggregates = nullptr);
 
 // Collective. Only Coordinates, Velocities, Masses and Radii are required; particle ids are the
-// row index. Throws Error(no_input) naming the file and what is missing.
+// row index; the header's time, step, Omega and patch size are taken when /Header has them.
+// Throws Error(no_input) naming the file and what is missing.
 StateFile read_state_file(const parallel::Communicator& comm, const std::string& path);
 
 // Serial (one rank): time, step and particle count from /Header, for listings.
