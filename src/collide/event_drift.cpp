@@ -267,10 +267,9 @@ EventDrift::Partner* EventDrift::pair_of(const Pending& e) {
   return nullptr;
 }
 
-double EventDrift::restitution_of(const Pending& e, double normal_speed, double collapsed) {
+double EventDrift::restitution_of(Partner* pair, double normal_speed, double collapsed) {
   // Inelastic collapse guard (the "TC model" of Luding & McNamara 1998): a pair that has
   // already collided collapse_limit times in this step bounces with `collapsed` instead.
-  Partner* pair = pair_of(e);
   const bool collapsing = pair && pair->collisions++ >= collapse_limit;
   return collapsing ? collapsed : settings_->restitution(normal_speed);
 }
@@ -296,7 +295,7 @@ void EventDrift::resolve(const Pending& e) {
   const Sphere sp{p.mass, p.radius, p.velocity, p.spin};
   const Sphere sq{q.mass, q.radius, q.velocity + shift, q.spin};
   const double normal_speed = std::abs(contact_velocity(sp, sq, n, frame_spin).dot(n));
-  const double eps_n = restitution_of(e, normal_speed);
+  const double eps_n = restitution_of(pair_of(e), normal_speed);
   const Bounce bounced = bounce(sp, sq, n, eps_n, s.eps_t, frame_spin);
   p.velocity += bounced.dv1;
   q.velocity += bounced.dv2;
@@ -512,7 +511,9 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   // (a sphere squeezed between two closing bodies: each plastic contact moves the heavy bodies
   // only by m/M, so the events would run to ~M/m per decade of speed). It is left to overlap for
   // the rest of the step; the census counts it and the overlap strategy separates it.
-  if (const Partner* pair = pair_of(e); pair && pair->collisions >= 2 * collapse_limit) {
+  // The pair's entry (its counters) stays put until the searches at the end add partners.
+  Partner* pair = pair_of(e);
+  if (pair && pair->collisions >= 2 * collapse_limit) {
     ++bodies.jammed;
     return;
   }
@@ -604,7 +605,6 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   // A pair sticks or breaks at its first impact of the step; touching again within the step
   // (a sliding contact, or the freed member against its old neighbours) it bounces. Otherwise a
   // member freed by a grazing hit re-sticks and is freed again, at one instant, without end.
-  Partner* pair = pair_of(e);
   const bool decides = bodies.rules.enabled && !(pair && pair->settled);
   if (pair && decides) pair->settled = true;
   if (decides && impact_speed < bodies.rules.merge_limit * scale) {
@@ -619,7 +619,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
     // A sphere wedged in a body's pocket touches several members at once; bouncing elastically
     // (the guard of the hard-sphere drift, or Borderies below v*) it would rattle there forever
     // at one instant. Past the guard's count the contact is plastic: resting contact.
-    const double eps_n = restitution_of(e, normal_speed, 0.0);
+    const double eps_n = restitution_of(pair, normal_speed, 0.0);
     if (!p.is_member() && !q.is_member()) {
       const Vec3 frame_spin = s.hill ? Vec3(0, 0, s.omega) : Vec3::Zero();
       const Sphere sp{p.mass, p.radius, p.velocity, p.spin};
@@ -790,13 +790,11 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
     return std::lower_bound(mover_of.begin(), mover_of.end(), std::make_pair(id, 0u))->second;
   };
   // Pairs across the split were never partners: every freed member and every part but the
-  // largest is searched afresh (the largest part's pairs with them are found from their side).
-  std::size_t largest = 0;
-  for (std::size_t k = 1; k < parts.parts.size(); ++k)
-    if (parts.parts[k].members.size() > parts.parts[largest].members.size()) largest = k;
-  for (std::size_t k = 0; k < parts.parts.size(); ++k)
-    if (k != largest)
-      for (const auto& member : parts.parts[k].members) fresh.push_back(find(member.id));
+  // largest (the one that keeps the old id) is searched afresh; the largest part's pairs with
+  // them are found from their side.
+  for (const aggregate::RigidBody& part : parts.parts)
+    if (part.id != old.body.id)
+      for (const auto& member : part.members) fresh.push_back(find(member.id));
   for (const aggregate::MemberState& freed : parts.freed) {
     fresh.push_back(find(freed.id));
     Mover& m = movers[find(freed.id)];

@@ -186,7 +186,7 @@ class EventDrift {
   double exact_gap(const Pending& e, double t) const;
   void resolve_with_bodies(const Pending& e);
   Partner* pair_of(const Pending& e);  // the pair's entry on its lower id's side
-  double restitution_of(const Pending& e, double normal_speed, double collapsed = 1.0);
+  double restitution_of(Partner* pair, double normal_speed, double collapsed = 1.0);
   std::vector<std::uint32_t> merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t);
   // Frees `mover` from its body and splits the rest; returns the movers whose paths changed and
   // adds to `fresh` those with pairs that were never partners.
