@@ -4,15 +4,16 @@
 Gathers a suite of params/suites/perrine2011.csv run by scripts/sweep/run_suite.sh into one
 table: for every row of the suite (its run folder under --runs, default out/suites, following
 the links of rows that are the same simulation), `ringpatch analyze` of the run's snapshots
-(kept as RUN/analysis.csv and redone only when a snapshot is newer), then the time averages from
---equilibrium-start T (orbits; default: the second half of the run) as mean and 1 sigma columns
-beside the row's parameters (index, merge_limit_vesc, frag_limit_vesc, strength_pa,
+with its time averages from --equilibrium-start T (orbits; default: the second half of the run;
+kept as RUN/analysis.csv and RUN/analysis_averages.csv, redone only when a snapshot is newer or T
+differs) as mean and 1 sigma columns beside the row's parameters (index, merge_limit_vesc, frag_limit_vesc, strength_pa,
 surface_density, orbit_radius_km, population). --plot draws the four population properties
 against the suite's swept parameter with the observational bands (ringpatch.plots,
 Figs. 4.3-4.7). Rows without a finished run are listed and left out.
 """
 import argparse
 import csv
+import math
 import os
 import subprocess
 import sys
@@ -22,6 +23,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts" / "python"))
 
 from ringpatch.plots import SWEPT, plot_suite  # noqa: E402
+from ringpatch.snapshot import read_header  # noqa: E402
 
 PARAMETERS = ["index", "merge_limit_vesc", "frag_limit_vesc", "strength_pa", "surface_density",
               "orbit_radius_km", "population"]
@@ -36,33 +38,26 @@ def suite_rows(csv_path, suite):
     return chosen
 
 
-def analysis_of(run_dir, exe, rays):
+def averages_of(run_dir, exe, rays, start):
+    """The time averages of `ringpatch analyze` for one run from `start` orbits on (None: the
+    second half of the run), kept as RUN/analysis.csv and RUN/analysis_averages.csv and redone
+    only when a snapshot is newer or the start differs. Returns (start, {column: (mean, sigma)})."""
     snapshots = sorted(run_dir.glob("snapshot_*.h5"))
-    table = run_dir / "analysis.csv"
+    if start is None:
+        last = read_header(snapshots[-1])
+        start = 0.5 * float(last["Time"]) * float(last["OrbitalFrequency"]) / (2 * math.pi)
+    table, averages = run_dir / "analysis.csv", run_dir / "analysis_averages.csv"
     newest = max(p.stat().st_mtime for p in snapshots)
-    if not table.exists() or table.stat().st_mtime < newest:
+    heading = f"# time averages from orbit {start:.10g} on"
+    fresh = (averages.exists() and averages.stat().st_mtime >= newest
+             and averages.read_text().startswith(heading))
+    if not fresh:
         subprocess.run([str(exe), "analyze", *map(str, snapshots), "--out", str(table),
-                        "--rays", str(rays)], check=True, stdout=subprocess.DEVNULL)
-    with open(table) as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
-
-
-def averages(rows, start):
-    import math
-    out = {}
-    chosen = [r for r in rows if r["orbits"] >= start]
-    for key in rows[0]:
-        values = [r[key] for r in chosen if math.isfinite(r[key])]
-        if not values:
-            out[key], out[key + "_sigma"] = math.nan, math.nan
-            continue
-        mean = sum(values) / len(values)
-        var = sum((v - mean) ** 2 for v in values) / (len(values) - 1) if len(values) > 1 else 0.0
-        if key == "alpha":  # the fit errors join the scatter (Perrine (2011) Fig. 3.3)
-            errors = [r["alpha_err"] for r in chosen if math.isfinite(r["alpha_err"])]
-            var += sum(e * e for e in errors) / max(len(errors), 1)
-        out[key], out[key + "_sigma"] = mean, math.sqrt(var)
-    return out
+                        "--rays", str(rays), "--equilibrium-start", f"{start:.10g}"],
+                       check=True, stdout=subprocess.DEVNULL)
+    with open(averages) as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return start, {r["quantity"]: (float(r["mean"]), float(r["sigma"])) for r in rows}
 
 
 def main():
@@ -82,13 +77,11 @@ def main():
         if not (run_dir / "done").exists():
             missing.append(row["index"])
             continue
-        rows = analysis_of(run_dir.resolve(), exe, args.rays)
-        start = args.equilibrium_start
-        if start is None:
-            start = 0.5 * rows[-1]["orbits"]
+        start, averages = averages_of(run_dir.resolve(), exe, args.rays, args.equilibrium_start)
         entry = {k: row[k] for k in PARAMETERS}
         entry["equilibrium_start"] = start
-        entry.update(averages(rows, start))
+        for key, (mean, sigma) in averages.items():
+            entry[key], entry[key + "_sigma"] = mean, sigma
         table.append(entry)
     if missing:
         print(f"collect.py: not finished, left out: {' '.join(missing)}", file=sys.stderr)
