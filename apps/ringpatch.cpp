@@ -52,6 +52,14 @@ int main(int argc, char** argv) {
                           "Also the time averages (mean, 1 sigma) from this time on (orbits)");
   analyze_cmd->add_option("--rays", analyze_request.rays,
                           "Vertical test rays for the physical optical depth (default 100000)");
+  analyze_cmd->add_option("--wake-cell", analyze_request.wake_cell,
+                          "Cell of the surface-density grid of the wake spectrum (m, default 2)");
+  analyze_cmd->add_option("--tau-cell", analyze_request.tau_cell,
+                          "Cell of the local optical depth histogram (m, default 5)");
+  analyze_cmd->add_option("--bodies", analyze_request.bodies,
+                          "Bodies in the .h5 twin: all (default), aggregates or none");
+  analyze_cmd->add_flag("--maps", analyze_request.maps,
+                        "Also each snapshot's wake power spectrum and autocorrelation (.h5 twin)");
 
   run::ConvertRequest convert_request;
   auto* convert_cmd = app.add_subcommand(

@@ -6,10 +6,12 @@ add_library(ringpatch
   aggregate/rigid_impact.cpp
   aggregate/rotation.cpp
   analysis/body_sizes.cpp
+  analysis/patch_grid.cpp
   analysis/power_law_fit.cpp
   analysis/ring_structure.cpp
   analysis/snapshot_analysis.cpp
   analysis/touching_groups.cpp
+  analysis/wake_spectrum.cpp
   core/particle_store.cpp
   core/progress.cpp
   core/random.cpp

@@ -69,3 +69,5 @@ ringpatch_gtest(test_aggregates physics SOURCES physics/test_aggregates.cpp RANK
 # Long physics validations (ctest -L validation; not in CI).
 add_test(NAME validation_aggregates COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/aggregates.sh)
 set_tests_properties(validation_aggregates PROPERTIES LABELS "validation" TIMEOUT 7200)
+add_test(NAME validation_suite_small COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/suite_small.sh)
+set_tests_properties(validation_suite_small PROPERTIES LABELS "validation" TIMEOUT 10800)

@@ -13,7 +13,7 @@ SlopeFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   fit.bins = static_cast<int>(x.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (x.size() < 3) {
-    fit.slope = fit.error = nan;
+    fit.slope = fit.error = fit.intercept = nan;
     return fit;
   }
   const double n = static_cast<double>(x.size());
@@ -28,6 +28,7 @@ SlopeFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
     sxy += (x[k] - mx) * (y[k] - my);
   }
   fit.slope = sxy / sxx;
+  fit.intercept = my - fit.slope * mx;
   double residuals = 0;
   for (std::size_t k = 0; k < x.size(); ++k) {
     const double r = y[k] - (my + fit.slope * (x[k] - mx));

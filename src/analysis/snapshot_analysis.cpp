@@ -14,7 +14,9 @@
 #include "ringpatch/analysis/power_law_fit.hpp"
 #include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/analysis/touching_groups.hpp"
+#include "ringpatch/analysis/wake_spectrum.hpp"
 #include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/units.hpp"
 #include "ringpatch/io/hdf5_handle.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
 
@@ -88,6 +90,7 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
   set("alpha", fit.slope);
   set("alpha_err", fit.error);
   set("alpha_bins", fit.bins);
+  set("alpha_intercept", fit.intercept);
   if (h.lx > 0 && h.ly > 0) {
     PatchGeometry g{h.lx, h.ly, h.omega, 0.0};
     if (scene.frame == Frame::patch) g.shear_offset = ShearedBoundary(scene).shear_offset(h.time);
@@ -117,8 +120,34 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
     set("r_max_gravitational", largest);
     set("alpha_gravitational", group_fit.slope);
     set("alpha_gravitational_err", group_fit.error);
+    set("alpha_gravitational_intercept", group_fit.intercept);
     set("percolating_groups", static_cast<double>(touching.percolating));
     out.gravitational = std::move(touching.groups);
+    out.gravitational.insert(out.gravitational.end(), touching.singles.begin(),
+                             touching.singles.end());
+    // Wakes (§1.4) from the surface density in the patch's own Fourier basis.
+    const PatchGrid surface = grid_of_patch(p, g, options.wake_cell, GridWeight::mass);
+    const WakeSpectrum spectrum = sheared_power_spectrum(surface, h.lx, h.ly, g.shear_offset);
+    std::vector<double> acf = autocorrelation(spectrum);
+    const WakeMeasure wake = dominant_wake(spectrum, acf);
+    set("wake_wavelength", wake.wavelength);
+    if (h.omega > 0 && surface.mean() > 0)
+      set("wake_wavelength_critical",
+          wake.wavelength / units::critical_wavelength(surface.mean(), h.omega));
+    set("wake_pitch", wake.pitch_angle);
+    set("wake_pitch_acf", wake.pitch_angle_acf);
+    set("wake_peak_power", wake.peak_power);
+    set("contrast_rms", wake.contrast_rms);
+    const TauHistogram tau =
+        local_optical_depth(p, g, options.tau_cell, options.tau_bin, options.tau_bins);
+    set("tau_dyn_local_sigma", tau.sigma);
+    out.tau_histogram = tau.share;
+    if (options.maps) {
+      out.map_nx = spectrum.nx;
+      out.map_ny = spectrum.ny;
+      out.power_map = spectrum.power;
+      out.acf_map = std::move(acf);
+    }
   }
   set("scale_height", scale_height(p));
   return out;
@@ -185,25 +214,85 @@ std::string averages_csv(const std::array<Average, column_names.size()>& average
   return s.str();
 }
 
-void write_rows_hdf5(const std::string& path, const std::vector<Row>& rows,
-                     const std::array<Average, column_names.size()>* averages) {
+std::vector<BodyRecord> body_records(double time, const std::vector<BodySize>& bodies,
+                                     bool aggregates_only) {
+  std::vector<BodyRecord> out;
+  for (const BodySize& b : bodies) {
+    if (aggregates_only && b.members < 2) continue;
+    out.push_back(
+        {time, b.aggregate, static_cast<std::int64_t>(b.members), b.mass, b.radius, b.density()});
+  }
+  return out;
+}
+
+namespace {
+
+hid_t new_group(hid_t parent, const char* name) {
+  const hid_t g = H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (g < 0) throw std::runtime_error(std::string("cannot create group ") + name);
+  return g;
+}
+
+void write_bodies(hid_t file, const char* name, const std::vector<BodyRecord>& bodies, hid_t xfer) {
+  io::Hdf5Handle g(new_group(file, name), H5Gclose);
+  auto column = [&](const char* field, auto get) {
+    using T = decltype(get(bodies.front()));
+    std::vector<T> values;
+    values.reserve(bodies.size());
+    for (const BodyRecord& b : bodies) values.push_back(get(b));
+    io::write_rows(g.get(), field, bodies.size(), 1, 0, values, xfer);
+  };
+  if (bodies.empty()) return;
+  column("Time", [](const BodyRecord& b) { return b.time; });
+  column("AggregateID", [](const BodyRecord& b) { return b.aggregate; });
+  column("Members", [](const BodyRecord& b) { return b.members; });
+  column("Mass", [](const BodyRecord& b) { return b.mass; });
+  column("Radius", [](const BodyRecord& b) { return b.radius; });
+  column("Density", [](const BodyRecord& b) { return b.density; });
+}
+
+// A rows x (count / rows) block as a 2-D dataset (HDF5 layout: the last index fastest).
+void write_block(hid_t group, const char* name, std::size_t rows, std::size_t width,
+                 const std::vector<double>& values, hid_t xfer) {
+  if (rows == 0 || width == 0) return;
+  io::write_rows(group, name, rows, static_cast<int>(width), 0, values, xfer);
+}
+
+}  // namespace
+
+void write_tables_hdf5(const std::string& path, const AnalysisTables& t) {
   io::write_hdf5_atomically(parallel::Communicator::self(), path, [&](hid_t file, hid_t xfer) {
-    io::Hdf5Handle g(H5Gcreate2(file, "/Analysis", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                     H5Gclose);
-    if (!g.valid()) throw std::runtime_error("cannot create group /Analysis");
+    io::Hdf5Handle g(new_group(file, "/Analysis"), H5Gclose);
     for (std::size_t k = 0; k < column_names.size(); ++k) {
       std::vector<double> values;
-      for (const Row& r : rows) values.push_back(r[k]);
-      io::write_rows(g.get(), column_names[k], rows.size(), 1, 0, values, xfer);
+      for (const Row& r : t.rows) values.push_back(r[k]);
+      io::write_rows(g.get(), column_names[k], t.rows.size(), 1, 0, values, xfer);
     }
-    if (!averages) return;
-    io::Hdf5Handle a(H5Gcreate2(g.get(), "Averages", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                     H5Gclose);
-    if (!a.valid()) throw std::runtime_error("cannot create group /Analysis/Averages");
-    for (std::size_t k = 0; k < column_names.size(); ++k)
-      io::write_attribute(a.get(), column_names[k],
-                          std::vector<double>{(*averages)[k].mean, (*averages)[k].sigma,
-                                              static_cast<double>((*averages)[k].samples)});
+    if (t.tau_bins && t.tau_histograms.size() == t.rows.size() * t.tau_bins) {
+      write_block(g.get(), "TauDynHistogram", t.rows.size(), t.tau_bins, t.tau_histograms, xfer);
+      io::write_attribute(g.get(), "TauDynBinWidth", t.tau_bin);
+    }
+    if (t.averages) {
+      io::Hdf5Handle a(new_group(g.get(), "Averages"), H5Gclose);
+      io::write_attribute(a.get(), "EquilibriumStart", t.equilibrium_start);
+      for (std::size_t k = 0; k < column_names.size(); ++k)
+        io::write_attribute(a.get(), column_names[k],
+                            std::vector<double>{(*t.averages)[k].mean, (*t.averages)[k].sigma,
+                                                static_cast<double>((*t.averages)[k].samples)});
+    }
+    write_bodies(file, "/Bodies", t.bodies, xfer);
+    write_bodies(file, "/GravitationalBodies", t.gravitational, xfer);
+    if (t.map_nx && t.map_ny) {
+      io::Hdf5Handle w(new_group(file, "/Wakes"), H5Gclose);
+      const std::size_t rows = t.rows.size();
+      write_block(w.get(), "PowerSpectrum", rows * (t.map_ny / 2 + 1), t.map_nx, t.power_maps,
+                  xfer);
+      write_block(w.get(), "Autocorrelation", rows * t.map_ny, t.map_nx, t.acf_maps, xfer);
+      io::write_attribute(
+          w.get(), "GridShape",
+          std::vector<double>{static_cast<double>(rows), static_cast<double>(t.map_ny),
+                              static_cast<double>(t.map_nx)});
+    }
   });
 }
 

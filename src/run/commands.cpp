@@ -2,6 +2,7 @@
 // output schedule (snapshots, checkpoints, XDMF), progress lines and clean stops.
 #include "ringpatch/run/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -445,18 +446,88 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
   using analysis::Row;
   analysis::AnalysisOptions options;
   options.rays = request.rays;
+  options.wake_cell = request.wake_cell;
+  options.tau_cell = request.tau_cell;
+  options.maps = request.maps;
+  if (!(options.wake_cell > 0) || !(options.tau_cell > 0))
+    throw Error(ExitCode::usage,
+                "analyze: --wake-cell and --tau-cell must be positive lengths (m)");
+  const bool aggregates_only = request.bodies == "aggregates";
+  if (request.bodies != "all" && !aggregates_only && request.bodies != "none")
+    throw Error(ExitCode::usage,
+                "analyze: --bodies '" + request.bodies + "': expected all, aggregates or none");
   // Snapshot k goes to rank k mod size, read whole on that rank.
   std::vector<Row> mine;
+  analysis::AnalysisTables tables;
+  std::vector<double> histograms, power, acf;
+  std::size_t map_nx = 0, map_ny = 0;
   parallel::collective(comm, [&] {
     for (std::size_t k = static_cast<std::size_t>(comm.rank()); k < request.snapshots.size();
          k += static_cast<std::size_t>(comm.size())) {
       const io::StateFile state =
           io::read_state_file(parallel::Communicator::self(), request.snapshots[k]);
-      mine.push_back(analysis::analyze_snapshot(state, options).row);
+      analysis::SnapshotAnalysis a = analysis::analyze_snapshot(state, options);
+      mine.push_back(a.row);
+      if (request.bodies != "none") {
+        const double t = state.header.time;
+        for (const auto& b : analysis::body_records(t, a.bodies, aggregates_only))
+          tables.bodies.push_back(b);
+        for (const auto& b : analysis::body_records(t, a.gravitational, aggregates_only))
+          tables.gravitational.push_back(b);
+      }
+      a.tau_histogram.resize(options.tau_bins, std::numeric_limits<double>::quiet_NaN());
+      histograms.insert(histograms.end(), a.tau_histogram.begin(), a.tau_histogram.end());
+      if (options.maps) {
+        if (map_nx && (a.map_nx != map_nx || a.map_ny != map_ny))
+          throw input_error("analyze --maps: " + request.snapshots[k] +
+                            " has another patch grid than the snapshots before it (maps need "
+                            "snapshots of one patch)");
+        map_nx = a.map_nx;
+        map_ny = a.map_ny;
+        power.insert(power.end(), a.power_map.begin(), a.power_map.end());
+        acf.insert(acf.end(), a.acf_map.begin(), a.acf_map.end());
+      }
     }
   });
-  std::vector<Row> rows = comm.all_gather(mine);
-  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a[0] < b[0]; });
+  // Gathered in rank order; the rows' times give the order of the table.
+  const std::vector<Row> gathered = comm.all_gather(mine);
+  histograms = comm.all_gather(histograms);
+  tables.bodies = comm.all_gather(tables.bodies);
+  tables.gravitational = comm.all_gather(tables.gravitational);
+  if (options.maps) {
+    power = comm.all_gather(power);
+    acf = comm.all_gather(acf);
+    map_nx = static_cast<std::size_t>(comm.max(static_cast<std::int64_t>(map_nx)));
+    map_ny = static_cast<std::size_t>(comm.max(static_cast<std::int64_t>(map_ny)));
+    if (power.size() != gathered.size() * (map_ny / 2 + 1) * map_nx)
+      throw input_error("analyze --maps: the snapshots do not share one patch grid");
+  }
+  std::vector<std::size_t> order(gathered.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return gathered[a][0] < gathered[b][0]; });
+  auto reorder = [&](const std::vector<double>& blocks, std::size_t width) {
+    std::vector<double> out;
+    out.reserve(blocks.size());
+    for (std::size_t k : order)
+      out.insert(out.end(), blocks.begin() + static_cast<std::ptrdiff_t>(k * width),
+                 blocks.begin() + static_cast<std::ptrdiff_t>((k + 1) * width));
+    return out;
+  };
+  std::vector<Row> rows;
+  for (std::size_t k : order) rows.push_back(gathered[k]);
+  tables.tau_bin = options.tau_bin;
+  tables.tau_bins = options.tau_bins;
+  tables.tau_histograms = reorder(histograms, options.tau_bins);
+  if (options.maps) {
+    tables.map_nx = map_nx;
+    tables.map_ny = map_ny;
+    tables.power_maps = reorder(power, (map_ny / 2 + 1) * map_nx);
+    tables.acf_maps = reorder(acf, map_ny * map_nx);
+  }
+  auto by_time = [](const auto& a, const auto& b) { return a.time < b.time; };
+  std::stable_sort(tables.bodies.begin(), tables.bodies.end(), by_time);
+  std::stable_sort(tables.gravitational.begin(), tables.gravitational.end(), by_time);
   std::optional<std::array<analysis::Average, analysis::column_names.size()>> averages;
   if (request.equilibrium_start)
     averages = analysis::time_averages(rows, *request.equilibrium_start);
@@ -470,7 +541,10 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
       io::write_text_atomically(out, table);
       fs::path h5 = out;
       h5.replace_extension(".h5");
-      analysis::write_rows_hdf5(h5.string(), rows, averages ? &*averages : nullptr);
+      tables.rows = rows;
+      tables.averages = averages ? &*averages : nullptr;
+      tables.equilibrium_start = request.equilibrium_start.value_or(0.0);
+      analysis::write_tables_hdf5(h5.string(), tables);
       std::cout << "analyze: " << rows.size() << " snapshot(s) -> " << out.string() << ", "
                 << h5.string() << "\n";
     }

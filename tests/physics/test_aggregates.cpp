@@ -13,6 +13,7 @@
 // every check reads all ranks' particles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -24,6 +25,7 @@
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
+#include "ringpatch/core/random.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 
 namespace ringpatch::aggregate {
@@ -335,6 +337,117 @@ TEST(Aggregates, BodyAcrossTheRadialBoundaryMovesLikeOneInTheMiddle) {
   }
   EXPECT_LT(worst_position, 1e-8);
   EXPECT_LT(worst_attitude, 1e-9);
+}
+
+// Hill's equations keep each particle's Jacobi constant, E_J = |v|^2/2 - (3/2) Omega^2 x^2 +
+// Omega^2 z^2/2 per mass (Perrine (2011) §1.3); the Coriolis force and a rigid body's internal
+// forces do no work, an elastic impulse keeps the kinetic energy of the patch-frame velocities and
+// a liberated member leaves with its rigid velocity and the body's spin. So without gravity the
+// sum over the particles, with the members' own spin energy (1/5) m R^2 |w - Omega z|^2 (w the
+// inertial spin, w - Omega z the spin seen in the patch), is kept through bounces (eps_n = 1) and
+// liberations; merges only lower it. Kept to what accuracy: a contact inside the drift is
+// resolved with the drift (half-kicked) velocities, which differ from the true ones at the contact
+// time by the Coriolis and tidal accelerations times up to dt/2 — a first-order error, of order
+// Omega dt of the energy the impulse exchanges (measured: 2e-7 ... 2e-6 of the peculiar energy at
+// dt = 0.25 s, 7e-6 at 1 s, 1.4e-5 at 4 s; free spheres alike). The bound is Omega dt.
+double jacobi_constant(const ParticleStore& local, double omega) {
+  const ParticleStore p = everyone(local);
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 r = p.position_of(i), v = p.velocity_of(i);
+    const Vec3 w = Vec3(p.spin[0][i], p.spin[1][i], p.spin[2][i]) - Vec3(0, 0, omega);
+    e += p.mass[i] * (0.5 * v.squaredNorm() - 1.5 * omega * omega * r[0] * r[0] +
+                      0.5 * omega * omega * r[2] * r[2]) +
+         0.2 * p.mass[i] * p.radius[i] * p.radius[i] * w.squaredNorm();
+  }
+  return e;
+}
+
+// A cluster in the patch: an L of three, a dumbbell and eight free spheres thrown at them (with
+// the local shear), no gravity, no boundary reached.
+ParticleStore patch_cluster(double omega, bool bonded) {
+  ParticleStore all;
+  std::uint64_t id = 0;
+  auto add = [&](std::int64_t aggregate, const Vec3& r, const Vec3& peculiar) {
+    all.append(sphere(id++, bonded ? aggregate : -1, r, peculiar + Vec3(0, -1.5 * omega * r[0], 0),
+                      omega));
+  };
+  add(0, {0, 0, 0}, {0, 0, 0});
+  add(0, {2, 0, 0}, {0, 0, 0});
+  add(0, {0, 2, 0}, {0, 0, 0});
+  add(1, {7, 3, 0.2}, {-4e-4, 0, 0});
+  add(1, {7, 5, 0.2}, {-4e-4, 0, 0});
+  Random random(7);
+  for (int k = 0; k < 8; ++k) {
+    const double angle = 2 * pi * k / 8 + 0.3;
+    const Vec3 r(9 * std::cos(angle), 9 * std::sin(angle), 0.5 * (random.uniform() - 0.5));
+    add(-1, r, -r.normalized() * (1.5e-3 + 1e-3 * random.uniform()));
+  }
+  return all;
+}
+
+std::string cluster_toml(double merge, double frag) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer,
+                "[scene]\nframe = \"patch\"\n[patch]\nlx = 400.0\nly = 400.0\n[run]\ndt = 1.0\n"
+                "[collisions]\nenabled = true\nrestitution = \"constant\"\neps_n = 1.0\n"
+                "[aggregates]\nenabled = true\nlimit_units = \"m/s\"\nmerge_limit = %.17g\n"
+                "frag_limit = %.17g\nstrength_tensile = inf\nstrength_shear = inf\n"
+                "rotation_tolerance = 1e-12\n",
+                merge, frag);
+  return buffer;
+}
+
+TEST(Aggregates, JacobiConstantIsKeptThroughBouncesAndLiberationsAndLoweredByMerges) {
+  struct Case {
+    const char* name;
+    double merge, frag;  // m/s
+    bool bonded;
+  };
+  for (const Case c : {Case{"free spheres", 0.0, 1.0, false}, Case{"bounces", 0.0, 1.0, true},
+                       Case{"liberations", 0.0, 1e-4, true}, Case{"merges", 1.0, 2.0, true}}) {
+    const double omega = Scene::from(config::Params::parse(cluster_toml(0, 1), "t")).omega;
+    BodyRun run = start(cluster_toml(c.merge, c.frag), patch_cluster(omega, c.bonded));
+    // The scale: the peculiar kinetic energy of the thrown spheres.
+    double peculiar = 0;
+    {
+      const ParticleStore p = everyone(run.sim->particles());
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3 u = p.velocity_of(i) + Vec3(0, 1.5 * omega * p.position[0][i], 0);
+        peculiar += 0.5 * p.mass[i] * u.squaredNorm();
+      }
+    }
+    const double start_value = jacobi_constant(run.sim->particles(), omega);
+    double previous = start_value, worst_rise = 0;
+    std::uint64_t collisions = 0;
+    for (int s = 0; s < 20000; ++s) {
+      collisions += run.sim->advance().collisions;
+      const double e = jacobi_constant(run.sim->particles(), omega);
+      worst_rise = std::max(worst_rise, e - previous);
+      previous = e;
+    }
+    const AggregateTotals t = run.aggregates->totals();
+    const double change = (previous - start_value) / peculiar;
+    std::printf(
+        "%s: %llu collisions, %llu merges, %llu liberations; Jacobi constant changed by %.2e of "
+        "the peculiar energy, largest rise in a step %.2e\n",
+        c.name, static_cast<unsigned long long>(collisions),
+        static_cast<unsigned long long>(t.merges), static_cast<unsigned long long>(t.liberations),
+        change, worst_rise / peculiar);
+    const double bound = omega * 1.0;     // Omega dt
+    EXPECT_GT(collisions, 5u) << c.name;  // StepStats counts over all ranks
+    EXPECT_LT(worst_rise / peculiar, bound) << c.name;
+    if (std::string(c.name) == "merges") {
+      EXPECT_GT(t.merges, 3u);
+      EXPECT_LT(change, -1e-2);  // perfectly inelastic sticking takes a visible share
+    } else {
+      EXPECT_LT(std::abs(change), bound) << c.name;
+      if (std::string(c.name) == "liberations") {
+        EXPECT_GT(t.liberations, 1u);
+      }
+      EXPECT_EQ(t.merges, 0u) << c.name;
+    }
+  }
 }
 
 TEST(Aggregates, DumbbellLibratesInTheTidalFieldThroughTheStep) {

@@ -1,7 +1,8 @@
 // tests/unit/test_analysis.cpp — `ringpatch analyze`'s measures against hand-made truth: body
 // sizes of known aggregates (the equivalent ellipsoid of their moments), a power-law population,
 // a lattice of known optical depth (across the sheared boundary), a slab of known RMS height, a
-// known velocity dispersion and filling factor, and the time averages of §3.2.
+// known velocity dispersion and filling factor, the time averages of §3.2, the wavelength and
+// pitch angle of a synthetic sinusoidal surface density and the local optical depth histogram.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/analysis/snapshot_analysis.hpp"
 #include "ringpatch/analysis/touching_groups.hpp"
+#include "ringpatch/analysis/wake_spectrum.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
 
@@ -181,6 +183,99 @@ TEST(Analysis, TouchingGroupsAcrossTheShearedBoundary) {
   const TouchingGroups wrong = touching_groups(p, PatchGeometry{40, 40, 1.2e-4, 0.0}, 0.01);
   ASSERT_EQ(wrong.groups.size(), 1u);
   EXPECT_EQ(wrong.groups[0].members, 2u);
+}
+
+// Particles drawn from Sigma ~ 1 + A cos(kx x + ky y) by rejection, on the A-ring patch at a time
+// whose shear offset is s: the wave is a mode of the sheared patch, kx = (2 pi / lx)(n + m s/ly).
+ParticleStore sinusoidal_patch(const PatchGeometry& g, double kx, double ky, double amplitude,
+                               std::size_t count, std::uint64_t seed) {
+  ParticleStore p;
+  Random random(seed);
+  while (p.size() < count) {
+    const double x = g.lx * (random.uniform() - 0.5), y = g.ly * (random.uniform() - 0.5);
+    if (random.uniform() * (1 + amplitude) < 1 + amplitude * std::cos(kx * x + ky * y))
+      p.append(ball(p.size(), -1, {x, y, 0}));
+  }
+  return p;
+}
+
+TEST(Analysis, WakeSpectrumRecoversTheWavelengthAndPitchOfAShearedSinusoid) {
+  const PatchGeometry g{353.6, 883.9, 1.2e-4, 0.37 * 883.9};
+  const double n = 2, m = 3;  // lambda 106.0 m, pitch 21.1 deg (trailing)
+  const double kx = 2 * pi / g.lx * (n + m * g.shear_offset / g.ly), ky = 2 * pi / g.ly * m;
+  const double wavelength = 2 * pi / std::hypot(kx, ky);
+  const double pitch = std::atan2(ky, kx) * 180 / pi;
+  const ParticleStore p = sinusoidal_patch(g, kx, ky, 0.5, 40000, 17);
+  const PatchGrid grid = grid_of_patch(p, g, 2.0, GridWeight::mass);
+  const WakeSpectrum spectrum = sheared_power_spectrum(grid, g.lx, g.ly, g.shear_offset);
+  const std::vector<double> acf = autocorrelation(spectrum);
+  const WakeMeasure w = dominant_wake(spectrum, acf);
+  std::printf(
+      "sinusoid: lambda %.3f m (true %.3f, cell %.3f m), pitch %.3f deg (true %.3f), from the "
+      "ACF %.3f deg; peak share %.3f, contrast rms %.4f\n",
+      w.wavelength, wavelength, grid.cell_x, w.pitch_angle, pitch, w.pitch_angle_acf, w.peak_power,
+      w.contrast_rms);
+  EXPECT_NEAR(w.wavelength, wavelength, grid.cell_x);
+  EXPECT_NEAR(w.pitch_angle, pitch, 1.0);
+  EXPECT_NEAR(w.pitch_angle_acf, pitch, 1.0);
+  // Parseval: both half-planes of the power sum to the variance of the contrast.
+  const double mean = grid.mean();
+  double variance = 0;
+  for (double v : grid.values)
+    variance += (v / mean - 1) * (v / mean - 1) / static_cast<double>(grid.values.size());
+  double power = 0;
+  for (std::size_t k = 0; k < spectrum.power.size(); ++k) {
+    const std::size_t row = k / spectrum.nx;
+    const bool nyquist = spectrum.ny % 2 == 0 && row == spectrum.rows() - 1;
+    power += (row == 0 || nyquist ? 1.0 : 2.0) * spectrum.power[k];
+  }
+  EXPECT_NEAR(power, variance, 1e-12 * variance);
+  // A cos of amplitude A has contrast variance A^2 / 2, plus the shot noise of cells holding mu
+  // particles on average, 1 / mu (its sampling scatter is ~ sqrt(2 / cells) / mu).
+  const double mu = 40000.0 / static_cast<double>(grid.values.size());
+  EXPECT_NEAR(w.contrast_rms * w.contrast_rms, 0.125 + 1.0 / mu,
+              5 * std::sqrt(2.0 / static_cast<double>(grid.values.size())) / mu);
+  // Without the sheared basis (s taken as 0) the same field is seen through a seam: the wave lies
+  // between the modes and the measure misses the tolerance.
+  const WakeSpectrum naive = sheared_power_spectrum(grid, g.lx, g.ly, 0.0);
+  const WakeMeasure wrong = dominant_wake(naive, autocorrelation(naive));
+  std::printf("the same without the shear: lambda %.3f m, pitch %.3f deg\n", wrong.wavelength,
+              wrong.pitch_angle);
+  EXPECT_TRUE(std::abs(wrong.wavelength - wavelength) > grid.cell_x ||
+              std::abs(wrong.pitch_angle - pitch) > 1.0);
+}
+
+TEST(Analysis, WakeOfAnAxisymmetricWaveHasNoPitch) {
+  // Radial rings (ky = 0) at t = 0: the wavevector is radial, the crests azimuthal.
+  const PatchGeometry g{200, 400, 1.2e-4, 0.0};
+  const double kx = 2 * pi / g.lx * 4;
+  const ParticleStore p = sinusoidal_patch(g, kx, 0, 0.8, 20000, 5);
+  const PatchGrid grid = grid_of_patch(p, g, 2.0, GridWeight::mass);
+  const WakeSpectrum spectrum = sheared_power_spectrum(grid, g.lx, g.ly, g.shear_offset);
+  const WakeMeasure w = dominant_wake(spectrum, autocorrelation(spectrum));
+  std::printf("rings: lambda %.3f m (true 50), pitch %.3f deg, from the ACF %.3f deg\n",
+              w.wavelength, w.pitch_angle, w.pitch_angle_acf);
+  EXPECT_NEAR(w.wavelength, 50.0, grid.cell_x);
+  EXPECT_NEAR(w.pitch_angle, 0.0, 1.0);
+  EXPECT_NEAR(w.pitch_angle_acf, 0.0, 1.0);
+}
+
+TEST(Analysis, LocalOpticalDepthHistogramOfAHalfFilledLattice) {
+  // One unit disc per 5 m cell on the left half of a 100 x 100 m patch, none on the right:
+  // half the cells have tau = pi / 25 = 0.1257 (bin 2 of 0.05), half 0; mean = tau_dyn.
+  ParticleStore p;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 20; ++j)
+      p.append(ball(p.size(), -1, {-50 + 5 * i + 2.5, -50 + 5 * j + 2.5, 0}));
+  const PatchGeometry g{100, 100, 1.2e-4, 0.0};
+  const TauHistogram h = local_optical_depth(p, g, 5.0, 0.05, 10);
+  EXPECT_NEAR(h.share[0], 0.5, 1e-12);
+  EXPECT_NEAR(h.share[2], 0.5, 1e-12);
+  EXPECT_NEAR(h.mean, dynamical_optical_depth(p, g), 1e-12);
+  EXPECT_NEAR(h.sigma, 0.5 * pi / 25, 1e-12);
+  // Denser cells than the last bin land in it.
+  const TauHistogram clipped = local_optical_depth(p, g, 5.0, 0.01, 5);
+  EXPECT_NEAR(clipped.share[4], 0.5, 1e-12);
 }
 
 TEST(Analysis, TimeAveragesCombineScatterAndFitErrors) {

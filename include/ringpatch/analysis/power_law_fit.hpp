@@ -9,9 +9,10 @@
 namespace ringpatch::analysis {
 
 struct SlopeFit {
-  double slope = 0;  // NaN with fewer than three bins
-  double error = 0;  // 1 sigma of the slope from the residual scatter (NaN likewise)
-  int bins = 0;      // non-empty bins in the fit
+  double slope = 0;      // NaN with fewer than three bins
+  double error = 0;      // 1 sigma of the slope from the residual scatter (NaN likewise)
+  double intercept = 0;  // log10 count at log10 R = 0 (the fitted line, for plots)
+  int bins = 0;          // non-empty bins in the fit
 };
 
 SlopeFit fit_binned_power_law(const std::vector<double>& values, double bin_width, double minimum);

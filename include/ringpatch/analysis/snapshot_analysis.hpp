@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,7 @@
 namespace ringpatch::analysis {
 
 // The columns, in table order (DESIGN.md's first, then ours).
-inline constexpr std::array<const char*, 25> column_names = {"time",
+inline constexpr std::array<const char*, 34> column_names = {"time",
                                                              "orbits",
                                                              "n_particles",
                                                              "free_percent",
@@ -38,7 +39,16 @@ inline constexpr std::array<const char*, 25> column_names = {"time",
                                                              "r_max_gravitational",
                                                              "alpha_gravitational",
                                                              "alpha_gravitational_err",
-                                                             "percolating_groups"};
+                                                             "percolating_groups",
+                                                             "wake_wavelength",
+                                                             "wake_wavelength_critical",
+                                                             "wake_pitch",
+                                                             "wake_pitch_acf",
+                                                             "wake_peak_power",
+                                                             "contrast_rms",
+                                                             "tau_dyn_local_sigma",
+                                                             "alpha_intercept",
+                                                             "alpha_gravitational_intercept"};
 using Row = std::array<double, column_names.size()>;
 
 struct AnalysisOptions {
@@ -48,12 +58,23 @@ struct AnalysisOptions {
   std::uint64_t seed = 1;
   double midplane_fraction = 0.25;  // half-thickness of the midplane slab in mean radii
   double touching = 0.01;  // gravitational aggregates: touching within this fraction of R_i + R_j
+  double wake_cell = 2.0;  // m: grid of the surface density for the wake spectrum
+  double tau_cell = 5.0;   // m: grid of the local optical depths
+  double tau_bin = 0.05;   // width of the local optical depth histogram's bins
+  std::size_t tau_bins = 60;
+  bool maps = false;  // keep the power spectrum and autocorrelation of each snapshot
 };
 
 struct SnapshotAnalysis {
   Row row{};
   std::vector<BodySize> bodies;         // free particles and aggregates
-  std::vector<BodySize> gravitational;  // groups of touching particles (bonded or not)
+  std::vector<BodySize> gravitational;  // groups of touching particles (bonded or not), then
+                                        // the particles that touch nobody
+  std::vector<double> tau_histogram;    // shares of the local tau bins (patch frames only)
+  // With AnalysisOptions::maps: the wake spectrum's power (rows() x nx) and the centred
+  // autocorrelation (ny x nx) of the surface density.
+  std::size_t map_nx = 0, map_ny = 0;
+  std::vector<double> power_map, acf_map;
 };
 
 // A snapshot read on one rank: bodies from /Aggregates (exact) or assembled from the members.
@@ -72,9 +93,32 @@ std::array<Average, column_names.size()> time_averages(const std::vector<Row>& r
 std::string rows_csv(const std::vector<Row>& rows);
 std::string averages_csv(const std::array<Average, column_names.size()>& averages,
                          double start_orbits);
-// The same rows as /Analysis/<column> datasets (and /Analysis/Averages when given), written
-// atomically.
-void write_rows_hdf5(const std::string& path, const std::vector<Row>& rows,
-                     const std::array<Average, column_names.size()>* averages);
+// One body of one snapshot, for the size and density distributions (Figs. 3.1, 3.2).
+struct BodyRecord {
+  double time = 0;              // the snapshot's
+  std::int64_t aggregate = -1;  // -1: a free particle (bonded table) or a lone one (touching)
+  std::int64_t members = 1;
+  double mass = 0, radius = 0, density = 0;
+};
+std::vector<BodyRecord> body_records(double time, const std::vector<BodySize>& bodies,
+                                     bool aggregates_only);
+
+// Everything `ringpatch analyze` writes to the HDF5 twin of its table, rows in time order.
+struct AnalysisTables {
+  std::vector<Row> rows;
+  const std::array<Average, column_names.size()>* averages = nullptr;
+  double equilibrium_start = 0;  // orbits, of the averages
+  std::vector<BodyRecord> bodies, gravitational;
+  double tau_bin = 0;
+  std::size_t tau_bins = 0;
+  std::vector<double> tau_histograms;  // rows x tau_bins
+  std::size_t map_nx = 0, map_ny = 0;  // 0: no maps
+  std::vector<double> power_maps;      // rows x (map_ny / 2 + 1) x map_nx
+  std::vector<double> acf_maps;        // rows x map_ny x map_nx
+};
+// /Analysis/<column> datasets (and /Analysis/Averages), /Analysis/TauDynHistogram, /Bodies and
+// /GravitationalBodies (a dataset per BodyRecord field), /Wakes/PowerSpectrum and
+// /Wakes/Autocorrelation; written atomically.
+void write_tables_hdf5(const std::string& path, const AnalysisTables& tables);
 
 }  // namespace ringpatch::analysis

@@ -1,4 +1,4 @@
-"""Command line for shell scripts: `python -m ringpatch face-on|summary|population ...`.
+"""Command line for shell scripts: `python -m ringpatch face-on|summary|population|figures ...`.
 
 Owns argument parsing and exit codes only; the work is done by the library.
 Exit codes follow the ringpatch executable (DESIGN.md, sysexits): 0 done,
@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import List, Optional
 
 import numpy as np
 
 from .plot import plot_face_on
+from .plots import plot_distributions, plot_time_series, plot_wakes
 from .population import plot_population, population_series
 from .series import snapshot_paths
 from .snapshot import GADGET_TYPE, load, orbits, read_header
@@ -75,6 +77,30 @@ def _population(args: argparse.Namespace) -> int:
     return 0
 
 
+def _figures(args: argparse.Namespace) -> int:
+    """Figs. 3.1-3.3 and the wake figure of one analysed run (its analyze .h5 twin)."""
+    written = []
+    if not Path(args.analysis).is_file():
+        print(f"ringpatch figures: {args.analysis} does not exist", file=sys.stderr)
+        return EX_NOINPUT
+    try:
+        written.append(plot_distributions(args.analysis, f"{args.prefix}_distributions.png",
+                                          row=args.row))
+        written.append(plot_time_series(args.analysis, f"{args.prefix}_time_series.png"))
+        if args.wakes:
+            written.append(plot_wakes(args.analysis, f"{args.prefix}_wakes.png", row=args.row,
+                                      lx=args.lx, ly=args.ly))
+    except (KeyError, ValueError) as error:
+        print(f"ringpatch figures: {args.analysis}: {error}", file=sys.stderr)
+        return EX_NOINPUT
+    except OSError as error:
+        print(f"ringpatch figures: {error}", file=sys.stderr)
+        return EX_IOERR
+    for path in written:
+        print(path)
+    return 0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = _Parser(prog="python -m ringpatch", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -92,6 +118,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     population.add_argument("run_dir")
     population.add_argument("--png", help="also plot them against time")
     population.set_defaults(run=_population)
+    figures = commands.add_parser(
+        "figures", help="size/density distributions, time series (and wakes) of an analysed run")
+    figures.add_argument("analysis", help="the .h5 twin of `ringpatch analyze --out T.csv`")
+    figures.add_argument("prefix", help="PNGs go to PREFIX_distributions.png, ...")
+    figures.add_argument("--row", type=int, default=-1, help="snapshot row (default the last)")
+    figures.add_argument("--wakes", action="store_true", help="also the wake figure (--maps)")
+    figures.add_argument("--lx", type=float, help="patch width for the wake axes (m)")
+    figures.add_argument("--ly", type=float, help="patch length for the wake axes (m)")
+    figures.set_defaults(run=_figures)
     args = parser.parse_args(argv)
     return args.run(args)
 

@@ -2,7 +2,8 @@
 
 Owns the face-on view: the patch seen from +z, x (radial) to the right, y
 (azimuthal) up, every particle a disc of its true radius. `draw_face_on`
-draws onto any matplotlib Axes (notebooks); `plot_face_on` renders a PNG
+draws onto any matplotlib Axes (notebooks), free particles first and bonded
+aggregates over them (Perrine (2011) Figs. 4.1, 4.2); `plot_face_on` renders a PNG
 file off-screen with Agg and never touches pyplot's global state.
 """
 from __future__ import annotations
@@ -50,13 +51,15 @@ def title(snapshot: Snapshot) -> str:
 def draw_face_on(snapshot: SnapshotLike, ax: Axes, *, boundary: bool = True) -> EllipseCollection:
     """Draw the snapshot onto `ax`; returns the collection of particle discs."""
     snapshot = _as_snapshot(snapshot)
-    diameters = 2.0 * snapshot.radii
+    # Free particles first, so that bonded aggregates are drawn over them (Figs. 4.1, 4.2).
+    order = np.argsort(~snapshot.is_free, kind="stable")
+    diameters = 2.0 * snapshot.radii[order]
     # units="xy": widths are in data units, so with equal aspect the discs have
     # the particles' true size whatever the figure size or dpi.
     discs = EllipseCollection(
         diameters, diameters, np.zeros(snapshot.n), units="xy",
-        offsets=snapshot.coordinates[:, :2], offset_transform=ax.transData,
-        facecolors=particle_colours(snapshot.aggregate_ids), linewidths=0,
+        offsets=snapshot.coordinates[order, :2], offset_transform=ax.transData,
+        facecolors=particle_colours(snapshot.aggregate_ids)[order], linewidths=0,
     )
     ax.add_collection(discs, autolim=False)
     lx, ly = _extent(snapshot)

@@ -7,7 +7,9 @@ missing those tests fail (they must not pass silently on a broken build).
 """
 from __future__ import annotations
 
+import json
 import os
+import sys
 import subprocess
 from pathlib import Path
 from typing import Optional, Sequence
@@ -141,3 +143,43 @@ def run_ringpatch(ringpatch_exe):
                         pytrace=False)
         return done
     return run
+
+
+@pytest.fixture(scope="session")
+def tiny_suite(ringpatch_exe, tmp_path_factory) -> Path:
+    """A-Str-mono (9 runs, one of them a link) by scripts/sweep/run_suite.sh at --scale small,
+    a few steps each without gravity: the runs folder."""
+    root = repository_root()
+    runs = tmp_path_factory.mktemp("suite") / "runs"
+    env = dict(os.environ, RINGPATCH_EXE=str(ringpatch_exe))
+    subprocess.run(["bash", str(root / "scripts/sweep/run_suite.sh"), "A-Str-mono", "--out", str(runs),
+                    "--jobs", "2", "--", "--set", "run.orbits=0.004", "--set", "gravity.enabled=false",
+                    "--set", "output.snapshot_every=50.0"], check=True, env=env, capture_output=True)
+    return runs
+
+
+NOTEBOOK_KERNEL = "ringpatch-tests-python"
+
+
+@pytest.fixture
+def notebook_kernel(tmp_path, monkeypatch) -> str:
+    """A kernelspec for sys.executable (so that a user-level "python3" kernel pointing at another
+    Python cannot be picked up), and the environment the kernel inherits; its name."""
+    spec = tmp_path / "jupyter" / "kernels" / NOTEBOOK_KERNEL
+    spec.mkdir(parents=True)
+    (spec / "kernel.json").write_text(json.dumps({
+        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+        "display_name": "ringpatch tests", "language": "python"}))
+    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path / "jupyter"))
+    monkeypatch.setenv("JUPYTER_RUNTIME_DIR", str(tmp_path / "runtime"))
+    monkeypatch.setenv("IPYTHONDIR", str(tmp_path / "ipython"))
+    # The kernel imports the same ringpatch as these tests, installed or not.
+    import ringpatch
+    monkeypatch.setenv("PYTHONPATH", str(Path(ringpatch.__file__).resolve().parents[1]))
+    monkeypatch.delenv("MPLBACKEND", raising=False)
+    return NOTEBOOK_KERNEL
+
+
+def outputs(cell, kind):
+    """The outputs of one kind ("stream", "display_data", ...) of an executed notebook cell."""
+    return [o for o in cell.get("outputs", []) if o.get("output_type") == kind]

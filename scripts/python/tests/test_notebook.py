@@ -5,7 +5,6 @@ the notebook finds it through RINGPATCH_RUN_DIR. The kernel is this test's
 own interpreter, through a kernelspec made for the test, so that a user-level
 "python3" kernel pointing at another Python cannot be picked up instead.
 """
-import json
 import re
 import sys
 from pathlib import Path
@@ -15,9 +14,9 @@ import pytest
 from nbclient import NotebookClient
 
 import ringpatch
+from conftest import NOTEBOOK_KERNEL, outputs
 
 NOTEBOOK = Path("docs") / "notebooks" / "quickstart.ipynb"
-KERNEL_NAME = "ringpatch-tests-python"
 ORBITS, DT = 0.05, 20.0
 PARAMS = f"""\
 [scene]
@@ -56,25 +55,8 @@ def demo_run(tmp_path_factory, run_ringpatch):
 
 
 @pytest.fixture
-def kernel_environment(tmp_path, monkeypatch, demo_run):
-    """A kernelspec for sys.executable, and the environment the kernel inherits."""
-    spec = tmp_path / "jupyter" / "kernels" / KERNEL_NAME
-    spec.mkdir(parents=True)
-    (spec / "kernel.json").write_text(json.dumps({
-        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
-        "display_name": "ringpatch tests", "language": "python"}))
-    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path / "jupyter"))
-    monkeypatch.setenv("JUPYTER_RUNTIME_DIR", str(tmp_path / "runtime"))
-    monkeypatch.setenv("IPYTHONDIR", str(tmp_path / "ipython"))
-    # The kernel imports the same ringpatch as these tests, installed or not.
-    package_parent = str(Path(ringpatch.__file__).resolve().parents[1])
-    monkeypatch.setenv("PYTHONPATH", package_parent)
+def kernel_environment(notebook_kernel, monkeypatch, demo_run):
     monkeypatch.setenv("RINGPATCH_RUN_DIR", str(demo_run))
-    monkeypatch.delenv("MPLBACKEND", raising=False)
-
-
-def outputs(cell, kind):
-    return [o for o in cell.get("outputs", []) if o.get("output_type") == kind]
 
 
 def test_demo_run_ends_at_the_requested_time(demo_run):
@@ -89,7 +71,7 @@ def test_quickstart_notebook_runs_and_shows_the_last_snapshot(kernel_environment
     notebook = nbformat.read(path, as_version=4)
     # Prove which interpreter ran the notebook without editing the notebook file.
     notebook.cells.insert(0, nbformat.v4.new_code_cell("import sys; print(sys.executable)"))
-    NotebookClient(notebook, kernel_name=KERNEL_NAME, timeout=300,
+    NotebookClient(notebook, kernel_name=NOTEBOOK_KERNEL, timeout=300,
                    resources={"metadata": {"path": str(path.parent)}}).execute()
 
     assert outputs(notebook.cells[0], "stream")[0]["text"].strip() == sys.executable

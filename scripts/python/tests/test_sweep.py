@@ -10,12 +10,9 @@ from conftest import repository_root
 ROOT = repository_root()
 
 
-def test_suite_collected_and_plotted(ringpatch_exe, tmp_path):
+def test_suite_collected_and_plotted(ringpatch_exe, tiny_suite, tmp_path):
     env = dict(os.environ, RINGPATCH_EXE=str(ringpatch_exe))
-    runs = tmp_path / "runs"
-    subprocess.run(["bash", str(ROOT / "scripts/sweep/run_suite.sh"), "A-Str-mono", "--out", str(runs),
-                    "--jobs", "2", "--", "--set", "run.orbits=0.004", "--set", "gravity.enabled=false",
-                    "--set", "output.snapshot_every=50.0"], check=True, env=env, capture_output=True)
+    runs = tiny_suite
     table, png = tmp_path / "str.csv", tmp_path / "str.png"
     done = subprocess.run([sys.executable, str(ROOT / "scripts/sweep/collect.py"), "A-Str-mono",
                            "--runs", str(runs), "--out", str(table), "--plot", str(png),
@@ -25,7 +22,8 @@ def test_suite_collected_and_plotted(ringpatch_exe, tmp_path):
     assert [r["index"] for r in rows][:2] == ["A-Str-mono-1", "A-Str-mono-2"]
     assert float(rows[0]["strength_pa"]) == 1e-5 and rows[-1]["strength_pa"] == "inf"
     assert all(float(r["n_particles"]) == 4663 for r in rows)  # a quarter of each side
-    assert {"free_percent", "free_percent_sigma", "alpha", "alpha_sigma", "r_max"} <= rows[0].keys()
+    assert {"free_percent", "free_percent_sigma", "alpha", "alpha_sigma", "r_max", "tau_phys",
+            "scale_height", "wake_wavelength"} <= rows[0].keys()
     assert png.stat().st_size > 10000
     # A-Str-mono-8 is A-M1-mono-7 (same_as): collected through the link, run once.
     assert (runs / "A-Str-mono-8").is_symlink()
