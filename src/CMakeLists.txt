@@ -29,7 +29,9 @@ add_library(ringpatch
   collide/restitution.cpp
   config/params.cpp
   config/schema.cpp
+  scene/perturber.cpp
   scene/random_ring.cpp
+  scene/random_wrap.cpp
   scene/scene.cpp
   scene/sheared_boundary.cpp
   gravity/direct_sum.cpp

@@ -85,6 +85,25 @@ std::vector<ParamSpec> build_schema() {
       integer(
           "patch", "replicas", 3, 0, 3, "",
           "Rings of sheared ghost patches around the patch for gravity (Perrine (2011) Fig. 1.1)."),
+      choice(
+          "patch", "azimuthal_wrap", "periodic", {"periodic", "random"},
+          "What a free particle leaving azimuthally becomes: its periodic image, or (\"random\", "
+          "Perrine (2011) §5.1.1) a fresh one at its guiding centre with a random epicycle of "
+          "the equilibrium dispersion, erasing a moonlet's perturbation."),
+      real("patch", "wrap_sigma_x", 0.0, "m/s", 0, inf, open,
+           "Random wrap: radial velocity dispersion of re-entering particles."),
+      real("patch", "wrap_sigma_y", 0.0, "m/s", 0, inf, open,
+           "Random wrap: azimuthal velocity dispersion (relative to the shear)."),
+      real("patch", "wrap_sigma_z", 0.0, "m/s", 0, inf, open,
+           "Random wrap: vertical velocity dispersion (heights then scatter by sigma_z / Omega)."),
+      text("patch", "wrap_dispersion_from", "",
+           "Random wrap: a snapshot of an equilibrated unperturbed run whose measured dispersion "
+           "replaces wrap_sigma_x/y/z (as Perrine (2011) §5.1.1 did)."),
+      real("patch", "wrap_strip_min", 0.0, "m", 0, inf, open,
+           "Random wrap only for guiding centres with |x| at least this (strips: e.g. a gap's "
+           "edges)."),
+      real("patch", "wrap_strip_max", inf, "m", 0, inf, open,
+           "Random wrap only for guiding centres with |x| below this."),
       // [initial]
       choice("initial", "source", "random", {"random", "file"},
              "Where the initial particles come from: generated as in Perrine (2011) §3.1, or read "
@@ -176,14 +195,19 @@ std::vector<ParamSpec> build_schema() {
            "Error per step of the adaptive Runge-Kutta for Euler's equations (rotation angle and "
            "attitude entries)."),
       // [perturber]
-      boolean("perturber", "enabled", false,
-              "External point-mass perturber (issue 7; not yet available)."),
+      boolean(
+          "perturber", "enabled", false,
+          "External perturber (Perrine (2011) §5.1.1): a mass on its own epicycle through the "
+          "patch, gravity only (not replicated, no collisions, no back-reaction; patch frame)."),
       real("perturber", "mass", 0.0, "kg", 0, inf, open, "Mass of the perturber."),
       real("perturber", "x", 0.0, "m", -inf, inf, open, "Radial guiding centre at t = 0."),
       real("perturber", "y", 0.0, "m", -inf, inf, open, "Azimuthal guiding centre at t = 0."),
       real("perturber", "eccentricity", 0.0, "", 0, 1, open, "Orbital eccentricity."),
       real("perturber", "inclination", 0.0, "rad", 0, constants::pi, open, "Orbital inclination."),
-      real("perturber", "phase", 0.0, "rad", -inf, inf, open, "Epicyclic phase at t = 0."),
+      real("perturber", "phase", 0.0, "rad", -inf, inf, open,
+           "Epicyclic phase at t = 0 (0: at pericentre, x = x0 - a e; also the vertical phase)."),
+      real("perturber", "radius", 0.0, "m", 0, inf, open,
+           "Inside this distance the perturber pulls as a uniform sphere (0: a point mass)."),
       // [output]
       text("output", "dir", "out", "Output directory (the command line's --output overrides it)."),
       real("output", "snapshot_every", 0.0, "s", 0, inf, open,

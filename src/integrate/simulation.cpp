@@ -30,6 +30,10 @@ void Simulation::set_drift(std::unique_ptr<DriftModule> module) {
   forces_current_ = false;
 }
 
+void Simulation::set_random_wrap(std::unique_ptr<RandomWrap> wrap) {
+  random_wrap_ = std::move(wrap);
+}
+
 void Simulation::set_aggregates(std::shared_ptr<aggregate::Aggregates> module) {
   aggregates_ = std::move(module);
   forces_current_ = false;
@@ -119,6 +123,7 @@ StepStats Simulation::advance() {
   else
     drift(particles_, scene_.dt);
   ++step_;
+  if (random_wrap_) stats.random_wraps = random_wrap_->apply(particles_, step_);
   if (scene_.has_boundaries()) stats.wraps = boundary_.wrap(particles_, time());
   if (aggregates_) aggregates_->after_wrap(time());
   rebalance_if_uneven();  // costs still match the particle order: nothing has moved between ranks

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/analysis/snapshot_analysis.hpp"
 #include "ringpatch/collide/collisions.hpp"
 #include "ringpatch/collide/overlap_repulsion.hpp"
@@ -26,7 +27,9 @@
 #include "ringpatch/io/state_file.hpp"
 #include "ringpatch/run/initial_state.hpp"
 #include "ringpatch/run/stop_monitor.hpp"
+#include "ringpatch/scene/perturber.hpp"
 #include "ringpatch/scene/random_ring.hpp"
+#include "ringpatch/scene/random_wrap.hpp"
 
 namespace ringpatch::run {
 namespace fs = std::filesystem;
@@ -84,6 +87,51 @@ constexpr double never = std::numeric_limits<double>::infinity();
 
 void say(const parallel::Communicator& comm, const std::string& line) {
   if (comm.is_root()) std::cout << line << std::endl;
+}
+
+// The random wrap's dispersion: as given, or measured in patch.wrap_dispersion_from (read on
+// the root, relative to the shear; Perrine (2011) §5.1.1 took it from a separate equilibrated run).
+RandomWrapSettings random_wrap_settings(const parallel::Communicator& comm,
+                                        const config::Params& params) {
+  RandomWrapSettings s = RandomWrapSettings::from(params);
+  const std::string from = params.text("patch.wrap_dispersion_from");
+  if (!from.empty()) {
+    std::vector<double> sigma(3, 0.0);
+    parallel::collective(comm, [&] {
+      if (!comm.is_root()) return;
+      if (!fs::exists(from))
+        throw input_error(params.origin("patch.wrap_dispersion_from") + ": '" + from +
+                          "' does not exist");
+      const io::StateFile state = io::read_state_file(parallel::Communicator::self(), from);
+      const analysis::PatchGeometry g{state.header.lx, state.header.ly, state.header.omega, 0.0};
+      const analysis::Dispersion d = analysis::velocity_dispersion(state.particles, g);
+      sigma = {d.sigma_x(), d.sigma_y(), d.sigma_z()};
+    });
+    comm.sum_in_place(sigma);  // only the root's are non-zero
+    s.sigma_x = sigma[0];
+    s.sigma_y = sigma[1];
+    s.sigma_z = sigma[2];
+  }
+  std::ostringstream line;
+  line << "random wrap (Perrine (2011) §5.1.1): re-entering particles get sigma = (" << s.sigma_x
+       << ", " << s.sigma_y << ", " << s.sigma_z << ") m/s"
+       << (from.empty() ? "" : " measured in " + from);
+  if (s.strip_min > 0 || std::isfinite(s.strip_max))
+    line << ", for guiding centres " << s.strip_min << " <= |x| < " << s.strip_max << " m";
+  say(comm, line.str());
+  return s;
+}
+
+std::string random_wrap_summary(const parallel::Communicator& comm, const RandomWrap& wrap) {
+  const RandomWrapTotals& t = wrap.totals();
+  std::vector<double> sums = {static_cast<double>(t.entries), t.sum_ux2, t.sum_uy2, t.sum_uz2};
+  comm.sum_in_place(sums);
+  std::ostringstream s;
+  s << "random wrap: " << static_cast<std::uint64_t>(sums[0]) << " re-entries";
+  if (sums[0] > 0)
+    s << ", drawn dispersion (" << std::sqrt(sums[1] / sums[0]) << ", "
+      << std::sqrt(sums[2] / sums[0]) << ", " << std::sqrt(sums[3] / sums[0]) << ") m/s";
+  return s.str();
 }
 
 // Next time an output is due after `time`, for an interval of `every` (0 = never).
@@ -271,6 +319,10 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   if (scene.enabled.gravity)
     sim.add_force(std::make_unique<gravity::SelfGravity>(
         scene, gravity::GravitySettings::from(params), comm));
+  if (params.boolean("perturber.enabled"))
+    sim.add_force(std::make_unique<Perturber>(scene, PerturberOrbit::from(params)));
+  if (params.text("patch.azimuthal_wrap") == "random")
+    sim.set_random_wrap(std::make_unique<RandomWrap>(scene, random_wrap_settings(comm, params)));
   collide::Collisions* collisions = nullptr;
   if (scene.enabled.collisions) {
     auto module = std::make_unique<collide::Collisions>(scene, comm, params);
@@ -351,6 +403,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
                 " snapshot(s) in " + dir.string());
   if (collisions) say(comm, collision_summary(comm, collisions->totals()));
   if (aggregates) say(comm, aggregate_summary(*aggregates, sim.step() - initial_step));
+  if (sim.random_wrap()) say(comm, random_wrap_summary(comm, *sim.random_wrap()));
   return 0;
 }
 

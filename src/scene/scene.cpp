@@ -7,17 +7,6 @@
 #include "ringpatch/core/error.hpp"
 
 namespace ringpatch {
-namespace {
-
-// Modules whose keys exist (the DESIGN.md contract) but whose code arrives with a later issue.
-void reject_unavailable(const config::Params& p, const char* name, const char* issue) {
-  if (p.boolean(name))
-    throw config_error(p.origin(name) + ": key '" + name + "' = true, but this module is not " +
-                       "available in this version of ringpatch yet (" + issue + ")");
-}
-
-}  // namespace
-
 double Scene::orbital_period() const {
   return constants::two_pi / omega;
 }
@@ -47,7 +36,30 @@ Scene Scene::from(const config::Params& p) {
         " (" + p.origin("aggregates.merge_limit") +
         "); impacts between them would both stick and break: expected frag_limit "
         ">= merge_limit");
-  reject_unavailable(p, "perturber.enabled", "issue 7");
+  if (p.text("patch.azimuthal_wrap") == "random") {
+    if (s.frame != Frame::patch)
+      throw config_error(p.origin("patch.azimuthal_wrap") +
+                         ": patch.azimuthal_wrap = \"random\" needs scene.frame = \"patch\"");
+    const bool given = p.real("patch.wrap_sigma_x") > 0 || p.real("patch.wrap_sigma_y") > 0 ||
+                       p.real("patch.wrap_sigma_z") > 0;
+    if (!given && p.text("patch.wrap_dispersion_from").empty())
+      throw config_error(p.origin("patch.azimuthal_wrap") +
+                         ": patch.azimuthal_wrap = \"random\" needs the equilibrium dispersion: "
+                         "patch.wrap_sigma_x/y/z (m/s), or patch.wrap_dispersion_from = a snapshot "
+                         "of an equilibrated run");
+    if (p.real("patch.wrap_strip_max") <= p.real("patch.wrap_strip_min"))
+      throw config_error(p.origin("patch.wrap_strip_max") +
+                         ": patch.wrap_strip_max must be above patch.wrap_strip_min");
+  }
+  if (p.boolean("perturber.enabled")) {
+    if (s.frame != Frame::patch)
+      throw config_error(p.origin("perturber.enabled") +
+                         ": perturber.enabled = true needs scene.frame = \"patch\" (the "
+                         "perturber moves on Hill's epicycle about the patch centre)");
+    if (!(p.real("perturber.mass") > 0))
+      throw config_error(p.origin("perturber.mass") +
+                         ": perturber.mass must be positive with perturber.enabled = true");
+  }
 
   if (p.boolean("output.accelerations") && !s.enabled.gravity)
     throw config_error(p.origin("output.accelerations") +

@@ -132,7 +132,17 @@ TEST(Params, ContradictionsAreConfigErrors) {
             std::string::npos);
   EXPECT_NE(config_message([] {
               Scene::from(Params::parse("[perturber]\nenabled = true\n", "p.toml"));
-            }).find("not available"),
+            }).find("perturber.mass must be positive"),
+            std::string::npos);
+  EXPECT_NE(
+      config_message([] {
+        Scene::from(Params::parse(
+            "[scene]\nframe = \"inertial\"\n[perturber]\nenabled = true\nmass = 1e12\n", "q.toml"));
+      }).find("q.toml:4: perturber.enabled = true needs scene.frame = \"patch\""),
+      std::string::npos);
+  EXPECT_NE(config_message([] {
+              Scene::from(Params::parse("[patch]\nazimuthal_wrap = \"random\"\n", "w.toml"));
+            }).find("w.toml:2: patch.azimuthal_wrap = \"random\" needs the equilibrium dispersion"),
             std::string::npos);
   EXPECT_NE(config_message([] {
               Scene::from(Params::parse("[output]\naccelerations = true\n", "q.toml"));

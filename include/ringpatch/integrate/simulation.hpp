@@ -15,6 +15,7 @@
 #include "ringpatch/integrate/force_module.hpp"
 #include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/parallel/orb_decomposition.hpp"
+#include "ringpatch/scene/random_wrap.hpp"
 #include "ringpatch/scene/scene.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
 
@@ -32,6 +33,9 @@ class Simulation {
   // Rigid aggregates (Perrine (2011) §2.3): kicks and drift of their COMs and spins around the
   // particles' own. The module must already have adopted the particles' bodies.
   void set_aggregates(std::shared_ptr<aggregate::Aggregates> module);
+  // The random-wrap azimuthal boundary (Perrine (2011) §5.1.1); without it, periodic.
+  void set_random_wrap(std::unique_ptr<RandomWrap> wrap);
+  const RandomWrap* random_wrap() const { return random_wrap_.get(); }
   const aggregate::Aggregates* aggregates() const { return aggregates_.get(); }
 
   // Rebuilds the domain decomposition and sends particles to their owners (collective).
@@ -80,6 +84,7 @@ class Simulation {
   std::vector<std::unique_ptr<ForceModule>> forces_;
   std::unique_ptr<DriftModule> drift_;
   std::shared_ptr<aggregate::Aggregates> aggregates_;
+  std::unique_ptr<RandomWrap> random_wrap_;
   StepStats current_stats_;
   AccelerationField accelerations_;
   bool forces_current_ = false;

@@ -1,0 +1,210 @@
+// tests/physics/test_moonlets.cpp — moonlets and perturbers (Perrine (2011) Ch. 5.1) against
+// answers written down elsewhere: the perturber's own orbit solves Hill's equations, and test
+// particles passing a circular-orbit perturber leave with the eccentricity of the impulse
+// approximation, e = 2.24 (m / M) (a / Delta a)^2 for |Delta a| well outside the Hill radius
+// (Julian & Toomre 1966; Goldreich & Tremaine 1980; equations.md "Characteristic scales").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/random.hpp"
+#include "ringpatch/integrate/simulation.hpp"
+#include "ringpatch/parallel/communicator.hpp"
+#include "ringpatch/scene/perturber.hpp"
+#include "ringpatch/scene/random_wrap.hpp"
+
+namespace ringpatch {
+namespace {
+
+const parallel::Communicator& world() {
+  static const parallel::Communicator c = parallel::Communicator::world();
+  return c;
+}
+
+TEST(Perturber, EccentricInclinedOrbitSolvesHillsEquations) {
+  config::Params params = config::Params::defaults();
+  const Scene scene = Scene::from(params);
+  PerturberOrbit orbit;
+  orbit.mass = 1e15;
+  orbit.x = 300;
+  orbit.y = -50;
+  orbit.eccentricity = 3.5e-5;  // Daphnis (Jacobson et al. 2008), a e = 4.8 km
+  orbit.inclination = 1e-5;
+  orbit.phase = 0.7;
+  const Perturber p(scene, orbit);
+  const double w = scene.omega, h = 1.0;  // s, for finite differences of the velocity
+  double worst = 0, scale = scene.orbit_radius * orbit.eccentricity * w * w;
+  for (double t = 0; t < 2 * scene.orbital_period(); t += 997) {
+    const Vec3 r = p.position(t), v = p.velocity(t);
+    const Vec3 a = (p.velocity(t + h) - p.velocity(t - h)) / (2 * h);
+    // Hill's equations (Perrine (2011) §1.3): x'' = 2 Omega y' + 3 Omega^2 x, y'' = -2 Omega x',
+    // z'' = -Omega_z^2 z.
+    worst = std::max(worst, std::abs(a[0] - 2 * w * v[1] - 3 * w * w * r[0]) / scale);
+    worst = std::max(worst, std::abs(a[1] + 2 * w * v[0]) / scale);
+    worst = std::max(worst, std::abs(a[2] + scene.omega_z * scene.omega_z * r[2]) / scale);
+    // The velocity is the position's derivative.
+    worst = std::max(worst,
+                     ((p.position(t + h) - p.position(t - h)) / (2 * h) - v).norm() / (scale / w));
+  }
+  std::printf("perturber orbit: Hill's equations hold to %.1e of the epicyclic acceleration\n",
+              worst);
+  EXPECT_LT(worst, 1e-6);  // the finite differences' (w h)^2 ~ 1e-8, and round-off
+  const Vec3 start = p.position(0);
+  EXPECT_NEAR(start[0], 300 - scene.orbit_radius * 3.5e-5 * std::cos(0.7), 1e-9);
+}
+
+TEST(Perturber, PassingParticlesGetTheImpulseApproximationsEccentricity) {
+  config::Params params = config::Params::defaults();
+  params.set("patch.lx", 8000.0);
+  params.set("patch.ly", 2.0e5);
+  params.set("run.dt", 20.0);
+  const Scene scene = Scene::from(params);
+  const double omega = scene.omega, a = scene.orbit_radius;
+  const double planet = scene.central_gm / constants::gravitational_constant;
+  const double hill = 100.0;  // m: the perturber's Hill radius a (m / 3M)^(1/3)
+  PerturberOrbit orbit;
+  orbit.mass = 3 * planet * std::pow(hill / a, 3);
+  // Test particles at Delta a = 10 ... 30 Hill radii on both sides, 20 Delta a upstream, on
+  // circular orbits (the local shear).
+  const std::vector<double> separations = {1000, 1500, 2000, 3000, -1000, -1500, -2000, -3000};
+  ParticleStore all;
+  for (std::size_t k = 0; k < separations.size(); ++k) {
+    const double d = separations[k];
+    ParticleRecord r{};
+    r.id = k;
+    r.aggregate_id = -1;
+    r.mass = 1;
+    r.radius = 1;
+    r.position[0] = d;
+    r.position[1] = 20 * d;  // upstream: the shear carries x > 0 to -y and x < 0 to +y
+    r.velocity[1] = -1.5 * omega * d;
+    r.momentum_y = r.velocity[1] + 2 * omega * d;
+    all.append(r);
+  }
+  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
+  sim.add_force(std::make_unique<Perturber>(scene, orbit));
+  sim.rebalance();
+  // 40 Delta a at the shear speed (3/2) Omega Delta a: 26.7 / Omega, the same for every particle.
+  const int steps = static_cast<int>(std::ceil(40.0 / 1.5 / omega / scene.dt));
+  for (int s = 0; s < steps; ++s) sim.advance();
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    mine.push_back(sim.particles().record(i));
+  double worst = 0;
+  for (const ParticleRecord& r : world().all_gather(mine)) {
+    const double d = separations[r.id];
+    // Hill's epicycle: guiding centre x_g = 2 (v_y + 2 Omega x) / Omega, amplitude
+    // A = sqrt((x - x_g)^2 + (v_x / Omega)^2) = a e.
+    const double x = r.position[0], vx = r.velocity[0], vy = r.velocity[1];
+    const double guide = 2 * (vy + 2 * omega * x) / omega;
+    const double e = std::hypot(x - guide, vx / omega) / a;
+    const double expected = 2.24 * (orbit.mass / planet) * (a / d) * (a / d);
+    std::printf("Delta a = %6.0f m (%4.1f r_H): e = %.4e, impulse approximation %.4e (%+.1f%%)\n",
+                d, std::abs(d) / hill, e, expected, 100 * (e / expected - 1));
+    worst = std::max(worst, std::abs(e / expected - 1));
+    EXPECT_NEAR(e / expected, 1.0, 0.10) << "Delta a = " << d;
+    EXPECT_LT(r.position[1] * d, 0) << "the particle passed the perturber";
+  }
+  std::printf("on %d rank(s): largest deviation from the impulse approximation %.1f%%\n",
+              world().size(), 100 * worst);
+}
+
+// Free particles on circular orbits in a 100 x 100 m patch, no forces: each guide crosses the
+// azimuthal boundary every ly / ((3/2) Omega |x|), and re-enters with a fresh epicycle. Checked
+// against Hill's equations: the guiding centre x_g = 2 P_y / Omega is kept (modulo lx, for radial
+// wraps), and an epicycle keeps u_x^2 + 4 u_y^2 = (A Omega)^2 and u_z^2 + Omega^2 z^2 from its draw
+// on, so over the re-entered particles <u_x^2 + 4 u_y^2> = sigma_x^2 + 4 sigma_y^2 and <u_z^2 +
+// Omega^2 z^2> = 2 sigma_z^2.
+TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersion) {
+  config::Params params = config::Params::defaults();
+  params.set("patch.lx", 100.0);
+  params.set("patch.ly", 100.0);
+  params.set("run.dt", 20.0);
+  const Scene scene = Scene::from(params);
+  const double omega = scene.omega;
+  RandomWrapSettings settings;
+  // Epicycles of sigma / Omega ~ 1.6 m, well inside the radial margins: a draw large enough to
+  // cross x = +-lx/2 would change its guide's box and speed, and be replaced sooner.
+  settings.sigma_x = 2e-4;
+  settings.sigma_y = 1e-4;
+  settings.sigma_z = 1.5e-4;
+  settings.strip_max = std::numeric_limits<double>::infinity();
+  settings.seed = 5;
+  const std::size_t n = 2000;
+  ParticleStore all;
+  Random random(11);
+  for (std::size_t k = 0; k < n; ++k) {
+    ParticleRecord r{};
+    r.id = k;
+    r.aggregate_id = -1;
+    r.mass = 1.0 + static_cast<double>(k % 7);
+    r.radius = 1;
+    r.position[0] = 80 * (random.uniform() - 0.5);
+    r.position[1] = 100 * (random.uniform() - 0.5);
+    r.velocity[1] = -1.5 * omega * r.position[0];
+    r.momentum_y = r.velocity[1] + 2 * omega * r.position[0];
+    all.append(r);
+  }
+  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
+  sim.set_random_wrap(std::make_unique<RandomWrap>(scene, settings));
+  sim.rebalance();
+  const int steps = static_cast<int>(scene.orbital_period() / scene.dt);
+  for (int s = 0; s < steps; ++s) sim.advance();
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    mine.push_back(sim.particles().record(i));
+  const std::vector<ParticleRecord> after = world().all_gather(mine);
+  ASSERT_EQ(after.size(), n);
+  double mass = 0, worst_guide = 0, planar = 0, vertical = 0;
+  std::size_t entered = 0;
+  for (const ParticleRecord& r : after) {
+    const ParticleRecord& before = all.record(r.id);
+    mass += r.mass;
+    EXPECT_EQ(r.mass, before.mass);
+    double d = 2 * (r.momentum_y - before.momentum_y) / omega;
+    d -= scene.lx * std::round(d / scene.lx);
+    worst_guide = std::max(worst_guide, std::abs(d));
+    const double ux = r.velocity[0], uy = r.velocity[1] + 1.5 * omega * r.position[0];
+    // Guiding centres beyond 25 m travel (3/2) Omega 25 m x 1 orbit = 236 m > ly: they have
+    // re-entered at least once, wherever they started.
+    if (std::abs(2 * before.momentum_y / omega) < 25) continue;
+    ++entered;
+    planar += (ux * ux + 4 * uy * uy);
+    vertical += r.velocity[2] * r.velocity[2] + omega * omega * r.position[2] * r.position[2];
+  }
+  planar /= static_cast<double>(entered);
+  vertical /= static_cast<double>(entered);
+  const double want_planar = 4e-8 + 4 * 1e-8, want_vertical = 2 * 2.25e-8;
+  std::vector<double> totals = {
+      static_cast<double>(sim.random_wrap()->totals().entries), sim.random_wrap()->totals().sum_ux2,
+      sim.random_wrap()->totals().sum_uy2, sim.random_wrap()->totals().sum_uz2};
+  world().sum_in_place(totals);
+  std::printf(
+      "random wrap: %.0f re-entries (%zu particles re-entered); guiding centres kept to %.1e m; "
+      "<ux^2 + 4 uy^2> %.3e (want %.3e), <uz^2 + Omega^2 z^2> %.3e (want %.3e); drawn sigma_x "
+      "%.3e, sigma_y %.3e, sigma_z %.3e\n",
+      totals[0], entered, worst_guide, planar, want_planar, vertical, want_vertical,
+      std::sqrt(totals[1] / totals[0]), std::sqrt(totals[2] / totals[0]),
+      std::sqrt(totals[3] / totals[0]));
+  EXPECT_DOUBLE_EQ(mass, [&] {
+    double m = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) m += all.mass[i];
+    return m;
+  }());
+  EXPECT_GT(entered, n / 3);
+  EXPECT_LT(worst_guide, 1e-9);
+  // Means of chi^2-like sums over `entered` draws: 1 sigma ~ sqrt(2 / entered); 5 sigma.
+  const double tolerance = 5 * std::sqrt(2.0 / static_cast<double>(entered));
+  EXPECT_NEAR(planar / want_planar, 1.0, tolerance);
+  EXPECT_NEAR(vertical / want_vertical, 1.0, tolerance);
+  EXPECT_NEAR(std::sqrt(totals[1] / totals[0]) / settings.sigma_x, 1.0, tolerance);
+}
+
+}  // namespace
+}  // namespace ringpatch
