@@ -58,6 +58,11 @@ int main(int argc, char** argv) {
                           "Cell of the local optical depth histogram (m, default 5)");
   analyze_cmd->add_option("--bodies", analyze_request.bodies,
                           "Bodies in the .h5 twin: all (default), aggregates or none");
+  analyze_cmd->add_flag("--gap", analyze_request.gap,
+                        "Also a moonlet's gap edges, half-width and edge-wave wavelengths "
+                        "(Perrine (2011) §5.1.2)");
+  analyze_cmd->add_option("--gap-centre", analyze_request.gap_centre,
+                          "Radial position of the moonlet for --gap (m, default 0)");
   analyze_cmd->add_flag("--maps", analyze_request.maps,
                         "Also each snapshot's wake power spectrum and autocorrelation (.h5 twin)");
 

@@ -6,6 +6,7 @@ add_library(ringpatch
   aggregate/rigid_impact.cpp
   aggregate/rotation.cpp
   analysis/body_sizes.cpp
+  analysis/gap_profile.cpp
   analysis/patch_grid.cpp
   analysis/power_law_fit.cpp
   analysis/ring_structure.cpp

@@ -72,3 +72,5 @@ add_test(NAME validation_aggregates COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/v
 set_tests_properties(validation_aggregates PROPERTIES LABELS "validation" TIMEOUT 7200)
 add_test(NAME validation_suite_small COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/suite_small.sh)
 set_tests_properties(validation_suite_small PROPERTIES LABELS "validation" TIMEOUT 10800)
+add_test(NAME validation_keeler_gap COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/keeler_gap.sh)
+set_tests_properties(validation_keeler_gap PROPERTIES LABELS "validation" TIMEOUT 3600)

@@ -18,6 +18,8 @@ double PatchGrid::mean() const {
 PatchGrid grid_of_patch(const ParticleStore& p, const PatchGeometry& g, double cell,
                         GridWeight weight) {
   PatchGrid grid;
+  // At most ~2^22 cells: a 1000 km patch at 2 m would need 10^11.
+  cell = std::max(cell, std::sqrt(g.lx * g.ly / 4194304.0));
   grid.nx = static_cast<std::size_t>(std::max(1.0, std::round(g.lx / cell)));
   grid.ny = static_cast<std::size_t>(std::max(1.0, std::round(g.ly / cell)));
   grid.cell_x = g.lx / static_cast<double>(grid.nx);

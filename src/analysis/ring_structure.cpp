@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/grid_cells.hpp"
 #include "ringpatch/core/random.hpp"
 #include "ringpatch/core/units.hpp"
 
@@ -20,8 +21,8 @@ double physical_optical_depth(const ParticleStore& p, const PatchGeometry& g, st
   // eight neighbour boxes that reach into the patch (x images shifted by s(t) in y).
   double largest = 0;
   for (double r : p.radius) largest = std::max(largest, r);
-  const int nx = std::max(1, static_cast<int>(g.lx / (2 * largest)));
-  const int ny = std::max(1, static_cast<int>(g.ly / (2 * largest)));
+  const auto counts = grid_cells(g.lx, g.ly, 2 * largest, p.size());
+  const int nx = static_cast<int>(counts[0]), ny = static_cast<int>(counts[1]);
   const double cx = g.lx / nx, cy = g.ly / ny;
   std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx) * ny);
   struct Disc {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ringpatch/aggregate/aggregates.hpp"
+#include "ringpatch/analysis/gap_profile.hpp"
 #include "ringpatch/analysis/power_law_fit.hpp"
 #include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/analysis/touching_groups.hpp"
@@ -142,6 +143,18 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
         local_optical_depth(p, g, options.tau_cell, options.tau_bin, options.tau_bins);
     set("tau_dyn_local_sigma", tau.sigma);
     out.tau_histogram = tau.share;
+    if (options.gap) {
+      GapOptions gap_options;
+      gap_options.centre = options.gap_centre;
+      const GapProfile gap = gap_profile(p, g, gap_options);
+      set("gap_edge_inner", gap.inner_edge);
+      set("gap_edge_outer", gap.outer_edge);
+      set("gap_half_width", gap.half_width);
+      set("edge_wavelength_inner", gap.inner_wavelength);
+      set("edge_wavelength_outer", gap.outer_wavelength);
+      set("edge_wavelength_theory", gap.predicted_wavelength);
+      out.gap_profile = gap.radial_profile;
+    }
     if (options.maps) {
       out.map_nx = spectrum.nx;
       out.map_ny = spectrum.ny;
@@ -272,6 +285,9 @@ void write_tables_hdf5(const std::string& path, const AnalysisTables& t) {
       write_block(g.get(), "TauDynHistogram", t.rows.size(), t.tau_bins, t.tau_histograms, xfer);
       io::write_attribute(g.get(), "TauDynBinWidth", t.tau_bin);
     }
+    if (!t.gap_profiles.empty() && t.gap_profiles.size() % t.rows.size() == 0)
+      write_block(g.get(), "GapProfile", t.rows.size(), t.gap_profiles.size() / t.rows.size(),
+                  t.gap_profiles, xfer);
     if (t.averages) {
       io::Hdf5Handle a(new_group(g.get(), "Averages"), H5Gclose);
       io::write_attribute(a.get(), "EquilibriumStart", t.equilibrium_start);

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "ringpatch/aggregate/rigid_body.hpp"
+#include "ringpatch/core/grid_cells.hpp"
 
 namespace ringpatch::analysis {
 
@@ -29,8 +30,8 @@ TouchingGroups touching_groups(const ParticleStore& p, const PatchGeometry& g, d
   for (double r : p.radius) largest = std::max(largest, r);
   const double reach_max = 2 * largest * (1 + tolerance);
   // Cells of the patch plane at least one reach wide; images enter through the 3 x 3 boxes.
-  const int nx = std::max(1, static_cast<int>(g.lx / reach_max));
-  const int ny = std::max(1, static_cast<int>(g.ly / reach_max));
+  const auto grid = grid_cells(g.lx, g.ly, reach_max, p.size());
+  const int nx = static_cast<int>(grid[0]), ny = static_cast<int>(grid[1]);
   const double cx = g.lx / nx, cy = g.ly / ny;
   auto cell = [&](double v, double half, double size, int count) {
     return std::clamp(static_cast<int>(std::floor((v + half) / size)), 0, count - 1);

@@ -110,6 +110,9 @@ std::vector<ParamSpec> build_schema() {
              "from an HDF5 file in the snapshot layout."),
       text("initial", "file", std::nullopt,
            "Initial-condition file (HDF5 snapshot layout) when initial.source = \"file\"."),
+      real("initial", "gap_half_width", 0.0, "m", 0, inf, open,
+           "Random rings: leave |x| below this empty, a moonlet's gap (Perrine (2011) §5.1); "
+           "surface_density is then the ring's outside it."),
       real("initial", "surface_density", 500.0, "kg/m^2", 0, inf, exclusive,
            "Surface mass density Sigma; the particle count is Sigma * lx * ly / <m>."),
       real("initial", "radius", 1.0, "m", 0, inf, exclusive,

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "ringpatch/analysis/gap_profile.hpp"
 #include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/analysis/snapshot_analysis.hpp"
 #include "ringpatch/collide/collisions.hpp"
@@ -502,6 +503,8 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
   options.wake_cell = request.wake_cell;
   options.tau_cell = request.tau_cell;
   options.maps = request.maps;
+  options.gap = request.gap;
+  options.gap_centre = request.gap_centre;
   if (!(options.wake_cell > 0) || !(options.tau_cell > 0))
     throw Error(ExitCode::usage,
                 "analyze: --wake-cell and --tau-cell must be positive lengths (m)");
@@ -512,7 +515,7 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
   // Snapshot k goes to rank k mod size, read whole on that rank.
   std::vector<Row> mine;
   analysis::AnalysisTables tables;
-  std::vector<double> histograms, power, acf;
+  std::vector<double> histograms, power, acf, gaps;
   std::size_t map_nx = 0, map_ny = 0;
   parallel::collective(comm, [&] {
     for (std::size_t k = static_cast<std::size_t>(comm.rank()); k < request.snapshots.size();
@@ -530,6 +533,11 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
       }
       a.tau_histogram.resize(options.tau_bins, std::numeric_limits<double>::quiet_NaN());
       histograms.insert(histograms.end(), a.tau_histogram.begin(), a.tau_histogram.end());
+      if (options.gap) {
+        a.gap_profile.resize(analysis::GapOptions{}.radial_bins,
+                             std::numeric_limits<double>::quiet_NaN());
+        gaps.insert(gaps.end(), a.gap_profile.begin(), a.gap_profile.end());
+      }
       if (options.maps) {
         if (map_nx && (a.map_nx != map_nx || a.map_ny != map_ny))
           throw input_error("analyze --maps: " + request.snapshots[k] +
@@ -545,6 +553,7 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
   // Gathered in rank order; the rows' times give the order of the table.
   const std::vector<Row> gathered = comm.all_gather(mine);
   histograms = comm.all_gather(histograms);
+  gaps = comm.all_gather(gaps);
   tables.bodies = comm.all_gather(tables.bodies);
   tables.gravitational = comm.all_gather(tables.gravitational);
   if (options.maps) {
@@ -572,6 +581,7 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
   tables.tau_bin = options.tau_bin;
   tables.tau_bins = options.tau_bins;
   tables.tau_histograms = reorder(histograms, options.tau_bins);
+  if (options.gap) tables.gap_profiles = reorder(gaps, analysis::GapOptions{}.radial_bins);
   if (options.maps) {
     tables.map_nx = map_nx;
     tables.map_ny = map_ny;

@@ -8,6 +8,7 @@
 
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
+#include "ringpatch/core/grid_cells.hpp"
 #include "ringpatch/core/random.hpp"
 
 namespace ringpatch {
@@ -23,10 +24,11 @@ double power_integral(double a, double b, double p) {
 // look at the 3 x 3 neighbourhood (on grids under 3 cells wide a cell is merely checked twice).
 class PlacementGrid {
  public:
-  PlacementGrid(double lx, double ly, double cell_min, bool periodic)
+  PlacementGrid(double lx, double ly, double cell_min, std::size_t count, bool periodic)
       : lx_(lx), ly_(ly), periodic_(periodic) {
-    nx_ = std::max<long>(1, static_cast<long>(std::floor(lx / cell_min)));
-    ny_ = std::max<long>(1, static_cast<long>(std::floor(ly / cell_min)));
+    const auto [nx, ny] = grid_cells(lx, ly, cell_min, count);
+    nx_ = nx;
+    ny_ = ny;
     cells_.resize(static_cast<std::size_t>(nx_ * ny_));
   }
   bool overlaps(const ParticleStore& p, double x, double y, double z, double r) const {
@@ -83,7 +85,8 @@ double RandomRingSpec::mean_mass() const {
 
 std::uint64_t RandomRingSpec::particle_count(const Scene& scene) const {
   return static_cast<std::uint64_t>(
-      std::llround(surface_density * scene.lx * scene.ly / mean_mass()));
+      std::llround(surface_density * (scene.lx - 2 * std::min(gap_half_width, 0.5 * scene.lx)) *
+                   scene.ly / mean_mass()));
 }
 
 double RandomRingSpec::radius_for(double u) const {
@@ -127,6 +130,7 @@ RandomRingSpec RandomRingSpec::from(const config::Params& p) {
   s.size_slope = p.real("initial.size_slope");
   s.density = p.real("initial.density");
   s.thickness = p.real("initial.thickness");
+  s.gap_half_width = p.real("initial.gap_half_width");
   s.seed = static_cast<std::uint64_t>(p.integer("initial.seed"));
   return s;
 }
@@ -136,7 +140,7 @@ ParticleStore generate_random_ring(const Scene& scene, const RandomRingSpec& spe
   ParticleStore p;
   p.reserve(n);
   Random rng(spec.seed);
-  PlacementGrid grid(scene.lx, scene.ly, 2 * spec.radius_max, scene.has_boundaries());
+  PlacementGrid grid(scene.lx, scene.ly, 2 * spec.radius_max, n, scene.has_boundaries());
   const double omega = scene.omega;
   constexpr int max_attempts = 10000;
   for (std::uint64_t i = 0; i < n; ++i) {
@@ -147,7 +151,12 @@ ParticleStore generate_random_ring(const Scene& scene, const RandomRingSpec& spe
     r.mass = 4.0 / 3.0 * constants::pi * spec.density * r.radius * r.radius * r.radius;
     int attempt = 0;
     for (; attempt < max_attempts; ++attempt) {
-      r.position[0] = rng.uniform(-0.5 * scene.lx, 0.5 * scene.lx);
+      if (spec.gap_half_width > 0) {  // outside a gap: |x| uniform in [gap, lx / 2), either side
+        const double reach = rng.uniform(spec.gap_half_width, 0.5 * scene.lx);
+        r.position[0] = rng.uniform() < 0.5 ? -reach : reach;
+      } else {  // (the same draws as before the gap existed)
+        r.position[0] = rng.uniform(-0.5 * scene.lx, 0.5 * scene.lx);
+      }
       r.position[1] = rng.uniform(-0.5 * scene.ly, 0.5 * scene.ly);
       r.position[2] = rng.uniform(-0.5 * spec.thickness, 0.5 * spec.thickness);
       if (!grid.overlaps(p, r.position[0], r.position[1], r.position[2], r.radius)) break;

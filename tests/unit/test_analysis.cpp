@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "ringpatch/analysis/body_sizes.hpp"
+#include "ringpatch/analysis/gap_profile.hpp"
 #include "ringpatch/analysis/power_law_fit.hpp"
 #include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/analysis/snapshot_analysis.hpp"
@@ -276,6 +277,43 @@ TEST(Analysis, LocalOpticalDepthHistogramOfAHalfFilledLattice) {
   // Denser cells than the last bin land in it.
   const TauHistogram clipped = local_optical_depth(p, g, 5.0, 0.01, 5);
   EXPECT_NEAR(clipped.share[4], 0.5, 1e-12);
+}
+
+TEST(Analysis, GapEdgesHalfWidthAndEdgeWavesOfASyntheticGap) {
+  // Ring material at |x| > W with its streamlines displaced by A sin(2 pi y / lambda) (an edge wave
+  // of 6 wavelengths along the patch), on a 120 km x 1200 km patch: edges at -W and +W, half-width
+  // W, the waves' wavelength lambda on both sides.
+  const double lx = 120e3, ly = 1200e3, W = 20e3, A = 1.5e3, lambda = ly / 6;
+  const PatchGeometry g{lx, ly, 1.2e-4, 0.0};
+  ParticleStore p;
+  Random random(9);
+  while (p.size() < 200000) {
+    const double u = random.uniform(), y = ly * (random.uniform() - 0.5);
+    const double side = random.uniform() < 0.5 ? -1.0 : 1.0;
+    const double x0 = W + (0.5 * lx - W - 2 * A) * u;      // the unperturbed streamline
+    const double decay = std::exp(-(x0 - W) / (0.2 * W));  // waves strongest at the edge
+    p.append(ball(p.size(), -1, {side * (x0 + A * decay * std::sin(2 * pi * y / lambda)), y, 0}));
+  }
+  const GapProfile gap = gap_profile(p, g, GapOptions{});
+  const double bin = lx / 240;
+  std::printf(
+      "gap: edges %.0f m and %.0f m (true -+%.0f; the wave moves them by up to %.0f m), half-width "
+      "%.0f m; edge waves %.0f m and %.0f m (true %.0f m, bins %.0f m), 3 pi Delta a = %.0f m\n",
+      gap.inner_edge, gap.outer_edge, W, A, gap.half_width, gap.inner_wavelength,
+      gap.outer_wavelength, lambda, ly / 240, gap.predicted_wavelength);
+  // The azimuthal mean of a displaced edge still falls to half at W (the displacement is
+  // symmetric); one radial bin of tolerance.
+  EXPECT_NEAR(gap.inner_edge, -W, bin);
+  EXPECT_NEAR(gap.outer_edge, W, bin);
+  EXPECT_NEAR(gap.half_width, W, bin);
+  EXPECT_NEAR(gap.predicted_wavelength, 3 * pi * gap.half_width, 1e-9);
+  EXPECT_NEAR(gap.inner_wavelength, lambda, ly / 240);
+  EXPECT_NEAR(gap.outer_wavelength, lambda, ly / 240);
+  // A ring without a gap has none.
+  ParticleStore full;
+  for (int k = 0; k < 20000; ++k)
+    full.append(ball(k, -1, {lx * (random.uniform() - 0.5), ly * (random.uniform() - 0.5), 0}));
+  EXPECT_TRUE(std::isnan(gap_profile(full, g, GapOptions{}).outer_edge));
 }
 
 TEST(Analysis, TimeAveragesCombineScatterAndFitErrors) {

@@ -24,7 +24,8 @@ struct PatchGrid {
 
 enum class GridWeight { mass, cross_section };  // surface density, or local dynamical tau
 
-// Cells of about `cell` metres on a side (at least one, whole cells per side).
+// Cells of about `cell` metres on a side (at least one, whole cells per side; larger when the
+// patch would need more than 2^22 of them).
 PatchGrid grid_of_patch(const ParticleStore& p, const PatchGeometry& g, double cell,
                         GridWeight weight);
 

@@ -15,7 +15,7 @@
 namespace ringpatch::analysis {
 
 // The columns, in table order (DESIGN.md's first, then ours).
-inline constexpr std::array<const char*, 34> column_names = {"time",
+inline constexpr std::array<const char*, 40> column_names = {"time",
                                                              "orbits",
                                                              "n_particles",
                                                              "free_percent",
@@ -48,7 +48,13 @@ inline constexpr std::array<const char*, 34> column_names = {"time",
                                                              "contrast_rms",
                                                              "tau_dyn_local_sigma",
                                                              "alpha_intercept",
-                                                             "alpha_gravitational_intercept"};
+                                                             "alpha_gravitational_intercept",
+                                                             "gap_edge_inner",
+                                                             "gap_edge_outer",
+                                                             "gap_half_width",
+                                                             "edge_wavelength_inner",
+                                                             "edge_wavelength_outer",
+                                                             "edge_wavelength_theory"};
 using Row = std::array<double, column_names.size()>;
 
 struct AnalysisOptions {
@@ -62,7 +68,9 @@ struct AnalysisOptions {
   double tau_cell = 5.0;   // m: grid of the local optical depths
   double tau_bin = 0.05;   // width of the local optical depth histogram's bins
   std::size_t tau_bins = 60;
-  bool maps = false;  // keep the power spectrum and autocorrelation of each snapshot
+  bool maps = false;      // keep the power spectrum and autocorrelation of each snapshot
+  bool gap = false;       // a moonlet's gap and edge waves (Perrine (2011) §5.1.2)
+  double gap_centre = 0;  // m, the moonlet's radial position
 };
 
 struct SnapshotAnalysis {
@@ -75,6 +83,7 @@ struct SnapshotAnalysis {
   // autocorrelation (ny x nx) of the surface density.
   std::size_t map_nx = 0, map_ny = 0;
   std::vector<double> power_map, acf_map;
+  std::vector<double> gap_profile;  // with AnalysisOptions::gap: Sigma(x) in 240 radial bins
 };
 
 // A snapshot read on one rank: bodies from /Aggregates (exact) or assembled from the members.
@@ -115,10 +124,11 @@ struct AnalysisTables {
   std::size_t map_nx = 0, map_ny = 0;  // 0: no maps
   std::vector<double> power_maps;      // rows x (map_ny / 2 + 1) x map_nx
   std::vector<double> acf_maps;        // rows x map_ny x map_nx
+  std::vector<double> gap_profiles;    // rows x 240 (empty: no gap analysis)
 };
 // /Analysis/<column> datasets (and /Analysis/Averages), /Analysis/TauDynHistogram, /Bodies and
 // /GravitationalBodies (a dataset per BodyRecord field), /Wakes/PowerSpectrum and
-// /Wakes/Autocorrelation; written atomically.
+// /Wakes/Autocorrelation, /Analysis/GapProfile; written atomically.
 void write_tables_hdf5(const std::string& path, const AnalysisTables& tables);
 
 }  // namespace ringpatch::analysis

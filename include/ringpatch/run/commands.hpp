@@ -41,6 +41,8 @@ struct AnalyzeRequest {
   double wake_cell = 2.0, tau_cell = 5.0;  // m
   std::string bodies = "all";              // all | aggregates | none (the /Bodies tables)
   bool maps = false;                       // /Wakes power spectra and autocorrelations
+  bool gap = false;       // a moonlet's gap and edge waves (Perrine (2011) §5.1.2)
+  double gap_centre = 0;  // m
 };
 int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request);
 

@@ -18,12 +18,13 @@ struct RandomRingSpec {
   double size_slope = -3;
   double density = 0;
   double thickness = 0;
+  double gap_half_width = 0;  // |x| below this is left empty (a moonlet's gap, Perrine (2011) §5.1)
   std::uint64_t seed = 1;
 
   bool monodisperse() const { return radius_min == radius_max; }
   // Mean mass of the size distribution (analytic).
   double mean_mass() const;
-  // N = round(Sigma lx ly / <m>).
+  // N = round(Sigma (lx - 2 gap) ly / <m>): Sigma is the ring's, outside the gap.
   std::uint64_t particle_count(const Scene& scene) const;
   // Radius for a uniform deviate u in [0, 1) (inverse of the cumulative distribution).
   double radius_for(double u) const;

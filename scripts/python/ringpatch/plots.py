@@ -9,6 +9,8 @@ writes beside T.csv) and the figures drawn from it or from a collected suite:
                       equilibrium mean and 1 sigma;
   plot_wakes          §1.4: the surface-density autocorrelation with the measured pitch, and
                       the histogram of local tau_dyn (§5.2);
+  plot_gap            §5.1.2: a moonlet's gap face-on, its edges along the patch with the edge
+                      waves against lambda = 3 pi Delta a (eq. (5.1)), and the radial profile;
   plot_suite          Figs. 4.3-4.7 (population) and 4.8-4.10 (tau_phys, h) against the
                       parameter a suite sweeps, with the observational bands alpha =
                       -2.75 ... -3 and R_max = 10-20 m of §4.4.
@@ -217,6 +219,74 @@ def plot_wakes(analysis_path: PathLike, png_path: PathLike, *, row: int = -1,
         right.legend(fontsize=7)
     figure.suptitle(f"t = {c['orbits'][k]:.3f} orbits")
     return save_png(figure, png_path, dpi=dpi)
+
+
+def plot_gap(snapshot_path: PathLike, analysis_path: PathLike, png_path: PathLike, *,
+             row: int = -1, centre: float = 0.0, dpi: int = 120) -> Path:
+    """§5.1.2 for one snapshot analysed with `ringpatch analyze --gap`: the patch face-on (x
+    stretched), the edges along the patch (the nearest 5% of each side's particles per azimuthal
+    bin, as analyze measures them), with the measured edge-wave wavelengths and eq. (5.1)'s
+    3 pi Delta a, and the radial surface density with the half-density edges; atomic write."""
+    from .snapshot import load
+    a = read_analysis(analysis_path)
+    k = _row_index(a, row)
+    c = a["columns"]
+    snap = load(snapshot_path)
+    x, y = snap.coordinates[:, 0] / 1e3, snap.coordinates[:, 1] / 1e3
+    lx, ly = snap.patch_size[0] / 1e3, snap.patch_size[1] / 1e3
+    figure = _figure(figsize=(13, 6), layout="constrained")
+    face, edges, radial = figure.subplots(1, 3, width_ratios=[1, 1.6, 1])
+    face.scatter(x, y, s=0.05, c="tab:green", lw=0)
+    face.plot([centre / 1e3], [0], "ro", ms=5, label="moonlet")
+    face.set_xlim(-lx / 2, lx / 2)
+    face.set_ylim(-ly / 2, ly / 2)
+    face.set_xlabel("x (km)")
+    face.set_ylabel("y (km)")
+    face.set_title("face-on (x stretched)")
+    face.legend(fontsize=7, loc="upper right")
+    bins = 240
+    yb = np.linspace(-ly / 2, ly / 2, bins + 1)
+    centres = 0.5 * (yb[1:] + yb[:-1])
+    for side, key, colour in ((1, "outer", "tab:blue"), (-1, "inner", "tab:orange")):
+        d = (x - centre / 1e3) * side
+        front = np.full(bins, np.nan)
+        index = np.clip(np.digitize(y, yb) - 1, 0, bins - 1)
+        for b in range(bins):
+            here = d[(index == b) & (d > 0)]
+            if here.size:
+                front[b] = np.quantile(here, 0.05, method="lower")
+        measured = c[f"edge_wavelength_{key}"][k] / 1e3
+        edges.plot(centres, front, color=colour,
+                   label=f"{key} edge: lambda {measured:.0f} km")
+    theory = c["edge_wavelength_theory"][k] / 1e3
+    edges.set_xlabel("y (km)")
+    edges.set_ylabel("distance of the edge from the moonlet (km)")
+    edges.set_title(f"edge waves; eq. (5.1): 3 pi Delta a = {theory:.0f} km "
+                    f"(Delta a = {c['gap_half_width'][k] / 1e3:.2f} km)")
+    edges.legend(fontsize=8)
+    if "GapProfile" in _datasets(analysis_path):
+        profile = _gap_profiles(analysis_path)[k]
+        xb = np.linspace(-lx / 2, lx / 2, profile.size + 1)
+        radial.stairs(profile, xb, color="0.3")
+        for key in ("gap_edge_inner", "gap_edge_outer"):
+            radial.axvline(c[key][k] / 1e3, color="r", ls=":")
+        radial.set_xlabel("x (km)")
+        radial.set_ylabel("surface density (kg/m^2)")
+        radial.set_title(f"gap half-width {c['gap_half_width'][k] / 1e3:.2f} km")
+    figure.suptitle(f"t = {c['orbits'][k]:.2f} orbits")
+    return save_png(figure, png_path, dpi=dpi)
+
+
+def _datasets(path: PathLike):
+    import h5py
+    with h5py.File(Path(path).with_suffix(".h5"), "r") as f:
+        return set(f["/Analysis"].keys())
+
+
+def _gap_profiles(path: PathLike):
+    import h5py
+    with h5py.File(Path(path).with_suffix(".h5"), "r") as f:
+        return f["/Analysis/GapProfile"][()]
 
 
 def plot_suite(table_path: PathLike, png_path: PathLike, *, parameter: str = "merge_limit_vesc",
