@@ -126,6 +126,33 @@ TEST(Gravity, TreeMatchesDirectSummationWithinItsTolerance) {
   EXPECT_LT(rms_relative_error(tree_field(scene, all, settings(0.0, 1), time), direct), 1e-12);
 }
 
+// An embedded moonlet (Perrine (2011) §5.1.1): one particle 1000 times the radius of the others
+// (10^9 times the mass) in the same patch. The tree's error bound is relative to each target's
+// field, now dominated by the moonlet: it must hold for the ring particles near and far.
+TEST(Gravity, TreeWithAThousandToOneMoonletMatchesDirectSummation) {
+  const auto params = config::Params::parse(patch_2000, "test");
+  const Scene scene = Scene::from(params);
+  ParticleStore all = generate_random_ring(scene, RandomRingSpec::from(params));
+  ParticleRecord moonlet = all.record(0);
+  moonlet.id = all.size();
+  moonlet.radius = 1000 * all.radius[0];
+  moonlet.mass = 1e9 * all.mass[0];
+  moonlet.position[0] = 3.0;  // inside the patch; the ring particles overlap it (gravity only)
+  moonlet.position[1] = -7.0;
+  moonlet.position[2] = 0.0;
+  all.append(moonlet);
+  const double time = 12345.0;
+  const auto direct = direct_field(scene, all, 1, time);
+  for (const double theta : {0.5, 0.8}) {
+    const double error =
+        rms_relative_error(tree_field(scene, all, settings(theta, 1, 4), time), direct);
+    if (world().is_root())
+      std::printf("moonlet 1000:1, theta %.1f ranks %d: rms relative force error %.3g\n", theta,
+                  world().size(), error);
+    EXPECT_LE(error, theta == 0.5 ? 2e-3 : 1e-2);  // the bounds of the plain patch
+  }
+}
+
 TEST(Gravity, TwoBodiesFeelNewtonsLawExactly) {
   const Scene scene = make_scene("[scene]\nframe = \"inertial\"\n");
   ParticleStore all = particle_at(0, 3e9, 1.0, 2.0, 3.0);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "ringpatch/collide/collisions.hpp"
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
@@ -204,6 +205,76 @@ TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersi
   EXPECT_NEAR(planar / want_planar, 1.0, tolerance);
   EXPECT_NEAR(vertical / want_vertical, 1.0, tolerance);
   EXPECT_NEAR(std::sqrt(totals[1] / totals[0]) / settings.sigma_x, 1.0, tolerance);
+}
+
+// An embedded moonlet (Perrine (2011) §5.1.1): a particle of 500 m among 2000 of 0.5 m thrown
+// at it (a periodic box, no gravity, eps_n = 0.5). None may pass into it, the ones that reach it
+// bounce off, and the candidate search must stay O(1) per particle: the moonlet's box is listed
+// in many cells instead of making every cell as large as the moonlet (cell_grid.hpp).
+TEST(EmbeddedMoonlet, RingParticlesBounceOffAThousandTimesLargerBodyAndNeverEnterIt) {
+  const char* toml =
+      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 3000.0\nly = 3000.0\n[run]\ndt = 5.0\n"
+      "[collisions]\nenabled = true\nrestitution = \"constant\"\neps_n = 0.5\n";
+  const auto params = config::Params::parse(toml, "moonlet.toml");
+  const Scene scene = Scene::from(params);
+  const double big = 500, small = 0.5;
+  ParticleStore all;
+  auto add = [&](double radius, const Vec3& r, const Vec3& v) {
+    ParticleRecord p{};
+    p.id = all.size();
+    p.aggregate_id = -1;
+    p.radius = radius;
+    p.mass = 4.0 / 3.0 * constants::pi * 500 * radius * radius * radius;
+    for (int k = 0; k < 3; ++k) {
+      p.position[k] = r[k];
+      p.velocity[k] = v[k];
+    }
+    all.append(p);
+  };
+  add(big, {0, 0, 0}, {0, 0, 0});
+  Random random(21);
+  while (all.size() < 2001) {  // an annulus 510-700 m, falling in at 5 cm/s
+    const double radius =
+        std::sqrt(510.0 * 510.0 + (700.0 * 700.0 - 510.0 * 510.0) * random.uniform());
+    const double angle = 2 * constants::pi * random.uniform();
+    const Vec3 r(radius * std::cos(angle), radius * std::sin(angle), 4 * (random.uniform() - 0.5));
+    bool clear = true;
+    for (std::size_t j = 1; j < all.size() && clear; ++j)
+      clear = (all.position_of(j) - r).norm() > 2 * small;
+    if (clear) add(small, r, -0.05 * Vec3(r[0], r[1], 0) / radius);
+  }
+  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
+  auto module = std::make_unique<collide::Collisions>(scene, world(), params);
+  collide::Collisions* collisions = module.get();
+  sim.set_drift(std::move(module));
+  sim.rebalance();
+  for (int s = 0; s < 1000; ++s) sim.advance();  // 5000 s: every particle has reached the moonlet
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    mine.push_back(sim.particles().record(i));
+  const std::vector<ParticleRecord> after = world().all_gather(mine);
+  Vec3 centre = Vec3::Zero();
+  for (const ParticleRecord& r : after)
+    if (r.id == 0) centre = Vec3(r.position[0], r.position[1], r.position[2]);
+  double deepest = 0;
+  std::size_t bounced = 0;
+  for (const ParticleRecord& r : after) {
+    if (r.id == 0) continue;
+    const Vec3 d = Vec3(r.position[0], r.position[1], r.position[2]) - centre;
+    deepest = std::max(deepest, (big + small - d.norm()) / small);
+    if (Vec3(r.velocity[0], r.velocity[1], r.velocity[2]).dot(d) > 0) ++bounced;
+  }
+  const collide::CollisionTotals& t = collisions->totals();
+  const double candidates = static_cast<double>(t.candidates) / static_cast<double>(t.steps);
+  std::printf(
+      "moonlet 1000:1: %llu collisions, %zu of 2000 moving away after bouncing, deepest overlap "
+      "%.2e of a small radius, %.1f candidate pairs per step (%.2f per particle)\n",
+      static_cast<unsigned long long>(t.collisions), bounced, deepest, candidates,
+      candidates / 2001.0);
+  EXPECT_LT(deepest, 1e-6);  // none inside the moonlet
+  EXPECT_GT(bounced, 1000u);
+  EXPECT_GT(t.collisions, 1000u);
+  EXPECT_LT(candidates / 2001.0, 20.0);  // O(1) per particle (all pairs would be 1000)
 }
 
 }  // namespace
