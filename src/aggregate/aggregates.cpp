@@ -131,7 +131,7 @@ void Aggregates::adopt(ParticleStore& local, double time, const AggregateTable* 
     b.momentum_y = b.velocity[1] + 2 * frame_rate_ * b.centre[0];
     bodies_.push_back(std::move(b));
   }
-  after_wrap(time);  // COMs into the patch
+  wrap_centres(time, nullptr, 0);  // COMs into the patch
   loads_.assign(bodies_.size(), BodyLoad{});
   index_particles(local);
   std::fill(local.aggregate_id.begin(), local.aggregate_id.end(), -1);
@@ -302,11 +302,21 @@ void Aggregates::end_drift(collide::DriftBodies&& result, ParticleStore& p) {
   loads_.assign(bodies_.size(), BodyLoad{});  // filled by take_loads before they are used
 }
 
-void Aggregates::after_wrap(double time) {
-  if (bodies_.empty() || !scene_.has_boundaries()) return;
+std::size_t Aggregates::wrap_centres(double time, RandomWrap* random, std::int64_t step) {
+  if (bodies_.empty() || !scene_.has_boundaries()) return 0;
   ParticleStore c = centres();
+  const std::size_t entered = random ? random->apply_to_bodies(c, step) : 0;
   boundary_.wrap(c, time);
   take_centres(c);
+  return entered;
+}
+
+void Aggregates::after_wrap(double time, ParticleStore& p, RandomWrap* random, std::int64_t step) {
+  if (wrap_centres(time, random, step) > 0) {
+    // The forces that follow need the members where their bodies now are.
+    index_particles(p);
+    place_members(p, time, true);
+  }
 }
 
 void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc) {
@@ -381,7 +391,7 @@ void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, dou
   }
   if (!changed) return;
   bodies_ = std::move(kept);
-  after_wrap(time);  // new COMs into the patch
+  wrap_centres(time, nullptr, 0);  // new COMs into the patch
   take_loads(p, acc);
 }
 

@@ -125,7 +125,7 @@ StepStats Simulation::advance() {
   ++step_;
   if (random_wrap_) stats.random_wraps = random_wrap_->apply(particles_, step_);
   if (scene_.has_boundaries()) stats.wraps = boundary_.wrap(particles_, time());
-  if (aggregates_) aggregates_->after_wrap(time());
+  if (aggregates_) aggregates_->after_wrap(time(), particles_, random_wrap_.get(), step_);
   rebalance_if_uneven();  // costs still match the particle order: nothing has moved between ranks
   stats.migrated = parallel::migrate(comm_, domains_, particles_);
   forces_current_ = false;

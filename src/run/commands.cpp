@@ -129,6 +129,7 @@ std::string random_wrap_summary(const parallel::Communicator& comm, const Random
   comm.sum_in_place(sums);
   std::ostringstream s;
   s << "random wrap: " << static_cast<std::uint64_t>(sums[0]) << " re-entries";
+  if (t.body_entries > 0) s << " (and " << t.body_entries << " of aggregates)";
   if (sums[0] > 0)
     s << ", drawn dispersion (" << std::sqrt(sums[1] / sums[0]) << ", "
       << std::sqrt(sums[2] / sums[0]) << ", " << std::sqrt(sums[3] / sums[0]) << ") m/s";

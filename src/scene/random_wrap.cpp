@@ -34,10 +34,18 @@ RandomWrap::RandomWrap(const Scene& scene, const RandomWrapSettings& settings)
     : scene_(scene), settings_(settings) {}
 
 std::size_t RandomWrap::apply(ParticleStore& p, std::int64_t step) {
+  return wrap(p, step, false);
+}
+
+std::size_t RandomWrap::apply_to_bodies(ParticleStore& centres, std::int64_t step) {
+  return wrap(centres, step, true);
+}
+
+std::size_t RandomWrap::wrap(ParticleStore& p, std::int64_t step, bool bodies) {
   const double omega = scene_.omega, dt = scene_.dt, half = 0.5 * scene_.ly;
   std::size_t entered = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.aggregate_id[i] >= 0) continue;
+    if (!bodies && p.aggregate_id[i] >= 0) continue;
     const double guide = 2 * p.momentum_y[i] / omega;
     if (std::abs(guide) < settings_.strip_min || std::abs(guide) >= settings_.strip_max) continue;
     // The guiding centre's azimuth y_g = y - 2 u_x / Omega (taken into the patch) moves steadily
@@ -49,7 +57,10 @@ std::size_t RandomWrap::apply(ParticleStore& p, std::int64_t step) {
     const double before = entry + 1.5 * omega * guide * dt;
     if (!(guide > 0 ? before >= half : before < -half)) continue;
     // Draws of this particle at this step only (splitmix seeding decorrelates nearby seeds).
-    Random random(settings_.seed ^ (p.id[i] * 0x9e3779b97f4a7c15ULL) ^
+    // (A body draws from its aggregate id, apart from the particles' ids.)
+    const std::uint64_t who =
+        bodies ? static_cast<std::uint64_t>(p.aggregate_id[i]) ^ 0xa0761d6478bd642fULL : p.id[i];
+    Random random(settings_.seed ^ (who * 0x9e3779b97f4a7c15ULL) ^
                   (static_cast<std::uint64_t>(step) * 0xd1b54a32d192ed03ULL));
     const double ux = settings_.sigma_x * gaussian(random);
     const double uy = settings_.sigma_y * gaussian(random);
@@ -64,6 +75,10 @@ std::size_t RandomWrap::apply(ParticleStore& p, std::int64_t step) {
     p.velocity[2][i] = uz;
     // momentum_y unchanged: the guiding centre is kept.
     ++entered;
+    if (bodies) {
+      ++totals_.body_entries;
+      continue;
+    }
     ++totals_.entries;
     totals_.sum_ux2 += ux * ux;
     totals_.sum_uy2 += uy * uy;

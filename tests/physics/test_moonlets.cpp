@@ -5,12 +5,14 @@
 // (Julian & Toomre 1966; Goldreich & Tremaine 1980; equations.md "Characteristic scales").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
 #include <vector>
 
+#include "ringpatch/aggregate/aggregates.hpp"
 #include "ringpatch/collide/collisions.hpp"
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/constants.hpp"
@@ -205,6 +207,81 @@ TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersi
   EXPECT_NEAR(planar / want_planar, 1.0, tolerance);
   EXPECT_NEAR(vertical / want_vertical, 1.0, tolerance);
   EXPECT_NEAR(std::sqrt(totals[1] / totals[0]) / settings.sigma_x, 1.0, tolerance);
+}
+
+// The random wrap with aggregates (which the dissertation's code could not do): 40 dumbbells in a
+// 100 x 100 m patch, no forces but Hill's; each re-enters as a whole when its COM's guiding
+// centre leaves downstream. Kept: the bodies and their members' separation, the COM guiding
+// centres (modulo lx).
+TEST(RandomWrap, AggregatesReEnterWholeAtTheirGuidingCentres) {
+  const char* toml =
+      "[patch]\nlx = 100.0\nly = 100.0\nazimuthal_wrap = \"random\"\nwrap_sigma_x = 2e-4\n"
+      "wrap_sigma_y = 1e-4\nwrap_sigma_z = 1e-4\n[run]\ndt = 20.0\n[gravity]\nenabled = false\n"
+      "[aggregates]\nenabled = true\nstrength_tensile = inf\nstrength_shear = inf\n";
+  const auto params = config::Params::parse(toml, "wrap.toml");
+  const Scene scene = Scene::from(params);
+  const double omega = scene.omega;
+  ParticleStore all;
+  Random random(3);
+  for (int b = 0; b < 40; ++b) {
+    const double x = 80 * (random.uniform() - 0.5), y = 100 * (random.uniform() - 0.5);
+    for (int k = 0; k < 2; ++k) {
+      ParticleRecord r{};
+      r.id = all.size();
+      r.aggregate_id = b;
+      r.radius = 1;
+      r.mass = 4.0 / 3.0 * constants::pi * 500;
+      r.position[0] = x + (2.0 * k - 1);
+      r.position[1] = y;
+      r.velocity[1] = -1.5 * omega * r.position[0];
+      r.momentum_y = r.velocity[1] + 2 * omega * r.position[0];
+      all.append(r);
+    }
+  }
+  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
+  auto aggregates = std::make_shared<aggregate::Aggregates>(scene, world(), params);
+  aggregates->adopt(sim.particles(), 0.0, nullptr);
+  sim.set_aggregates(aggregates);
+  sim.set_random_wrap(std::make_unique<RandomWrap>(scene, RandomWrapSettings::from(params)));
+  sim.rebalance();
+  std::vector<double> guide_before;
+  for (const aggregate::RigidBody& b : aggregates->bodies())
+    guide_before.push_back(2 * b.momentum_y / omega);
+  const int steps = static_cast<int>(scene.orbital_period() / scene.dt);
+  for (int s = 0; s < steps; ++s) sim.advance();
+  ASSERT_EQ(aggregates->bodies().size(), 40u);
+  double worst_guide = 0;
+  for (std::size_t k = 0; k < aggregates->bodies().size(); ++k) {
+    const aggregate::RigidBody& b = aggregates->bodies()[k];
+    EXPECT_EQ(b.members.size(), 2u);
+    double d = 2 * b.momentum_y / omega - guide_before[k];
+    d -= scene.lx * std::round(d / scene.lx);
+    worst_guide = std::max(worst_guide, std::abs(d));
+  }
+  // Members where their bodies are: two unit spheres touching.
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    mine.push_back(sim.particles().record(i));
+  double worst_pair = 0;
+  std::vector<ParticleRecord> after = world().all_gather(mine);
+  std::sort(after.begin(), after.end(), [](auto& a, auto& b) { return a.id < b.id; });
+  for (std::size_t k = 0; k + 1 < after.size(); k += 2) {
+    Vec3 d(after[k + 1].position[0] - after[k].position[0],
+           after[k + 1].position[1] - after[k].position[1],
+           after[k + 1].position[2] - after[k].position[2]);
+    d[1] -= scene.ly * std::round(d[1] / scene.ly);  // a member across the azimuthal edge
+    if (std::abs(d[0]) > 0.5 * scene.lx) continue;   // ... or across the radial one (sheared)
+    worst_pair = std::max(worst_pair, std::abs(d.norm() - 2.0));
+  }
+  const std::uint64_t entries = sim.random_wrap()->totals().body_entries;
+  std::printf(
+      "random wrap of aggregates: %llu re-entries of 40 dumbbells (on %d rank(s)), COM guiding "
+      "centres kept to %.1e m, members %.1e m from touching\n",
+      static_cast<unsigned long long>(entries), world().size(), worst_guide, worst_pair);
+  EXPECT_GT(entries, 40u);
+  EXPECT_EQ(sim.random_wrap()->totals().entries, 0u);  // no free particle
+  EXPECT_LT(worst_guide, 1e-9);
+  EXPECT_LT(worst_pair, 1e-9);
 }
 
 // An embedded moonlet (Perrine (2011) §5.1.1): a particle of 500 m among 2000 of 0.5 m thrown

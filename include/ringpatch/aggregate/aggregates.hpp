@@ -36,6 +36,7 @@
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
 #include "ringpatch/parallel/communicator.hpp"
+#include "ringpatch/scene/random_wrap.hpp"
 #include "ringpatch/scene/scene.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
 
@@ -75,7 +76,9 @@ class Aggregates {
   const std::vector<double>& extra_reach(const ParticleStore& store, double dt);
   // Takes back the bodies after the drift and writes the members' aggregate ids.
   void end_drift(collide::DriftBodies&& result, ParticleStore& particles);
-  void after_wrap(double time);
+  // After the particles' wrap: the COMs wrap (with `random`, a body whose guiding centre left
+  // downstream re-enters with a fresh epicycle first, its members placed on it at once).
+  void after_wrap(double time, ParticleStore& particles, RandomWrap* random, std::int64_t step);
   // COM accelerations and torques from the accelerations at the current positions.
   void take_loads(const ParticleStore& particles, const AccelerationField& accelerations);
   void after_closing_kick(ParticleStore& particles, const AccelerationField& accelerations,
@@ -89,6 +92,8 @@ class Aggregates {
   collide::OverlapStats frozen() const;
 
  private:
+  // The COMs into the patch (randomly re-entered first with `random`); how many re-entered.
+  std::size_t wrap_centres(double time, RandomWrap* random, std::int64_t step);
   // id -> index in `particles`, npos for ids not there (another rank's).
   void index_particles(const ParticleStore& particles);
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);

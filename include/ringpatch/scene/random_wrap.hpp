@@ -35,9 +35,10 @@ struct RandomWrapSettings {
   static RandomWrapSettings from(const config::Params& params);
 };
 
-// What the wraps did so far (this rank's): re-entries and their drawn peculiar velocities.
+// What the wraps did so far (this rank's): re-entries and their drawn peculiar velocities (of
+// particles; bodies are replicated on every rank, so body_entries is the same on all of them).
 struct RandomWrapTotals {
-  std::uint64_t entries = 0;
+  std::uint64_t entries = 0, body_entries = 0;
   double sum_ux2 = 0, sum_uy2 = 0, sum_uz2 = 0;
 };
 
@@ -46,13 +47,18 @@ class RandomWrap {
   RandomWrap(const Scene& scene, const RandomWrapSettings& settings);
   // After the drift, before the periodic wrap: every free particle whose guiding centre has left
   // downstream and lies in the strips gets its fresh state (the periodic wrap then brings it in
-  // when its epicycle places it outside). Members
-  // of aggregates are left to the periodic wrap. Returns the number re-entered.
+  // when its epicycle places it outside). Members of aggregates are skipped: their bodies wrap as
+  // a whole (apply_to_bodies). Returns the number re-entered.
   std::size_t apply(ParticleStore& particles, std::int64_t step);
+  // The same for aggregates, given as their centres of mass (Aggregates::centres(): one entry per
+  // body, AggregateIDs the bodies' ids, which seed the draws): a body re-enters with a fresh COM
+  // epicycle at its guiding centre and keeps its spin and attitude.
+  std::size_t apply_to_bodies(ParticleStore& centres, std::int64_t step);
   const RandomWrapTotals& totals() const { return totals_; }
   const RandomWrapSettings& settings() const { return settings_; }
 
  private:
+  std::size_t wrap(ParticleStore& p, std::int64_t step, bool bodies);
   Scene scene_;
   RandomWrapSettings settings_;
   RandomWrapTotals totals_;
