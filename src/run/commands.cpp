@@ -287,6 +287,46 @@ config::Params load_params(const parallel::Communicator& comm, const std::string
   return config::Params::parse(text, path, overrides);
 }
 
+// Issue 8: a NaN or an infinity stops the run in the step it first appears, naming the particle,
+// before anything is written — the last good checkpoint stays the newest. O(N) per step.
+void stop_if_not_finite(const parallel::Communicator& comm, const Simulation& sim,
+                        const OutputWriter& out, const fs::path& dir) {
+  static const char* const names[] = {"", "position", "velocity", "spin", "canonical momentum P_y"};
+  const ParticleStore& p = sim.particles();
+  std::int64_t first = -1, code = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    int bad = 0;
+    for (int k = 0; k < 3 && !bad; ++k) {
+      if (!std::isfinite(p.position[k][i]))
+        bad = 1;
+      else if (!std::isfinite(p.velocity[k][i]))
+        bad = 2;
+      else if (!std::isfinite(p.spin[k][i]))
+        bad = 3;
+    }
+    if (!bad && !std::isfinite(p.momentum_y[i])) bad = 4;
+    if (bad && (first < 0 || static_cast<std::int64_t>(p.id[i]) < first)) {
+      first = static_cast<std::int64_t>(p.id[i]);
+      code = bad;
+    }
+  }
+  constexpr std::int64_t top = std::numeric_limits<std::int64_t>::max();
+  const std::int64_t lowest = comm.max(first < 0 ? -1 : top - first);  // -1: all finite
+  if (lowest < 0) return;
+  const std::int64_t id = top - lowest;
+  const auto what = static_cast<std::size_t>(comm.max(first == id ? code : 0));
+  const std::string checkpoint =
+      out.progress.next_checkpoint_index > 0
+          ? (dir / io::checkpoint_name(out.progress.next_checkpoint_index - 1)).string()
+          : std::string("none yet");
+  throw Error(ExitCode::internal,
+              "step " + std::to_string(sim.step()) + " (t = " + std::to_string(sim.time()) +
+                  " s): particle " + std::to_string(id) + " has a non-finite " + names[what] +
+                  ", first in this step; nothing of this state was written (the last good "
+                  "checkpoint: " +
+                  checkpoint + "); a smaller run.dt or a look at the initial state may help");
+}
+
 int run(const parallel::Communicator& comm, const RunRequest& request) {
   config::Params params = load_params(comm, request.params_path, request.overrides);
   // --output is output.dir given on the command line: files record where they were written.
@@ -381,6 +421,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   const std::int64_t log_every = params.integer("output.log_every");
   while (sim.step() < last_step) {
     const StepStats stats = sim.advance();
+    stop_if_not_finite(comm, sim, out, dir);
     out.scheduled(sim);
     if (sim.step() % log_every == 0 || sim.step() == last_step)
       say(comm, meter.line(sim.step(), sim.time(), stats.collisions, stats.aggregates) +

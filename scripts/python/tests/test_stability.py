@@ -1,0 +1,47 @@
+"""Stability at the extremes (issue 8), from the command line: a non-finite value stops the run in
+the step it appears, naming the particle, and writes nothing of that state."""
+import h5py
+
+PARAMS = """\
+[scene]
+frame = "patch"
+[patch]
+lx = 40.0
+ly = 80.0
+[initial]
+source = "random"
+surface_density = 300.0
+thickness = 20.0
+seed = 5
+[collisions]
+enabled = true
+[run]
+dt = 5.0
+orbits = 0.01
+[output]
+checkpoint_every = 20.0
+"""
+
+
+def test_an_infinite_velocity_stops_the_run_in_its_step_and_writes_nothing_of_it(
+        run_ringpatch, ringpatch_exe, tmp_path):
+    import subprocess
+    (tmp_path / "p.toml").write_text(PARAMS)
+    run_ringpatch(["run", tmp_path / "p.toml", "--output", tmp_path / "good"], cwd=tmp_path)
+    start = tmp_path / "start.h5"
+    start.write_bytes((tmp_path / "good" / "snapshot_00000.h5").read_bytes())
+    with h5py.File(start, "r+") as f:
+        ids = f["/PartType1/ParticleIDs"][()]
+        row = int((ids == 7).nonzero()[0][0])
+        v = f["/PartType1/Velocities"][()]
+        v[row] = [1e308, 0.0, 0.0]  # x overflows to inf in the first drift
+        f["/PartType1/Velocities"][...] = v
+    out = tmp_path / "bad"
+    done = subprocess.run([str(ringpatch_exe), "run", str(tmp_path / "p.toml"), "--output", str(out),
+                           "--set", "initial.source=file", "--set", f"initial.file={start}"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 70, done.stderr
+    assert "step 1 (t = 5.000000 s): particle 7 has a non-finite position, first in this step" in done.stderr
+    assert "the last good checkpoint: none yet" in done.stderr
+    written = sorted(p.name for p in out.glob("*.h5"))
+    assert written == ["snapshot_00000.h5"], written  # the initial state only
