@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("--wake-cell", analyze_request.wake_cell,
                           "Cell of the surface-density grid of the wake spectrum (m, default 2)");
   analyze_cmd->add_option("--tau-cell", analyze_request.tau_cell,
-                          "Cell of the local optical depth histogram (m, default 5)");
+                          "Cell of the local optical depth histogram (m, default 10)");
   analyze_cmd->add_option("--bodies", analyze_request.bodies,
                           "Bodies in the .h5 twin: all (default), aggregates or none");
   analyze_cmd->add_flag("--gap", analyze_request.gap,

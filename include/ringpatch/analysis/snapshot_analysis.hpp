@@ -65,7 +65,7 @@ struct AnalysisOptions {
   double midplane_fraction = 0.25;  // half-thickness of the midplane slab in mean radii
   double touching = 0.01;  // gravitational aggregates: touching within this fraction of R_i + R_j
   double wake_cell = 2.0;  // m: grid of the surface density for the wake spectrum
-  double tau_cell = 5.0;   // m: grid of the local optical depths
+  double tau_cell = 10.0;  // m: grid of the local optical depths (a 1 m particle adds 0.03)
   double tau_bin = 0.05;   // width of the local optical depth histogram's bins
   std::size_t tau_bins = 60;
   bool maps = false;      // keep the power spectrum and autocorrelation of each snapshot
