@@ -354,5 +354,87 @@ TEST(EmbeddedMoonlet, RingParticlesBounceOffAThousandTimesLargerBodyAndNeverEnte
   EXPECT_LT(candidates / 2001.0, 20.0);  // O(1) per particle (all pairs would be 1000)
 }
 
+// The same moonlet with cohesion (Perrine (2011) §2.2 rules): impacts below merge_limit stick, so
+// the ring particles accrete onto it — one aggregate of the moonlet and what it caught, momentum
+// kept, nothing inside it.
+TEST(EmbeddedMoonlet, RingParticlesAccreteOntoItAsTheMergeRulesSay) {
+  const char* toml =
+      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 3000.0\nly = 3000.0\n[run]\ndt = 5.0\n"
+      "[collisions]\nenabled = true\nrestitution = \"constant\"\neps_n = 0.5\n"
+      "[aggregates]\nenabled = true\nlimit_units = \"m/s\"\nmerge_limit = 1.0\n"
+      "frag_limit = 2.0\nstrength_tensile = inf\nstrength_shear = inf\n";
+  const auto params = config::Params::parse(toml, "accrete.toml");
+  const Scene scene = Scene::from(params);
+  const double big = 500, small = 0.5;
+  ParticleStore all;
+  auto add = [&](double radius, const Vec3& r, const Vec3& v) {
+    ParticleRecord p{};
+    p.id = all.size();
+    p.aggregate_id = -1;
+    p.radius = radius;
+    p.mass = 4.0 / 3.0 * constants::pi * 500 * radius * radius * radius;
+    for (int k = 0; k < 3; ++k) {
+      p.position[k] = r[k];
+      p.velocity[k] = v[k];
+    }
+    all.append(p);
+  };
+  add(big, {0, 0, 0}, {0, 0, 0});
+  Random random(22);
+  while (all.size() < 301) {  // a sparse annulus 510-700 m, falling in at 5 cm/s
+    const double radius =
+        std::sqrt(510.0 * 510.0 + (700.0 * 700.0 - 510.0 * 510.0) * random.uniform());
+    const double angle = 2 * constants::pi * random.uniform();
+    const Vec3 r(radius * std::cos(angle), radius * std::sin(angle), 4 * (random.uniform() - 0.5));
+    bool clear = true;
+    for (std::size_t j = 1; j < all.size() && clear; ++j)
+      clear = (all.position_of(j) - r).norm() > 2 * small;
+    if (clear) add(small, r, -0.05 * Vec3(r[0], r[1], 0) / radius);
+  }
+  Vec3 momentum = Vec3::Zero();
+  for (std::size_t i = 0; i < all.size(); ++i) momentum += all.mass[i] * all.velocity_of(i);
+  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
+  auto module = std::make_unique<collide::Collisions>(scene, world(), params);
+  collide::Collisions* collisions = module.get();
+  sim.set_drift(std::move(module));
+  auto aggregates = std::make_shared<aggregate::Aggregates>(scene, world(), params);
+  aggregates->adopt(sim.particles(), 0.0, nullptr);
+  sim.set_aggregates(aggregates);
+  collisions->attach(aggregates);
+  sim.rebalance();
+  for (int s = 0; s < 1000; ++s) sim.advance();
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    mine.push_back(sim.particles().record(i));
+  const std::vector<ParticleRecord> after = world().all_gather(mine);
+  std::int64_t host = -2;
+  Vec3 centre = Vec3::Zero(), total = Vec3::Zero();
+  for (const ParticleRecord& r : after) {
+    total += r.mass * Vec3(r.velocity[0], r.velocity[1], r.velocity[2]);
+    if (r.id == 0) {
+      host = r.aggregate_id;
+      centre = Vec3(r.position[0], r.position[1], r.position[2]);
+    }
+  }
+  std::size_t caught = 0;
+  double deepest = 0;
+  for (const ParticleRecord& r : after) {
+    if (r.id == 0) continue;
+    const Vec3 d = Vec3(r.position[0], r.position[1], r.position[2]) - centre;
+    deepest = std::max(deepest, (big + small - d.norm()) / small);
+    if (host >= 0 && r.aggregate_id == host) ++caught;
+  }
+  std::printf(
+      "accreting moonlet: %zu of 300 ring particles stuck on it (aggregate %lld), %llu merges, "
+      "deepest %.2e of a small radius inside it, |dp| / p_moonlet-scale %.1e\n",
+      caught, static_cast<long long>(host),
+      static_cast<unsigned long long>(aggregates->totals().merges), deepest,
+      (total - momentum).norm() / (all.mass[1] * 0.05 * 300));
+  EXPECT_GE(host, 0);
+  EXPECT_GT(caught, 250u);
+  EXPECT_LT(deepest, 1e-6);
+  EXPECT_LT((total - momentum).norm(), 1e-9 * all.mass[1] * 0.05 * 300);
+}
+
 }  // namespace
 }  // namespace ringpatch

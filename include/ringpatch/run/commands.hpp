@@ -39,8 +39,8 @@ struct AnalyzeRequest {
   std::optional<double> equilibrium_start;
   std::uint64_t rays = 100000;
   double wake_cell = 2.0, tau_cell = 10.0;  // m
-  std::string bodies = "all";              // all | aggregates | none (the /Bodies tables)
-  bool maps = false;                       // /Wakes power spectra and autocorrelations
+  std::string bodies = "all";               // all | aggregates | none (the /Bodies tables)
+  bool maps = false;                        // /Wakes power spectra and autocorrelations
   bool gap = false;       // a moonlet's gap and edge waves (Perrine (2011) §5.1.2)
   double gap_centre = 0;  // m
 };

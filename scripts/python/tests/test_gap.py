@@ -30,3 +30,28 @@ def test_keeler_gap_scene_runs_is_analysed_and_plotted(run_ringpatch, tmp_path):
         3 * 3.141592653589793 * float(first["gap_half_width"]))
     png = plots.plot_gap(snapshots[-1], tmp_path / "gap.h5", tmp_path / "gap.png")
     assert png.stat().st_size > 20000
+
+
+def test_random_wrap_takes_its_dispersion_from_an_equilibrated_snapshot(run_ringpatch, tmp_path):
+    """patch.wrap_dispersion_from: the dispersion re-entering particles get is the one measured in
+    the given snapshot, relative to the shear (Perrine (2011) §5.1.1 took it from a separate
+    unperturbed run)."""
+    import numpy as np
+    import ringpatch
+    (tmp_path / "ring.toml").write_text(
+        '[scene]\nframe = "patch"\n[patch]\nlx = 60.0\nly = 120.0\n[initial]\nsource = "random"\n'
+        'surface_density = 300.0\nthickness = 20.0\nseed = 9\n[run]\ndt = 5.0\norbits = 0.0\n')
+    run_ringpatch(["run", tmp_path / "ring.toml", "--output", tmp_path / "ring"], cwd=tmp_path)
+    snap = ringpatch.load(tmp_path / "ring" / "snapshot_00000.h5")
+    u = snap.velocities.copy()
+    u[:, 1] += 1.5 * snap.omega * snap.coordinates[:, 0]
+    sigma = u.std(axis=0)  # population standard deviation, as analyze's dispersion
+    scene = repository_root() / "params" / "keeler_gap.toml"
+    done = run_ringpatch(["run", scene, "--output", tmp_path / "run", "--set", "run.orbits=0.2",
+                          "--set", "initial.surface_density=0.005",
+                          "--set", f"patch.wrap_dispersion_from={tmp_path / 'ring' / 'snapshot_00000.h5'}"],
+                         cwd=tmp_path)
+    line = [l for l in done.stdout.splitlines() if "re-entering particles get sigma" in l][0]
+    printed = [float(v) for v in line.split("sigma = (")[1].split(")")[0].split(",")]
+    assert printed == pytest.approx(list(sigma), rel=1e-5)
+    assert "measured in" in line
