@@ -209,6 +209,57 @@ TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersi
   EXPECT_NEAR(std::sqrt(totals[1] / totals[0]) / settings.sigma_x, 1.0, tolerance);
 }
 
+// Strips (patch.wrap_strip_min/max): only guiding centres with |x_g| in [25, 40) m wrap randomly;
+// the others wrap periodically and keep their circular orbits (no epicycle ever drawn).
+TEST(RandomWrap, OnlyGuidingCentresInsideTheStripsReEnterRandomly) {
+  config::Params params = config::Params::defaults();
+  params.set("patch.lx", 100.0);
+  params.set("patch.ly", 100.0);
+  params.set("run.dt", 20.0);
+  const Scene scene = Scene::from(params);
+  const double omega = scene.omega;
+  RandomWrapSettings settings;
+  settings.sigma_x = settings.sigma_y = settings.sigma_z = 2e-4;
+  settings.strip_min = 25;
+  settings.strip_max = 40;
+  ParticleStore all;
+  for (int k = 0; k < 90; ++k) {
+    ParticleRecord r{};
+    r.id = static_cast<std::uint64_t>(k);
+    r.aggregate_id = -1;
+    r.mass = r.radius = 1;
+    r.position[0] = (k % 2 ? 1 : -1) * (1.0 + 0.5 * k);  // |x| from 1 to 45.5 m
+    r.position[1] = 50.0 * std::sin(k);
+    r.velocity[1] = -1.5 * omega * r.position[0];
+    r.momentum_y = r.velocity[1] + 2 * omega * r.position[0];
+    all.append(r);
+  }
+  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
+  sim.set_random_wrap(std::make_unique<RandomWrap>(scene, settings));
+  sim.rebalance();
+  for (int s = 0; s < static_cast<int>(scene.orbital_period() / scene.dt); ++s) sim.advance();
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    mine.push_back(sim.particles().record(i));
+  int inside = 0, drawn_inside = 0, drawn_outside = 0;
+  for (const ParticleRecord& r : world().all_gather(mine)) {
+    const double guide = std::abs(2 * r.momentum_y / omega);
+    const bool drawn = std::abs(r.velocity[0]) > 1e-9 || std::abs(r.velocity[2]) > 1e-9;
+    // |x_g| >= 25 m crosses ly within an orbit ((3/2) Omega 25 m x 1 orbit = 236 m).
+    if (guide >= 25 && guide < 40) {
+      ++inside;
+      drawn_inside += drawn ? 1 : 0;
+    } else {
+      drawn_outside += drawn ? 1 : 0;
+    }
+  }
+  std::printf("strips 25-40 m: %d of %d guides inside drew new epicycles, %d outside did\n",
+              drawn_inside, inside, drawn_outside);
+  EXPECT_EQ(drawn_inside, inside);
+  EXPECT_GT(inside, 20);
+  EXPECT_EQ(drawn_outside, 0);
+}
+
 // The random wrap with aggregates (which the dissertation's code could not do): 40 dumbbells in a
 // 100 x 100 m patch, no forces but Hill's; each re-enters as a whole when its COM's guiding
 // centre leaves downstream. Kept: the bodies and their members' separation, the COM guiding
