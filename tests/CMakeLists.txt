@@ -67,6 +67,7 @@ ringpatch_gtest(test_rigid_bodies physics SOURCES physics/test_rigid_bodies.cpp)
 target_link_libraries(test_rigid_bodies PRIVATE GSL::gsl)
 ringpatch_gtest(test_aggregates physics SOURCES physics/test_aggregates.cpp RANKS 2 3)
 ringpatch_gtest(test_moonlets physics SOURCES physics/test_moonlets.cpp RANKS 2)
+ringpatch_gtest(test_extremes physics SOURCES physics/test_extremes.cpp RANKS 2)
 # Long physics validations (ctest -L validation; not in CI).
 add_test(NAME validation_aggregates COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/aggregates.sh)
 set_tests_properties(validation_aggregates PROPERTIES LABELS "validation" TIMEOUT 7200)

@@ -335,7 +335,9 @@ void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc
         if (i == npos) continue;
         for (int c = 0; c < 3; ++c) table[3 * (first_member_[b] + k) + c] = acc.a[c][i];
       }
-  if (!acc.empty() && comm_.size() > 1) comm_.sum_in_place(table);
+  // Collective on every rank: a rank without particles has an empty field even when forces act
+  // (deciding on acc.empty() here once left the ranks in different collectives).
+  if (comm_.size() > 1) comm_.sum_in_place(table);
   member_accelerations_.resize(first_member_.back());
   for (std::size_t m = 0; m < member_accelerations_.size(); ++m)
     member_accelerations_[m] = Vec3(table[3 * m], table[3 * m + 1], table[3 * m + 2]);

@@ -287,6 +287,31 @@ config::Params load_params(const parallel::Communicator& comm, const std::string
   return config::Params::parse(text, path, overrides);
 }
 
+// Issue 8: a step in which particles cross more than a diameter is allowed (contacts are found
+// along the whole straight drift, collide/cell_grid.hpp), but the kicks between contacts are then
+// coarse; say so, with the dt that keeps the fastest peculiar motion to one diameter per step.
+void warn_if_steps_are_long(const parallel::Communicator& comm, const ParticleStore& p,
+                            const Scene& scene) {
+  double fastest = 0, smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Vec3 u = p.velocity_of(i);
+    if (scene.has_hill_terms()) u[1] += 1.5 * scene.omega * p.position[0][i];
+    fastest = std::max(fastest, u.norm());
+    smallest = std::min(smallest, p.radius[i]);
+  }
+  fastest = comm.max(fastest);
+  smallest = comm.min(smallest);
+  if (!(fastest * scene.dt > 2 * smallest) || !std::isfinite(smallest)) return;
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "warning: at run.dt = %g s the fastest particle (peculiar speed %.3g m/s) crosses "
+                "%.3g diameters of the smallest (%g m) per step; contacts are still found along "
+                "the drift, but forces act only at the kicks: run.dt <= %.3g s keeps it to one",
+                scene.dt, fastest, fastest * scene.dt / (2 * smallest), 2 * smallest,
+                2 * smallest / fastest);
+  say(comm, line);
+}
+
 // Issue 8: a NaN or an infinity stops the run in the step it first appears, naming the particle,
 // before anything is written — the last good checkpoint stays the newest. O(N) per step.
 void stop_if_not_finite(const parallel::Communicator& comm, const Simulation& sim,
@@ -358,6 +383,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   Simulation sim(scene, comm, std::move(initial.particles), initial.particle_count,
                  fresh ? initial.time : initial.progress->start_time, fresh ? 0 : initial.step);
   if (fresh && scene.has_boundaries()) ShearedBoundary(scene).wrap(sim.particles(), sim.time());
+  warn_if_steps_are_long(comm, sim.particles(), scene);
   if (scene.enabled.gravity)
     sim.add_force(std::make_unique<gravity::SelfGravity>(
         scene, gravity::GravitySettings::from(params), comm));

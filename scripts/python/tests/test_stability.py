@@ -45,3 +45,22 @@ def test_an_infinite_velocity_stops_the_run_in_its_step_and_writes_nothing_of_it
     assert "the last good checkpoint: none yet" in done.stderr
     written = sorted(p.name for p in out.glob("*.h5"))
     assert written == ["snapshot_00000.h5"], written  # the initial state only
+
+
+def test_a_step_that_crosses_several_diameters_warns_with_the_dt_that_would_not(
+        run_ringpatch, tmp_path):
+    (tmp_path / "p.toml").write_text(PARAMS)
+    run_ringpatch(["run", tmp_path / "p.toml", "--output", tmp_path / "good"], cwd=tmp_path)
+    start = tmp_path / "start.h5"
+    start.write_bytes((tmp_path / "good" / "snapshot_00000.h5").read_bytes())
+    with h5py.File(start, "r+") as f:
+        v = f["/PartType1/Velocities"][()]
+        v[0, 2] = 1.0  # 1 m/s vertically: 2.5 diameters of 1 m spheres per 5 s step
+        f["/PartType1/Velocities"][...] = v
+    done = run_ringpatch(["run", tmp_path / "p.toml", "--output", tmp_path / "fast",
+                          "--set", "initial.source=file", "--set", f"initial.file={start}"],
+                         cwd=tmp_path)
+    assert "warning: at run.dt = 5 s the fastest particle (peculiar speed 1 m/s) crosses 2.5 " \
+           "diameters" in done.stdout
+    assert "run.dt <= 2 s keeps it to one" in done.stdout
+    assert "done:" in done.stdout
