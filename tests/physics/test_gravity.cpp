@@ -124,6 +124,14 @@ TEST(Gravity, TreeMatchesDirectSummationWithinItsTolerance) {
   }
   // theta = 0 opens every cell: the direct sum to round-off.
   EXPECT_LT(rms_relative_error(tree_field(scene, all, settings(0.0, 1), time), direct), 1e-12);
+  // theta = 0.99 (issue 8, the extreme): the bounds above scale as theta^3.4 (5x from 0.5 to
+  // 0.8), which gives 2.1e-2 at 0.99.
+  const double loose =
+      rms_relative_error(tree_field(scene, all, settings(0.99, 1, 4), time), direct);
+  if (world().is_root())
+    std::printf("theta 0.99 order 4 ranks %d: rms relative force error %.3g\n", world().size(),
+                loose);
+  EXPECT_LE(loose, 2.1e-2);
 }
 
 // An embedded moonlet (Perrine (2011) §5.1.1): one particle 1000 times the radius of the others
