@@ -8,8 +8,11 @@
 #  3. the cost of the aggregate machinery: the same scene with and without aggregates
 #     (ORBITS_COST orbits each, one after the other), particle-steps per second of both;
 #  4. overlaps with and without the refinement of predicted contact times
-#     (aggregates.refine_contacts), on the same scene.
-# Environment: OUT (default out/validation/aggregates), ORBITS (3), ORBITS_COST (0.1), PYTHON
+#     (aggregates.refine_contacts), on the same scene;
+#  5. the same scene without aggregates for ORBITS_DISPERSION orbits: velocity dispersion, Toomre
+#     Q, h and tau_phys of both runs against time (is the heating the aggregates' or the wakes'?).
+# Environment: OUT (default out/validation/aggregates), ORBITS (3), ORBITS_COST (0.1),
+# ORBITS_DISPERSION (2), PYTHON
 # (default .venv/bin/python, made by scripts/setup.sh).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -48,3 +51,26 @@ for refine in true false; do
     --set output.snapshot_every=0 --set output.log_every=100 \
     | awk '/^step/ {n++; o += $(NF-5) + 0} /^(done|aggregates)/ {print} END {printf "mean overlaps at the logged steps: %.2f (%d lines)\n", o / n, n}'
 done
+
+echo "== 5. the same scene without aggregates, ${ORBITS_DISPERSION:-2} orbits: dispersion and Q"
+"$exe" run params/a_ring_aggregates.toml --output "$out/no_aggregates" --set aggregates.enabled=false \
+  --set "run.orbits=${ORBITS_DISPERSION:-2}" --set output.snapshot_every=5146.6 | grep -E "^(done|collisions)"
+for run in a_ring no_aggregates; do
+  "$exe" analyze "$out/$run"/snapshot_*.h5 --bodies none --rays 20000 --out "$out/${run}_structure.csv" > /dev/null
+done
+"$python" - "$out" << 'PY'
+import sys
+from pathlib import Path
+from ringpatch import plots
+out = Path(sys.argv[1])
+runs = [out / "a_ring_structure.h5", out / "no_aggregates_structure.h5"]
+plots.plot_comparison(runs, ["with aggregates", "without"], out / "dispersion_with_and_without.png",
+                      title="fiducial A ring, 2 x 5 lambda_crit")
+for path, label in zip(runs, ["with aggregates", "without"]):
+    c = plots.read_analysis(path)["columns"]
+    for t in (0.5, 1.0, 1.5, 2.0):
+        k = abs(c["orbits"] - t).argmin()
+        if abs(c["orbits"][k] - t) < 0.03:
+            print(f"{label:>16} {c['orbits'][k]:.2f} orbits: sigma_x {1e3 * c['sigma_x'][k]:.2f} mm/s, "
+                  f"Q {c['toomre_q'][k]:.2f}, h {c['scale_height'][k]:.2f} m, tau_phys {c['tau_phys'][k]:.3f}")
+PY

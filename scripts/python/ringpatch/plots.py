@@ -11,6 +11,8 @@ writes beside T.csv) and the figures drawn from it or from a collected suite:
                       the histogram of local tau_dyn (§5.2);
   plot_gap            §5.1.2: a moonlet's gap face-on, its edges along the patch with the edge
                       waves against lambda = 3 pi Delta a (eq. (5.1)), and the radial profile;
+  plot_comparison     ring properties of several runs against time (e.g. the same scene with
+                      and without aggregates);
   plot_suite          Figs. 4.3-4.7 (population) and 4.8-4.10 (tau_phys, h) against the
                       parameter a suite sweeps, with the observational bands alpha =
                       -2.75 ... -3 and R_max = 10-20 m of §4.4.
@@ -287,6 +289,28 @@ def _gap_profiles(path: PathLike):
     import h5py
     with h5py.File(Path(path).with_suffix(".h5"), "r") as f:
         return f["/Analysis/GapProfile"][()]
+
+
+COMPARED = [("sigma_x", "sigma_x (mm/s)", 1e3), ("toomre_q", "Toomre Q", 1.0),
+            ("scale_height", "h (m)", 1.0), ("tau_phys", "tau_phys", 1.0)]
+
+
+def plot_comparison(analysis_paths, labels, png_path: PathLike, *, title: str = "",
+                    dpi: int = 120) -> Path:
+    """sigma_x, Q, h and tau_phys against time for several analysed runs (their analyze .h5
+    twins), one line each; atomic write."""
+    figure = _figure(figsize=(9, 6), layout="constrained")
+    axes = figure.subplots(2, 2, sharex=True)
+    for path, label in zip(analysis_paths, labels):
+        c = read_analysis(path)["columns"]
+        for ax, (key, name, scale) in zip(axes.flat, COMPARED):
+            ax.plot(c["orbits"], np.asarray(c[key]) * scale, ".-", lw=0.8, label=label)
+            ax.set_ylabel(name)
+    axes.flat[0].legend(fontsize=8)
+    for ax in axes[1]:
+        ax.set_xlabel("time (orbits)")
+    figure.suptitle(title)
+    return save_png(figure, png_path, dpi=dpi)
 
 
 def plot_suite(table_path: PathLike, png_path: PathLike, *, parameter: str = "merge_limit_vesc",
