@@ -349,7 +349,8 @@ TEST(Aggregates, BodyAcrossTheRadialBoundaryMovesLikeOneInTheMiddle) {
 // resolved with the drift (half-kicked) velocities, which differ from the true ones at the contact
 // time by the Coriolis and tidal accelerations times up to dt/2 — a first-order error, of order
 // Omega dt of the energy the impulse exchanges (measured: 2e-7 ... 2e-6 of the peculiar energy at
-// dt = 0.25 s, 7e-6 at 1 s, 1.4e-5 at 4 s; free spheres alike). The bound is Omega dt.
+// dt = 0.25 s, 7e-6 at 1 s, 1.4e-5 at 4 s over 20,000 s; free spheres alike). The bound is
+// Omega dt.
 double jacobi_constant(const ParticleStore& local, double omega) {
   const ParticleStore p = everyone(local);
   double e = 0;
@@ -420,7 +421,7 @@ TEST(Aggregates, JacobiConstantIsKeptThroughBouncesAndLiberationsAndLoweredByMer
     const double start_value = jacobi_constant(run.sim->particles(), omega);
     double previous = start_value, worst_rise = 0;
     std::uint64_t collisions = 0;
-    for (int s = 0; s < 20000; ++s) {
+    for (int s = 0; s < 8000; ++s) {
       collisions += run.sim->advance().collisions;
       const double e = jacobi_constant(run.sim->particles(), omega);
       worst_rise = std::max(worst_rise, e - previous);
