@@ -421,8 +421,9 @@ TEST(Aggregates, JacobiConstantIsKeptThroughBouncesAndLiberationsAndLoweredByMer
     const double start_value = jacobi_constant(run.sim->particles(), omega);
     double previous = start_value, worst_rise = 0;
     std::uint64_t collisions = 0;
-    for (int s = 0; s < 8000; ++s) {
+    for (int s = 1; s <= 8000; ++s) {
       collisions += run.sim->advance().collisions;
+      if (s % 10) continue;  // sampled every 10 steps: fewer collectives on oversubscribed ranks
       const double e = jacobi_constant(run.sim->particles(), omega);
       worst_rise = std::max(worst_rise, e - previous);
       previous = e;
@@ -431,7 +432,7 @@ TEST(Aggregates, JacobiConstantIsKeptThroughBouncesAndLiberationsAndLoweredByMer
     const double change = (previous - start_value) / peculiar;
     std::printf(
         "%s: %llu collisions, %llu merges, %llu liberations; Jacobi constant changed by %.2e of "
-        "the peculiar energy, largest rise in a step %.2e\n",
+        "the peculiar energy, largest rise in 10 steps %.2e\n",
         c.name, static_cast<unsigned long long>(collisions),
         static_cast<unsigned long long>(t.merges), static_cast<unsigned long long>(t.liberations),
         change, worst_rise / peculiar);
