@@ -1,10 +1,54 @@
 // src/run/initial_state.cpp — random, file or checkpoint initial states.
 #include "ringpatch/run/initial_state.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "ringpatch/core/error.hpp"
+#include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/scene/random_ring.hpp"
+#include "ringpatch/scene/sheared_boundary.hpp"
 
 namespace ringpatch::run {
+
+namespace {
+
+// Two particles of a file at one place (after the wrap into the patch, so images count: the four
+// corners are one point) have no line of centres; the collision drift cannot resolve them. Refused
+// here, with their ids, before anything is written.
+void refuse_coincident_particles(const parallel::Communicator& comm, const ParticleStore& p,
+                                 const Scene& scene, double time, const std::string& where) {
+  ParticleStore wrapped = p;
+  if (scene.has_boundaries()) ShearedBoundary(scene).wrap(wrapped, time);
+  struct Point {
+    double x, y, z, reach;
+    std::uint64_t id;
+  };
+  std::vector<Point> mine;
+  for (std::size_t i = 0; i < wrapped.size(); ++i)
+    mine.push_back({wrapped.position[0][i], wrapped.position[1][i], wrapped.position[2][i],
+                    wrapped.radius[i], wrapped.id[i]});
+  std::vector<Point> all = comm.all_gather(mine);
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    std::sort(all.begin(), all.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
+    for (std::size_t i = 0; i < all.size(); ++i)
+      for (std::size_t j = i + 1; j < all.size(); ++j) {
+        const double tolerance = 1e-9 * (all[i].reach + all[j].reach);
+        if (all[j].x - all[i].x > tolerance) break;
+        if (std::abs(all[j].y - all[i].y) <= tolerance &&
+            std::abs(all[j].z - all[i].z) <= tolerance)
+          throw input_error(
+              where + ": particles " + std::to_string(std::min(all[i].id, all[j].id)) + " and " +
+              std::to_string(std::max(all[i].id, all[j].id)) + " are at the same place (" +
+              std::to_string(all[i].x) + ", " + std::to_string(all[i].y) + ", " +
+              std::to_string(all[i].z) + " m, periodic images included); move one of them");
+      }
+  });
+}
+
+}  // namespace
 
 InitialState make_initial_state(const parallel::Communicator& comm, const config::Params& params,
                                 const Scene& scene, const std::string& checkpoint) {
@@ -45,6 +89,8 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
       for (std::size_t i = 0; i < p.size(); ++i)
         p.momentum_y[i] = p.velocity[1][i] + two_omega * p.position[0][i];
     }
+    refuse_coincident_particles(comm, s.particles, scene, s.time,
+                                params.origin("initial.file") + ": initial.file " + path);
     s.origin = "file " + path;
     return s;
   }

@@ -64,3 +64,28 @@ def test_a_step_that_crosses_several_diameters_warns_with_the_dt_that_would_not(
            "diameters" in done.stdout
     assert "run.dt <= 2 s keeps it to one" in done.stdout
     assert "done:" in done.stdout
+
+
+def test_two_particles_at_one_place_are_refused_before_anything_is_written(
+        run_ringpatch, ringpatch_exe, tmp_path):
+    """Opposite corners of the patch are one point of the periodic lattice: a file with particles
+    there names them and stops before the output folder exists."""
+    import subprocess
+    (tmp_path / "p.toml").write_text(PARAMS)
+    run_ringpatch(["run", tmp_path / "p.toml", "--output", tmp_path / "good"], cwd=tmp_path)
+    start = tmp_path / "start.h5"
+    start.write_bytes((tmp_path / "good" / "snapshot_00000.h5").read_bytes())
+    with h5py.File(start, "r+") as f:
+        ids = f["/PartType1/ParticleIDs"][()]
+        x = f["/PartType1/Coordinates"][()]
+        a, b = int((ids == 3).nonzero()[0][0]), int((ids == 11).nonzero()[0][0])
+        x[a] = [20.0, 40.0, 0.5]    # the corner (+lx/2, +ly/2)
+        x[b] = [-20.0, -40.0, 0.5]  # and the opposite one: the same point
+        f["/PartType1/Coordinates"][...] = x
+    out = tmp_path / "bad"
+    done = subprocess.run([str(ringpatch_exe), "run", str(tmp_path / "p.toml"), "--output", str(out),
+                           "--set", "initial.source=file", "--set", f"initial.file={start}"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0
+    assert "particles 3 and 11 are at the same place" in done.stderr, done.stderr
+    assert not out.exists()
