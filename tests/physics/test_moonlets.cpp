@@ -335,17 +335,10 @@ TEST(RandomWrap, AggregatesReEnterWholeAtTheirGuidingCentres) {
   EXPECT_LT(worst_pair, 1e-9);
 }
 
-// An embedded moonlet (Perrine (2011) §5.1.1): a particle of 500 m among 2000 of 0.5 m thrown
-// at it (a periodic box, no gravity, eps_n = 0.5). None may pass into it, the ones that reach it
-// bounce off, and the candidate search must stay O(1) per particle: the moonlet's box is listed
-// in many cells instead of making every cell as large as the moonlet (cell_grid.hpp).
-TEST(EmbeddedMoonlet, RingParticlesBounceOffAThousandTimesLargerBodyAndNeverEnterIt) {
-  const char* toml =
-      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 3000.0\nly = 3000.0\n[run]\ndt = 5.0\n"
-      "[collisions]\nenabled = true\nrestitution = \"constant\"\neps_n = 0.5\n";
-  const auto params = config::Params::parse(toml, "moonlet.toml");
-  const Scene scene = Scene::from(params);
-  const double big = 500, small = 0.5;
+// A moonlet of 500 m at the origin (id 0) and `count` spheres of 0.5 m in an annulus 510-700 m
+// round it (|z| < 2 m, not overlapping), falling in at 5 cm/s.
+constexpr double big = 500, small = 0.5;
+ParticleStore moonlet_and_falling_ring(std::size_t count, std::uint64_t seed) {
   ParticleStore all;
   auto add = [&](double radius, const Vec3& r, const Vec3& v) {
     ParticleRecord p{};
@@ -360,8 +353,8 @@ TEST(EmbeddedMoonlet, RingParticlesBounceOffAThousandTimesLargerBodyAndNeverEnte
     all.append(p);
   };
   add(big, {0, 0, 0}, {0, 0, 0});
-  Random random(21);
-  while (all.size() < 2001) {  // an annulus 510-700 m, falling in at 5 cm/s
+  Random random(seed);
+  while (all.size() < count + 1) {
     const double radius =
         std::sqrt(510.0 * 510.0 + (700.0 * 700.0 - 510.0 * 510.0) * random.uniform());
     const double angle = 2 * constants::pi * random.uniform();
@@ -371,6 +364,20 @@ TEST(EmbeddedMoonlet, RingParticlesBounceOffAThousandTimesLargerBodyAndNeverEnte
       clear = (all.position_of(j) - r).norm() > 2 * small;
     if (clear) add(small, r, -0.05 * Vec3(r[0], r[1], 0) / radius);
   }
+  return all;
+}
+
+// An embedded moonlet (Perrine (2011) §5.1.1): a particle of 500 m among 2000 of 0.5 m thrown
+// at it (a periodic box, no gravity, eps_n = 0.5). None may pass into it, the ones that reach it
+// bounce off, and the candidate search must stay O(1) per particle: the moonlet's box is listed
+// in many cells instead of making every cell as large as the moonlet (cell_grid.hpp).
+TEST(EmbeddedMoonlet, RingParticlesBounceOffAThousandTimesLargerBodyAndNeverEnterIt) {
+  const char* toml =
+      "[scene]\nframe = \"periodic\"\n[patch]\nlx = 3000.0\nly = 3000.0\n[run]\ndt = 5.0\n"
+      "[collisions]\nenabled = true\nrestitution = \"constant\"\neps_n = 0.5\n";
+  const auto params = config::Params::parse(toml, "moonlet.toml");
+  const Scene scene = Scene::from(params);
+  const ParticleStore all = moonlet_and_falling_ring(2000, 21);
   Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
   auto module = std::make_unique<collide::Collisions>(scene, world(), params);
   collide::Collisions* collisions = module.get();
@@ -416,32 +423,7 @@ TEST(EmbeddedMoonlet, RingParticlesAccreteOntoItAsTheMergeRulesSay) {
       "frag_limit = 2.0\nstrength_tensile = inf\nstrength_shear = inf\n";
   const auto params = config::Params::parse(toml, "accrete.toml");
   const Scene scene = Scene::from(params);
-  const double big = 500, small = 0.5;
-  ParticleStore all;
-  auto add = [&](double radius, const Vec3& r, const Vec3& v) {
-    ParticleRecord p{};
-    p.id = all.size();
-    p.aggregate_id = -1;
-    p.radius = radius;
-    p.mass = 4.0 / 3.0 * constants::pi * 500 * radius * radius * radius;
-    for (int k = 0; k < 3; ++k) {
-      p.position[k] = r[k];
-      p.velocity[k] = v[k];
-    }
-    all.append(p);
-  };
-  add(big, {0, 0, 0}, {0, 0, 0});
-  Random random(22);
-  while (all.size() < 301) {  // a sparse annulus 510-700 m, falling in at 5 cm/s
-    const double radius =
-        std::sqrt(510.0 * 510.0 + (700.0 * 700.0 - 510.0 * 510.0) * random.uniform());
-    const double angle = 2 * constants::pi * random.uniform();
-    const Vec3 r(radius * std::cos(angle), radius * std::sin(angle), 4 * (random.uniform() - 0.5));
-    bool clear = true;
-    for (std::size_t j = 1; j < all.size() && clear; ++j)
-      clear = (all.position_of(j) - r).norm() > 2 * small;
-    if (clear) add(small, r, -0.05 * Vec3(r[0], r[1], 0) / radius);
-  }
+  const ParticleStore all = moonlet_and_falling_ring(300, 22);
   Vec3 momentum = Vec3::Zero();
   for (std::size_t i = 0; i < all.size(); ++i) momentum += all.mass[i] * all.velocity_of(i);
   Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);

@@ -63,16 +63,20 @@ def read_table(path: PathLike):
 def read_analysis(path: PathLike) -> Dict:
     """The .h5 twin of an analyze table: {"columns": {name: array}, "averages": {name: (mean,
     sigma, samples)} or None, "equilibrium_start", "tau_histogram" (rows x bins), "tau_bin",
+    "gap_profile" (rows x radial bins, analyze --gap, or None),
     "bodies", "gravitational" ({field: array}), "acf" and "power" (rows x ny x nx, or None)}."""
     import h5py
     path = Path(path)
     if path.suffix != ".h5":
         path = path.with_suffix(".h5")
-    out: Dict = {"averages": None, "equilibrium_start": None, "acf": None, "power": None}
+    out: Dict = {"averages": None, "equilibrium_start": None, "acf": None, "power": None,
+                 "gap_profile": None}
     with h5py.File(path, "r") as f:
         group = f["/Analysis"]
         out["columns"] = {k: group[k][()] for k in group if isinstance(group[k], h5py.Dataset)
                           and group[k].ndim == 1}
+        if "GapProfile" in group:
+            out["gap_profile"] = group["GapProfile"][()]
         if "TauDynHistogram" in group:
             out["tau_histogram"] = group["TauDynHistogram"][()]
             out["tau_bin"] = float(group.attrs["TauDynBinWidth"])
@@ -266,8 +270,8 @@ def plot_gap(snapshot_path: PathLike, analysis_path: PathLike, png_path: PathLik
     edges.set_title(f"edge waves; eq. (5.1): 3 pi Delta a = {theory:.0f} km "
                     f"(Delta a = {c['gap_half_width'][k] / 1e3:.2f} km)")
     edges.legend(fontsize=8)
-    if "GapProfile" in _datasets(analysis_path):
-        profile = _gap_profiles(analysis_path)[k]
+    if a["gap_profile"] is not None:
+        profile = a["gap_profile"][k]
         xb = np.linspace(-lx / 2, lx / 2, profile.size + 1)
         radial.stairs(profile, xb, color="0.3")
         for key in ("gap_edge_inner", "gap_edge_outer"):
@@ -277,18 +281,6 @@ def plot_gap(snapshot_path: PathLike, analysis_path: PathLike, png_path: PathLik
         radial.set_title(f"gap half-width {c['gap_half_width'][k] / 1e3:.2f} km")
     figure.suptitle(f"t = {c['orbits'][k]:.2f} orbits")
     return save_png(figure, png_path, dpi=dpi)
-
-
-def _datasets(path: PathLike):
-    import h5py
-    with h5py.File(Path(path).with_suffix(".h5"), "r") as f:
-        return set(f["/Analysis"].keys())
-
-
-def _gap_profiles(path: PathLike):
-    import h5py
-    with h5py.File(Path(path).with_suffix(".h5"), "r") as f:
-        return f["/Analysis/GapProfile"][()]
 
 
 COMPARED = [("sigma_x", "sigma_x (mm/s)", 1e3), ("toomre_q", "Toomre Q", 1.0),

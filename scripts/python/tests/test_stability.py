@@ -23,13 +23,20 @@ checkpoint_every = 20.0
 """
 
 
-def test_an_infinite_velocity_stops_the_run_in_its_step_and_writes_nothing_of_it(
-        run_ringpatch, ringpatch_exe, tmp_path):
-    import subprocess
+def initial_state(run_ringpatch, tmp_path):
+    """The scene's initial snapshot written by a real run (tmp_path/p.toml), copied to
+    tmp_path/start.h5 for a test to edit and run from."""
     (tmp_path / "p.toml").write_text(PARAMS)
     run_ringpatch(["run", tmp_path / "p.toml", "--output", tmp_path / "good"], cwd=tmp_path)
     start = tmp_path / "start.h5"
     start.write_bytes((tmp_path / "good" / "snapshot_00000.h5").read_bytes())
+    return start
+
+
+def test_an_infinite_velocity_stops_the_run_in_its_step_and_writes_nothing_of_it(
+        run_ringpatch, ringpatch_exe, tmp_path):
+    import subprocess
+    start = initial_state(run_ringpatch, tmp_path)
     with h5py.File(start, "r+") as f:
         ids = f["/PartType1/ParticleIDs"][()]
         row = int((ids == 7).nonzero()[0][0])
@@ -49,10 +56,7 @@ def test_an_infinite_velocity_stops_the_run_in_its_step_and_writes_nothing_of_it
 
 def test_a_step_that_crosses_several_diameters_warns_with_the_dt_that_would_not(
         run_ringpatch, tmp_path):
-    (tmp_path / "p.toml").write_text(PARAMS)
-    run_ringpatch(["run", tmp_path / "p.toml", "--output", tmp_path / "good"], cwd=tmp_path)
-    start = tmp_path / "start.h5"
-    start.write_bytes((tmp_path / "good" / "snapshot_00000.h5").read_bytes())
+    start = initial_state(run_ringpatch, tmp_path)
     with h5py.File(start, "r+") as f:
         v = f["/PartType1/Velocities"][()]
         v[0, 2] = 1.0  # 1 m/s vertically: 2.5 diameters of 1 m spheres per 5 s step
@@ -71,10 +75,7 @@ def test_two_particles_at_one_place_are_refused_before_anything_is_written(
     """Opposite corners of the patch are one point of the periodic lattice: a file with particles
     there names them and stops before the output folder exists."""
     import subprocess
-    (tmp_path / "p.toml").write_text(PARAMS)
-    run_ringpatch(["run", tmp_path / "p.toml", "--output", tmp_path / "good"], cwd=tmp_path)
-    start = tmp_path / "start.h5"
-    start.write_bytes((tmp_path / "good" / "snapshot_00000.h5").read_bytes())
+    start = initial_state(run_ringpatch, tmp_path)
     with h5py.File(start, "r+") as f:
         ids = f["/PartType1/ParticleIDs"][()]
         x = f["/PartType1/Coordinates"][()]
