@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
                           "Radial position of the moonlet for --gap (m, default 0)");
   analyze_cmd->add_flag("--maps", analyze_request.maps,
                         "Also each snapshot's wake power spectrum and autocorrelation (.h5 twin)");
+  analyze_cmd->add_option("--split", analyze_request.split,
+                          "How ranks share the work: snapshots (each rank reads whole snapshots), "
+                          "particles (all ranks share each snapshot: large snapshots) or auto "
+                          "(default: particles when there are fewer snapshots than ranks)");
 
   run::ConvertRequest convert_request;
   auto* convert_cmd = app.add_subcommand(

@@ -64,13 +64,15 @@ double autocorrelation_wavelength(const std::vector<double>& profile, double spa
   return (static_cast<double>(best) + (std::isfinite(shift) ? shift : 0.0)) * spacing;
 }
 
-GapProfile gap_profile(const ParticleStore& p, const PatchGeometry& g, const GapOptions& o) {
+GapProfile gap_profile(const parallel::Communicator& comm, const ParticleStore& p,
+                       const PatchGeometry& g, const GapOptions& o) {
   GapProfile out;
   const std::size_t nx = std::max<std::size_t>(o.radial_bins, 4);
   const double width = g.lx / static_cast<double>(nx), low = -0.5 * g.lx;
   out.radial_profile.assign(nx, 0.0);
   for (std::size_t i = 0; i < p.size(); ++i)
     out.radial_profile[bin_of(p.position[0][i], low, width, nx)] += p.mass[i] / (width * g.ly);
+  comm.sum_in_place(out.radial_profile);
   std::vector<double> far;
   for (std::size_t k = 0; k < nx; ++k) {
     const double x = low + (static_cast<double>(k) + 0.5) * width;
@@ -89,7 +91,8 @@ GapProfile gap_profile(const ParticleStore& p, const PatchGeometry& g, const Gap
   out.predicted_wavelength = 3 * constants::pi * out.half_width;
   // Edge waves: the edge's radial position along the patch — in each azimuthal bin, the
   // distance from the moonlet within which the nearest 5% of that side's ring particles lie (a
-  // quantile, so that strays inside the gap do not set it).
+  // quantile, so that strays inside the gap do not set it). Across ranks the q-th smallest of a
+  // bin is among the union of every rank's q + 1 smallest: those go to every rank.
   auto wavelength = [&](double edge, int direction) {
     if (!std::isfinite(edge)) return nan;
     const std::size_t ny = std::max<std::size_t>(o.azimuthal_bins, 8);
@@ -100,11 +103,30 @@ GapProfile gap_profile(const ParticleStore& p, const PatchGeometry& g, const Gap
         distances[bin_of(p.position[1][i], -0.5 * g.ly, g.ly / static_cast<double>(ny), ny)]
             .push_back(d);
     }
+    std::vector<double> counts(ny);
+    for (std::size_t k = 0; k < ny; ++k) counts[k] = static_cast<double>(distances[k].size());
+    comm.sum_in_place(counts);
+    if (std::any_of(counts.begin(), counts.end(), [](double c) { return c == 0; })) return nan;
+    std::vector<std::size_t> rank_in_bin(ny);
+    struct Nearest {
+      std::uint32_t bin;
+      double distance;
+    };
+    std::vector<Nearest> nearest;
+    for (std::size_t k = 0; k < ny; ++k) {
+      rank_in_bin[k] = static_cast<std::size_t>(o.quantile * (counts[k] - 1));
+      auto& d = distances[k];
+      const std::size_t keep = std::min(d.size(), rank_in_bin[k] + 1);
+      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(keep), d.end());
+      for (std::size_t j = 0; j < keep; ++j)
+        nearest.push_back({static_cast<std::uint32_t>(k), d[j]});
+    }
+    std::vector<std::vector<double>> pooled(ny);
+    for (const Nearest& n : comm.all_gather(nearest)) pooled[n.bin].push_back(n.distance);
     std::vector<double> front(ny, 0.0);
     for (std::size_t k = 0; k < ny; ++k) {
-      auto& d = distances[k];
-      if (d.empty()) return nan;
-      const auto q = static_cast<std::ptrdiff_t>(o.quantile * static_cast<double>(d.size() - 1));
+      auto& d = pooled[k];
+      const auto q = static_cast<std::ptrdiff_t>(rank_in_bin[k]);
       std::nth_element(d.begin(), d.begin() + q, d.end());
       front[k] = d[static_cast<std::size_t>(q)];
     }

@@ -15,8 +15,8 @@ double PatchGrid::mean() const {
                               static_cast<double>(values.size());
 }
 
-PatchGrid grid_of_patch(const ParticleStore& p, const PatchGeometry& g, double cell,
-                        GridWeight weight) {
+PatchGrid grid_of_patch(const parallel::Communicator& comm, const ParticleStore& p,
+                        const PatchGeometry& g, double cell, GridWeight weight) {
   PatchGrid grid;
   // At most ~2^22 cells: a 1000 km patch at 2 m would need 10^11.
   cell = std::max(cell, std::sqrt(g.lx * g.ly / 4194304.0));
@@ -40,12 +40,14 @@ PatchGrid grid_of_patch(const ParticleStore& p, const PatchGeometry& g, double c
     grid.at(index(p.position[0][i], g.lx, grid.nx), index(p.position[1][i], g.ly, grid.ny)) +=
         w / area;
   }
+  comm.sum_in_place(grid.values);
   return grid;
 }
 
-TauHistogram local_optical_depth(const ParticleStore& p, const PatchGeometry& g, double cell,
-                                 double bin_width, std::size_t bins) {
-  const PatchGrid grid = grid_of_patch(p, g, cell, GridWeight::cross_section);
+TauHistogram local_optical_depth(const parallel::Communicator& comm, const ParticleStore& p,
+                                 const PatchGeometry& g, double cell, double bin_width,
+                                 std::size_t bins) {
+  const PatchGrid grid = grid_of_patch(comm, p, g, cell, GridWeight::cross_section);
   TauHistogram h;
   h.bin_width = bin_width;
   h.share.assign(std::max<std::size_t>(bins, 1), 0.0);

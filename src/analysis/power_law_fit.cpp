@@ -2,9 +2,10 @@
 // §3.2, Fig. 3.1).
 #include "ringpatch/analysis/power_law_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <map>
 
 namespace ringpatch::analysis {
 
@@ -38,18 +39,27 @@ SlopeFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   return fit;
 }
 
-SlopeFit fit_binned_power_law(const std::vector<double>& values, double bin_width, double minimum) {
-  std::map<long, int> counts;
+SlopeFit fit_binned_power_law(const parallel::Communicator& comm, const std::vector<double>& values,
+                              double bin_width, double minimum) {
+  // Counts of bins 0 .. highest, summed over the ranks (a dense histogram: bodies are at most
+  // tens of metres, a few hundred bins).
+  std::int64_t highest = -1;
+  for (double v : values)
+    highest = std::max(highest, static_cast<std::int64_t>(std::floor(v / bin_width)));
+  highest = comm.max(highest);
+  std::vector<double> counts(static_cast<std::size_t>(highest + 1), 0.0);
   for (double v : values) {
-    const long bin = static_cast<long>(std::floor(v / bin_width));
-    // Leaves out every bin that holds values below the minimum (its lower edge is below it).
-    if (static_cast<double>(bin) * bin_width < minimum - 1e-9 * bin_width) continue;
-    ++counts[bin];
+    const auto bin = static_cast<std::int64_t>(std::floor(v / bin_width));
+    if (bin >= 0) counts[static_cast<std::size_t>(bin)] += 1;
   }
+  comm.sum_in_place(counts);
   std::vector<double> x, y;
-  for (const auto& [bin, count] : counts) {
+  for (std::size_t bin = 0; bin < counts.size(); ++bin) {
+    // Leaves out every bin that holds values below the minimum (its lower edge is below it).
+    if (static_cast<double>(bin) * bin_width < minimum - 1e-9 * bin_width || counts[bin] == 0)
+      continue;
     x.push_back(std::log10((static_cast<double>(bin) + 0.5) * bin_width));
-    y.push_back(std::log10(static_cast<double>(count)));
+    y.push_back(std::log10(counts[bin]));
   }
   return fit_line(x, y);
 }

@@ -14,9 +14,9 @@
 
 namespace ringpatch::analysis {
 
-double physical_optical_depth(const ParticleStore& p, const PatchGeometry& g, std::uint64_t rays,
-                              std::uint64_t seed) {
-  if (p.empty() || rays == 0) return 0;
+double physical_optical_depth(const parallel::Communicator& comm, const ParticleStore& p,
+                              const PatchGeometry& g, std::uint64_t rays, std::uint64_t seed) {
+  if (comm.sum(static_cast<std::uint64_t>(p.size())) == 0 || rays == 0) return 0;
   // Discs in a uniform grid of the patch plane; each disc is entered with its images in the
   // eight neighbour boxes that reach into the patch (x images shifted by s(t) in y).
   double largest = 0;
@@ -54,36 +54,45 @@ double physical_optical_depth(const ParticleStore& p, const PatchGeometry& g, st
       }
     }
   }
+  // Every rank draws the same rays and marks those its discs block; a ray passes when no rank's
+  // disc blocks it. Rays go in batches so that the marks stay small.
+  constexpr std::uint64_t batch = 1 << 16;
   Random random(seed);
   std::uint64_t passed = 0;
-  for (std::uint64_t n = 0; n < rays; ++n) {
-    const double x = g.lx * (random.uniform() - 0.5), y = g.ly * (random.uniform() - 0.5);
-    bool blocked = false;
-    for (std::uint32_t k : cells[static_cast<std::size_t>(cell_of(x, -0.5 * g.lx, cx, nx)) * ny +
-                                 cell_of(y, -0.5 * g.ly, cy, ny)]) {
-      const double dx = x - discs[k].x, dy = y - discs[k].y;
-      if (dx * dx + dy * dy < discs[k].r2) {
-        blocked = true;
-        break;
+  std::vector<double> blocked;
+  for (std::uint64_t first = 0; first < rays; first += batch) {
+    blocked.assign(static_cast<std::size_t>(std::min(batch, rays - first)), 0.0);
+    for (double& mark : blocked) {
+      const double x = g.lx * (random.uniform() - 0.5), y = g.ly * (random.uniform() - 0.5);
+      for (std::uint32_t k : cells[static_cast<std::size_t>(cell_of(x, -0.5 * g.lx, cx, nx)) * ny +
+                                   cell_of(y, -0.5 * g.ly, cy, ny)]) {
+        const double dx = x - discs[k].x, dy = y - discs[k].y;
+        if (dx * dx + dy * dy < discs[k].r2) {
+          mark = 1;
+          break;
+        }
       }
     }
-    if (!blocked) ++passed;
+    comm.sum_in_place(blocked);
+    for (double mark : blocked) passed += mark == 0 ? 1 : 0;
   }
   if (passed == 0) return std::numeric_limits<double>::infinity();
   return -std::log(static_cast<double>(passed) / static_cast<double>(rays));
 }
 
-double dynamical_optical_depth(const ParticleStore& p, const PatchGeometry& g) {
+double dynamical_optical_depth(const parallel::Communicator& comm, const ParticleStore& p,
+                               const PatchGeometry& g) {
   double area = 0;
   for (double r : p.radius) area += constants::pi * r * r;
-  return area / (g.lx * g.ly);
+  return comm.sum(area) / (g.lx * g.ly);
 }
 
-double scale_height(const ParticleStore& p) {
-  if (p.empty()) return 0;
+double scale_height(const parallel::Communicator& comm, const ParticleStore& p) {
+  const auto n = comm.sum(static_cast<std::uint64_t>(p.size()));
+  if (n == 0) return 0;
   double sum = 0;
   for (double z : p.position[2]) sum += z * z;
-  return std::sqrt(sum / static_cast<double>(p.size()));
+  return std::sqrt(comm.sum(sum) / static_cast<double>(n));
 }
 
 double Dispersion::sigma_x() const {
@@ -96,28 +105,38 @@ double Dispersion::sigma_z() const {
   return std::sqrt(zz);
 }
 
-Dispersion velocity_dispersion(const ParticleStore& p, const PatchGeometry& g) {
+Dispersion velocity_dispersion(const parallel::Communicator& comm, const ParticleStore& p,
+                               const PatchGeometry& g) {
   Dispersion d;
-  const std::size_t n = p.size();
+  const auto n = static_cast<double>(comm.sum(static_cast<std::uint64_t>(p.size())));
   if (n == 0) return d;
-  double mean[3] = {0, 0, 0};
   auto u = [&](std::size_t i, int k) {
     return p.velocity[k][i] + (k == 1 ? 1.5 * g.omega * p.position[0][i] : 0.0);
   };
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) mean[k] += u(i, k) / static_cast<double>(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  // Two passes (the mean, then the moments about it): no cancellation when sigma << |<u>|.
+  std::vector<double> mean(3, 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int k = 0; k < 3; ++k) mean[static_cast<std::size_t>(k)] += u(i, k);
+  comm.sum_in_place(mean);
+  for (double& m : mean) m /= n;
+  std::vector<double> moments(4, 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
     const double x = u(i, 0) - mean[0], y = u(i, 1) - mean[1], z = u(i, 2) - mean[2];
-    d.xx += x * x;
-    d.yy += y * y;
-    d.zz += z * z;
-    d.xy += x * y;
+    moments[0] += x * x;
+    moments[1] += y * y;
+    moments[2] += z * z;
+    moments[3] += x * y;
   }
-  for (double* v : {&d.xx, &d.yy, &d.zz, &d.xy}) *v /= static_cast<double>(n);
+  comm.sum_in_place(moments);
+  d.xx = moments[0] / n;
+  d.yy = moments[1] / n;
+  d.zz = moments[2] / n;
+  d.xy = moments[3] / n;
   return d;
 }
 
-double filling_factor(const ParticleStore& p, const PatchGeometry& g, double half_thickness) {
+double filling_factor(const parallel::Communicator& comm, const ParticleStore& p,
+                      const PatchGeometry& g, double half_thickness) {
   // Volume of a sphere of radius R centred at height z between -h and h: the integral of
   // pi (R^2 - (u - z)^2) over the overlap of [z - R, z + R] with [-h, h].
   double inside = 0;
@@ -128,13 +147,14 @@ double filling_factor(const ParticleStore& p, const PatchGeometry& g, double hal
     if (hi <= lo) continue;
     inside += constants::pi * (r * r * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3);
   }
-  return inside / (g.lx * g.ly * 2 * half_thickness);
+  return comm.sum(inside) / (g.lx * g.ly * 2 * half_thickness);
 }
 
-double toomre_q(const ParticleStore& p, const PatchGeometry& g, const Dispersion& d) {
+double toomre_q(const parallel::Communicator& comm, const ParticleStore& p, const PatchGeometry& g,
+                const Dispersion& d) {
   double mass = 0;
   for (double m : p.mass) mass += m;
-  return units::toomre_q(d.sigma_x(), g.omega, mass / (g.lx * g.ly));
+  return units::toomre_q(d.sigma_x(), g.omega, comm.sum(mass) / (g.lx * g.ly));
 }
 
 }  // namespace ringpatch::analysis

@@ -19,6 +19,8 @@
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/units.hpp"
 #include "ringpatch/io/hdf5_handle.hpp"
+#include "ringpatch/parallel/migration.hpp"
+#include "ringpatch/parallel/orb_decomposition.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
 
 namespace ringpatch::analysis {
@@ -45,39 +47,45 @@ Scene scene_of(const io::StateHeader& h) {
 
 }  // namespace
 
-SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOptions& options) {
+SnapshotAnalysis analyze_snapshot(const parallel::Communicator& comm, const io::StateFile& state,
+                                  const AnalysisOptions& options) {
   const io::StateHeader& h = state.header;
-  const ParticleStore& p = state.particles;
   const Scene scene = scene_of(h);
-  std::vector<aggregate::RigidBody> bodies;
-  if (std::any_of(p.aggregate_id.begin(), p.aggregate_id.end(), [](auto a) { return a >= 0; })) {
+  // Several ranks: each takes the particles of its ORB domain of the patch, so that contacts
+  // (touching groups) need only the ghosts near the domain's edges.
+  ParticleStore p = state.particles;
+  if (comm.size() > 1 && h.lx > 0 && h.ly > 0) {
+    parallel::OrbDecomposition domains;
+    domains.build(comm, p, {{-0.5 * h.lx, -0.5 * h.ly}, {0.5 * h.lx, 0.5 * h.ly}});
+    parallel::migrate(comm, domains, p);
+  }
+  std::vector<aggregate::RigidBody> bodies;  // every aggregate, on every rank
+  const bool has_members =
+      std::any_of(p.aggregate_id.begin(), p.aggregate_id.end(), [](auto a) { return a >= 0; });
+  if (comm.any(has_members)) {
     // The module's own assembly: exact from /Aggregates, else unwrapped along contacts.
-    // The module keeps a reference to its communicator: a named one that outlives it.
-    const parallel::Communicator self = parallel::Communicator::self();
-    aggregate::Aggregates assembly(scene, self, config::Params::defaults());
+    aggregate::Aggregates assembly(scene, comm, config::Params::defaults());
     ParticleStore copy = p;
     assembly.adopt(copy, h.time, state.aggregates.bodies.empty() ? nullptr : &state.aggregates);
     bodies = assembly.bodies();
   }
   SnapshotAnalysis out;
-  out.bodies = body_sizes(p, bodies);
+  // This rank's free particles; the aggregates (replicated) are the root's to list.
+  out.bodies = body_sizes(p, comm.is_root() ? bodies : std::vector<aggregate::RigidBody>{});
   Row& row = out.row;
   row.fill(nan);
   auto set = [&](const char* name, double value) { row[column(name)] = value; };
-  const double n = static_cast<double>(p.size());
+  const auto n = static_cast<double>(comm.sum(static_cast<std::uint64_t>(p.size())));
   set("time", h.time);
   set("orbits", h.time * h.omega / constants::two_pi);
   set("n_particles", n);
-  std::size_t free = 0;
+  std::uint64_t free = 0;
   for (auto a : p.aggregate_id) free += a < 0 ? 1 : 0;
+  free = comm.sum(free);
   set("free_percent", n > 0 ? 100.0 * static_cast<double>(free) / n : nan);
   set("n_aggregates", static_cast<double>(bodies.size()));
   double r_max = nan, r_max_members = nan, min_density = nan;
-  std::vector<double> radii;
-  radii.reserve(out.bodies.size());
-  for (const BodySize& b : out.bodies) {
-    radii.push_back(b.radius);
-    if (b.aggregate < 0) continue;
+  for (const BodySize& b : body_sizes(ParticleStore{}, bodies)) {
     if (!(b.radius <= r_max)) {
       r_max = b.radius;
       r_max_members = static_cast<double>(b.members);
@@ -87,7 +95,14 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
   set("r_max", r_max);
   set("r_max_members", r_max_members);
   set("min_density", min_density);
-  const SlopeFit fit = fit_binned_power_law(radii, options.bin_width, options.fit_minimum);
+  auto radii_of = [](const std::vector<BodySize>& sizes) {
+    std::vector<double> radii;
+    radii.reserve(sizes.size());
+    for (const BodySize& b : sizes) radii.push_back(b.radius);
+    return radii;
+  };
+  const SlopeFit fit =
+      fit_binned_power_law(comm, radii_of(out.bodies), options.bin_width, options.fit_minimum);
   set("alpha", fit.slope);
   set("alpha_err", fit.error);
   set("alpha_bins", fit.bins);
@@ -95,39 +110,38 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
   if (h.lx > 0 && h.ly > 0) {
     PatchGeometry g{h.lx, h.ly, h.omega, 0.0};
     if (scene.frame == Frame::patch) g.shear_offset = ShearedBoundary(scene).shear_offset(h.time);
-    set("tau_phys", physical_optical_depth(p, g, options.rays, options.seed));
-    set("tau_dyn", dynamical_optical_depth(p, g));
-    const Dispersion d = velocity_dispersion(p, g);
+    set("tau_phys", physical_optical_depth(comm, p, g, options.rays, options.seed));
+    set("tau_dyn", dynamical_optical_depth(comm, p, g));
+    const Dispersion d = velocity_dispersion(comm, p, g);
     set("sigma_x", d.sigma_x());
     set("sigma_y", d.sigma_y());
     set("sigma_z", d.sigma_z());
     set("sigma_xy", d.xy);
-    double mean_radius = 0;
-    for (double r : p.radius) mean_radius += r / n;
-    set("filling_factor", filling_factor(p, g, options.midplane_fraction * mean_radius));
-    if (h.omega > 0) set("toomre_q", toomre_q(p, g, d));
+    double radius_sum = 0;
+    for (double r : p.radius) radius_sum += r;
+    const double mean_radius = comm.sum(radius_sum) / n;
+    set("filling_factor", filling_factor(comm, p, g, options.midplane_fraction * mean_radius));
+    if (h.omega > 0) set("toomre_q", toomre_q(comm, p, g, d));
     // Gravitational aggregates: touching groups, bonded or not, sized and fitted the same way.
-    TouchingGroups touching = touching_groups(p, g, options.touching);
-    std::vector<double> group_radii;
-    double largest = nan;
-    for (const BodySize& b : touching.groups) {
-      group_radii.push_back(b.radius);
-      if (!(b.radius <= largest)) largest = b.radius;
-    }
-    for (const BodySize& b : touching.singles) group_radii.push_back(b.radius);
-    const SlopeFit group_fit =
-        fit_binned_power_law(group_radii, options.bin_width, options.fit_minimum);
-    set("n_gravitational", static_cast<double>(touching.groups.size()));
-    set("r_max_gravitational", largest);
+    TouchingGroups touching = touching_groups(comm, p, scene, h.time, options.touching);
+    double largest = -std::numeric_limits<double>::infinity();
+    for (const BodySize& b : touching.groups) largest = std::max(largest, b.radius);
+    largest = comm.max(largest);
+    out.gravitational = std::move(touching.groups);
+    const auto groups = comm.sum(static_cast<std::uint64_t>(out.gravitational.size()));
+    out.gravitational.insert(out.gravitational.end(), touching.singles.begin(),
+                             touching.singles.end());
+    const SlopeFit group_fit = fit_binned_power_law(comm, radii_of(out.gravitational),
+                                                    options.bin_width, options.fit_minimum);
+    set("n_gravitational", static_cast<double>(groups));
+    set("r_max_gravitational", std::isfinite(largest) ? largest : nan);
     set("alpha_gravitational", group_fit.slope);
     set("alpha_gravitational_err", group_fit.error);
     set("alpha_gravitational_intercept", group_fit.intercept);
     set("percolating_groups", static_cast<double>(touching.percolating));
-    out.gravitational = std::move(touching.groups);
-    out.gravitational.insert(out.gravitational.end(), touching.singles.begin(),
-                             touching.singles.end());
-    // Wakes (§1.4) from the surface density in the patch's own Fourier basis.
-    const PatchGrid surface = grid_of_patch(p, g, options.wake_cell, GridWeight::mass);
+    // Wakes (§1.4) from the surface density in the patch's own Fourier basis (the grid is
+    // summed over the ranks; each rank transforms it).
+    const PatchGrid surface = grid_of_patch(comm, p, g, options.wake_cell, GridWeight::mass);
     const WakeSpectrum spectrum = sheared_power_spectrum(surface, h.lx, h.ly, g.shear_offset);
     std::vector<double> acf = autocorrelation(spectrum);
     const WakeMeasure wake = dominant_wake(spectrum, acf);
@@ -140,13 +154,13 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
     set("wake_peak_power", wake.peak_power);
     set("contrast_rms", wake.contrast_rms);
     const TauHistogram tau =
-        local_optical_depth(p, g, options.tau_cell, options.tau_bin, options.tau_bins);
+        local_optical_depth(comm, p, g, options.tau_cell, options.tau_bin, options.tau_bins);
     set("tau_dyn_local_sigma", tau.sigma);
     out.tau_histogram = tau.share;
     if (options.gap) {
       GapOptions gap_options;
       gap_options.centre = options.gap_centre;
-      const GapProfile gap = gap_profile(p, g, gap_options);
+      const GapProfile gap = gap_profile(comm, p, g, gap_options);
       set("gap_edge_inner", gap.inner_edge);
       set("gap_edge_outer", gap.outer_edge);
       set("gap_half_width", gap.half_width);
@@ -162,7 +176,7 @@ SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOpti
       out.acf_map = std::move(acf);
     }
   }
-  set("scale_height", scale_height(p));
+  set("scale_height", scale_height(comm, p));
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "ringpatch/analysis/gap_profile.hpp"
 #include "ringpatch/analysis/ring_structure.hpp"
@@ -97,21 +98,18 @@ RandomWrapSettings random_wrap_settings(const parallel::Communicator& comm,
   RandomWrapSettings s = RandomWrapSettings::from(params);
   const std::string from = params.text("patch.wrap_dispersion_from");
   if (!from.empty()) {
-    std::vector<double> sigma(3, 0.0);
     parallel::collective(comm, [&] {
-      if (!comm.is_root()) return;
-      if (!fs::exists(from))
+      if (comm.is_root() && !fs::exists(from))
         throw input_error(params.origin("patch.wrap_dispersion_from") + ": '" + from +
                           "' does not exist");
-      const io::StateFile state = io::read_state_file(parallel::Communicator::self(), from);
-      const analysis::PatchGeometry g{state.header.lx, state.header.ly, state.header.omega, 0.0};
-      const analysis::Dispersion d = analysis::velocity_dispersion(state.particles, g);
-      sigma = {d.sigma_x(), d.sigma_y(), d.sigma_z()};
     });
-    comm.sum_in_place(sigma);  // only the root's are non-zero
-    s.sigma_x = sigma[0];
-    s.sigma_y = sigma[1];
-    s.sigma_z = sigma[2];
+    // Read in parts, measured over all of them.
+    const io::StateFile state = io::read_state_file(comm, from);
+    const analysis::PatchGeometry g{state.header.lx, state.header.ly, state.header.omega, 0.0};
+    const analysis::Dispersion d = analysis::velocity_dispersion(comm, state.particles, g);
+    s.sigma_x = d.sigma_x();
+    s.sigma_y = d.sigma_y();
+    s.sigma_z = d.sigma_z();
   }
   std::ostringstream line;
   line << "random wrap (Perrine (2011) §5.1.1): re-entering particles get sigma = (" << s.sigma_x
@@ -580,31 +578,33 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
   if (request.bodies != "all" && !aggregates_only && request.bodies != "none")
     throw Error(ExitCode::usage,
                 "analyze: --bodies '" + request.bodies + "': expected all, aggregates or none");
-  // Snapshot k goes to rank k mod size, read whole on that rank.
+  if (request.split != "auto" && request.split != "snapshots" && request.split != "particles")
+    throw Error(ExitCode::usage,
+                "analyze: --split '" + request.split + "': expected snapshots, particles or auto");
+  const bool share_particles =
+      request.split == "particles" ||
+      (request.split == "auto" && request.snapshots.size() < static_cast<std::size_t>(comm.size()));
+  // Whole snapshots: k goes to rank k mod size, read whole there. Shared particles: every rank
+  // reads its block of every snapshot and the root keeps the rows (the body lists come from all).
+  const parallel::Communicator self = parallel::Communicator::self();
+  const parallel::Communicator& reader = share_particles ? comm : self;
+  const std::size_t first = share_particles ? 0 : static_cast<std::size_t>(comm.rank());
+  const std::size_t stride = share_particles ? 1 : static_cast<std::size_t>(comm.size());
+  const bool keeps_rows = !share_particles || comm.is_root();
   std::vector<Row> mine;
   analysis::AnalysisTables tables;
   std::vector<double> histograms, power, acf, gaps;
   std::size_t map_nx = 0, map_ny = 0;
   parallel::collective(comm, [&] {
-    for (std::size_t k = static_cast<std::size_t>(comm.rank()); k < request.snapshots.size();
-         k += static_cast<std::size_t>(comm.size())) {
-      const io::StateFile state =
-          io::read_state_file(parallel::Communicator::self(), request.snapshots[k]);
-      analysis::SnapshotAnalysis a = analysis::analyze_snapshot(state, options);
-      mine.push_back(a.row);
+    for (std::size_t k = first; k < request.snapshots.size(); k += stride) {
+      const io::StateFile state = io::read_state_file(reader, request.snapshots[k]);
+      analysis::SnapshotAnalysis a = analysis::analyze_snapshot(reader, state, options);
       if (request.bodies != "none") {
         const double t = state.header.time;
         for (const auto& b : analysis::body_records(t, a.bodies, aggregates_only))
           tables.bodies.push_back(b);
         for (const auto& b : analysis::body_records(t, a.gravitational, aggregates_only))
           tables.gravitational.push_back(b);
-      }
-      a.tau_histogram.resize(options.tau_bins, std::numeric_limits<double>::quiet_NaN());
-      histograms.insert(histograms.end(), a.tau_histogram.begin(), a.tau_histogram.end());
-      if (options.gap) {
-        a.gap_profile.resize(analysis::GapOptions{}.radial_bins,
-                             std::numeric_limits<double>::quiet_NaN());
-        gaps.insert(gaps.end(), a.gap_profile.begin(), a.gap_profile.end());
       }
       if (options.maps) {
         if (map_nx && (a.map_nx != map_nx || a.map_ny != map_ny))
@@ -613,6 +613,17 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
                             "snapshots of one patch)");
         map_nx = a.map_nx;
         map_ny = a.map_ny;
+      }
+      if (!keeps_rows) continue;
+      mine.push_back(a.row);
+      a.tau_histogram.resize(options.tau_bins, std::numeric_limits<double>::quiet_NaN());
+      histograms.insert(histograms.end(), a.tau_histogram.begin(), a.tau_histogram.end());
+      if (options.gap) {
+        a.gap_profile.resize(analysis::GapOptions{}.radial_bins,
+                             std::numeric_limits<double>::quiet_NaN());
+        gaps.insert(gaps.end(), a.gap_profile.begin(), a.gap_profile.end());
+      }
+      if (options.maps) {
         power.insert(power.end(), a.power_map.begin(), a.power_map.end());
         acf.insert(acf.end(), a.acf_map.begin(), a.acf_map.end());
       }
@@ -656,9 +667,14 @@ int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request) {
     tables.power_maps = reorder(power, (map_ny / 2 + 1) * map_nx);
     tables.acf_maps = reorder(acf, map_ny * map_nx);
   }
-  auto by_time = [](const auto& a, const auto& b) { return a.time < b.time; };
-  std::stable_sort(tables.bodies.begin(), tables.bodies.end(), by_time);
-  std::stable_sort(tables.gravitational.begin(), tables.gravitational.end(), by_time);
+  // One order whatever the ranks and the split: by time, then the body's id (-1, the free or
+  // lone particles, first), then size.
+  auto canonical = [](const auto& a, const auto& b) {
+    return std::tie(a.time, a.aggregate, a.radius, a.mass) <
+           std::tie(b.time, b.aggregate, b.radius, b.mass);
+  };
+  std::sort(tables.bodies.begin(), tables.bodies.end(), canonical);
+  std::sort(tables.gravitational.begin(), tables.gravitational.end(), canonical);
   std::optional<std::array<analysis::Average, analysis::column_names.size()>> averages;
   if (request.equilibrium_start)
     averages = analysis::time_averages(rows, *request.equilibrium_start);

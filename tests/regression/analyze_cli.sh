@@ -2,7 +2,8 @@
 # `ringpatch analyze` from the command line (issue 6): one row per snapshot with the DESIGN.md
 # columns, the same table on 1 and 2 ranks (snapshots shared out; the .h5 twin's bodies, local
 # optical depth histograms and wake maps too), the time averages with --equilibrium-start, and a
-# missing snapshot or a bad option refused without writing anything.
+# missing snapshot or a bad option refused without writing anything; one snapshot shared by 2
+# ranks gives the row of one.
 source "$(dirname "$0")/lib.sh"
 scene="$RINGPATCH_SOURCE_DIR/params/fig2_1.toml"
 rp 0 run "$scene" --set run.orbits=0.05 --set output.snapshot_every=515.0 --output "$work/run" \
@@ -37,6 +38,29 @@ h5dump -d /Analysis/free_percent "$work/one.h5" > /dev/null 2>&1 && h5dump -a /A
 last_aggregates=$(tail -1 "$work/one.csv" | cut -d, -f5)
 awk -v n="$last_aggregates" 'BEGIN {exit !(n > 0)}' && pass "$last_aggregates aggregates in the last row" ||
   fail "no aggregates in the last row ($last_aggregates)"
+# One snapshot shared by 2 ranks (--split particles, each reads and measures its part): the row
+# of the whole snapshot read on one rank, to rounding (sums in another order), and the same bodies.
+last="${snaps[${#snaps[@]}-1]}"
+rp 0 analyze "$last" --out "$work/whole.csv" --rays 20000 > /dev/null 2>&1 &&
+  rp 2 analyze "$last" --out "$work/split.csv" --rays 20000 --split particles > /dev/null 2>&1 ||
+  fail "analyze --split particles"
+if awk -F, 'NR == FNR {for (k = 1; k <= NF; ++k) a[FNR, k] = $k; next}
+  {for (k = 1; k <= NF; ++k) {
+     x = a[FNR, k]; y = $k
+     if (x == y) continue
+     d = x - y; if (d < 0) d = -d; s = x < 0 ? -x : x
+     if (d > 1e-9 * (s > 1 ? s : 1)) {print "  column " k ": " x " vs " y; bad = 1}}}
+  END {exit bad}' "$work/whole.csv" "$work/split.csv" &&
+  h5diff "$work/whole.h5" "$work/split.h5" /GravitationalBodies/Members > /dev/null 2>&1 &&
+  h5diff "$work/whole.h5" "$work/split.h5" /Analysis/TauDynHistogram > /dev/null 2>&1; then
+  pass "one snapshot shared by 2 ranks: the row (to 1e-9) and touching groups of 1 rank"
+else
+  fail "one snapshot on 2 ranks with --split particles differs from 1 rank"
+fi
+rp 2 analyze "$last" --split rows --out "$work/bad3.csv" > "$work/bad3.log" 2>&1
+code=$?
+[ $code = 64 ] && grep -q "expected snapshots, particles or auto" "$work/bad3.log" && [ ! -e "$work/bad3.csv" ] &&
+  pass "--split rows: exit 64, nothing written" || { fail "--split rows: exit $code"; cat "$work/bad3.log"; }
 rp 0 analyze "${snaps[0]}" "$work/none.h5" --out "$work/bad.csv" > "$work/bad.log" 2>&1
 code=$?
 [ $code = 66 ] && grep -q "none.h5' does not exist" "$work/bad.log" && [ ! -e "$work/bad.csv" ] &&

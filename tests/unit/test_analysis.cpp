@@ -5,8 +5,11 @@
 // pitch angle of a synthetic sinusoidal surface density and the local optical depth histogram.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <tuple>
 
 #include "ringpatch/analysis/body_sizes.hpp"
 #include "ringpatch/analysis/gap_profile.hpp"
@@ -17,11 +20,13 @@
 #include "ringpatch/analysis/wake_spectrum.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
+#include "ringpatch/scene/scene.hpp"
 
 namespace ringpatch::analysis {
 namespace {
 
 constexpr double pi = constants::pi;
+const parallel::Communicator self = parallel::Communicator::self();
 
 ParticleRecord ball(std::uint64_t id, std::int64_t aggregate, const Vec3& r, double radius = 1.0) {
   ParticleRecord p{};
@@ -31,6 +36,19 @@ ParticleRecord ball(std::uint64_t id, std::int64_t aggregate, const Vec3& r, dou
   p.mass = 4.0 / 3.0 * pi * 500 * radius * radius * radius;
   for (int k = 0; k < 3; ++k) p.position[k] = r[k];
   return p;
+}
+
+// A sheared patch of lx x ly at Omega, and the time at which its shear offset is s.
+Scene patch_scene(double lx, double ly, double omega) {
+  Scene scene;
+  scene.frame = Frame::patch;
+  scene.omega = scene.omega_z = omega;
+  scene.lx = lx;
+  scene.ly = ly;
+  return scene;
+}
+double time_of_offset(const Scene& scene, double s) {
+  return s / (1.5 * scene.omega * scene.lx);
 }
 
 TEST(Analysis, KnownAggregatesHaveTheirEllipsoidRadii) {
@@ -44,7 +62,7 @@ TEST(Analysis, KnownAggregatesHaveTheirEllipsoidRadii) {
   for (int k = 0; k < 2; ++k) state.particles.append(ball(id++, 3, {2.0 * k - 1, 20, 0}));
   for (int k = 0; k < 5; ++k) state.particles.append(ball(id++, 9, {2.0 * k - 4, -20, 0}));
   for (int k = 0; k < 10; ++k) state.particles.append(ball(id++, -1, {-40, 4.0 * k - 20, 0}));
-  const SnapshotAnalysis a = analyze_snapshot(state, AnalysisOptions{});
+  const SnapshotAnalysis a = analyze_snapshot(self, state, AnalysisOptions{});
   auto value = [&](const char* name) {
     for (std::size_t k = 0; k < column_names.size(); ++k)
       if (std::string(column_names[k]) == name) return a.row[k];
@@ -81,7 +99,7 @@ TEST(Analysis, PowerLawPopulationGivesItsSlope) {
     const double a1 = alpha + 1;
     radii.push_back(std::pow(std::pow(lo, a1) + u * (std::pow(hi, a1) - std::pow(lo, a1)), 1 / a1));
   }
-  const SlopeFit fit = fit_binned_power_law(radii, 0.1, 1.2);
+  const SlopeFit fit = fit_binned_power_law(self, radii, 0.1, 1.2);
   std::printf("power law -3: alpha = %.4f +- %.4f over %d bins\n", fit.slope, fit.error, fit.bins);
   EXPECT_EQ(fit.bins, 18);
   EXPECT_NEAR(fit.slope, alpha, 3 * fit.error + 0.01);
@@ -102,13 +120,13 @@ TEST(Analysis, LatticeAcrossTheShearedBoundaryHasItsOpticalDepth) {
     for (int j = 0; j < 10; ++j) p.append(ball(id++, -1, {-20.0 + 4 * i, -20.0 + 4 * j, 0}));
   const PatchGeometry g{40, 40, 1.2e-4, 8.0};
   const std::uint64_t rays = 1000000;
-  const double tau = physical_optical_depth(p, g, rays, 11);
+  const double tau = physical_optical_depth(self, p, g, rays, 11);
   const double expected = -std::log(1 - pi / 16);
   const double pass = std::exp(-expected);
   const double sigma = std::sqrt((1 - pass) / (pass * static_cast<double>(rays)));
   std::printf("lattice: tau_phys %.5f (expected %.5f +- %.5f)\n", tau, expected, sigma);
   EXPECT_NEAR(tau, expected, 4 * sigma);
-  EXPECT_NEAR(dynamical_optical_depth(p, g), 100 * pi / 1600, 1e-12);
+  EXPECT_NEAR(dynamical_optical_depth(self, p, g), 100 * pi / 1600, 1e-12);
   // The images follow ShearedBoundary: box (1, 0) is offset by (lx, -s). A disc half out of the
   // left edge at (-19.5, 0) has its image at (20.5, -s); a disc at (19.5, -s) overlaps it by the
   // lens of two unit circles 1 m apart, 2 acos(1/2) - (1/2) sqrt(3) = 1.2284 m^2, which only the
@@ -120,9 +138,9 @@ TEST(Analysis, LatticeAcrossTheShearedBoundaryHasItsOpticalDepth) {
   const double with_lens = -std::log(1 - (2 * pi - lens) / 1600);
   const double pass2 = std::exp(-with_lens);
   const double sigma2 = std::sqrt((1 - pass2) / (pass2 * static_cast<double>(rays)));
-  const double seen = physical_optical_depth(pair, g, rays, 5);
+  const double seen = physical_optical_depth(self, pair, g, rays, 5);
   const PatchGeometry mirrored{40, 40, 1.2e-4, -8.0};
-  const double unseen = physical_optical_depth(pair, mirrored, rays, 5);
+  const double unseen = physical_optical_depth(self, pair, mirrored, rays, 5);
   std::printf("edge pair: tau_phys %.6f (expected %.6f +- %.6f); offset of the wrong sign %.6f\n",
               seen, with_lens, sigma2, unseen);
   EXPECT_NEAR(seen, with_lens, 4 * sigma2);
@@ -144,18 +162,19 @@ TEST(Analysis, SlabHeightDispersionAndFillingFactor) {
     p.append(r);
   }
   const double mean_z2 = h * h / 3 * (1 - 1.0 / (n * n));
-  EXPECT_NEAR(scale_height(p), std::sqrt(mean_z2), 1e-12);
+  EXPECT_NEAR(scale_height(self, p), std::sqrt(mean_z2), 1e-12);
   const PatchGeometry g{100, 100, omega, 0};
-  const Dispersion d = velocity_dispersion(p, g);
+  const Dispersion d = velocity_dispersion(self, p, g);
   EXPECT_NEAR(d.sigma_x(), a, 1e-15);
   EXPECT_NEAR(d.sigma_y(), 0, 1e-15);
   EXPECT_NEAR(d.sigma_z(), b * std::sqrt(mean_z2) / h, 1e-15);
   // One sphere at the midplane in a slab of half-thickness R/2: (11/12) pi R^3 inside.
   ParticleStore one;
   one.append(ball(0, -1, {0, 0, 0}));
-  EXPECT_NEAR(filling_factor(one, g, 0.5), 11.0 / 12.0 * pi / (100 * 100 * 1.0), 1e-15);
+  EXPECT_NEAR(filling_factor(self, one, g, 0.5), 11.0 / 12.0 * pi / (100 * 100 * 1.0), 1e-15);
   // Toomre: Sigma = m / (lx ly).
-  EXPECT_NEAR(toomre_q(one, g, d), a * omega / (3.36 * 6.67430e-11 * one.mass[0] / 1e4), 1e-9);
+  EXPECT_NEAR(toomre_q(self, one, g, d), a * omega / (3.36 * 6.67430e-11 * one.mass[0] / 1e4),
+              1e-9);
 }
 
 TEST(Analysis, TouchingGroupsAcrossTheShearedBoundary) {
@@ -172,8 +191,8 @@ TEST(Analysis, TouchingGroupsAcrossTheShearedBoundary) {
   p.append(ball(id++, -1, {0, 10, 5}));
   p.append(ball(id++, -1, {2.03, 10, 5}));
   for (int k = 0; k < 20; ++k) p.append(ball(id++, 7, {-10, -20 + 2.0 * k, -6}));
-  const PatchGeometry g{40, 40, 1.2e-4, 7.0};
-  const TouchingGroups t = touching_groups(p, g, 0.01);
+  const Scene scene = patch_scene(40, 40, 1.2e-4);
+  const TouchingGroups t = touching_groups(self, p, scene, time_of_offset(scene, 7.0), 0.01);
   ASSERT_EQ(t.groups.size(), 1u);
   EXPECT_EQ(t.groups[0].members, 3u);
   EXPECT_NEAR(t.groups[0].a, std::sqrt(43.0 / 3.0), 1e-9);
@@ -181,7 +200,7 @@ TEST(Analysis, TouchingGroupsAcrossTheShearedBoundary) {
   EXPECT_EQ(t.singles.size(), 2u);
   EXPECT_EQ(t.percolating, 1u);
   // With the wrong shear offset the third sphere is not at the rod's end: no group of three.
-  const TouchingGroups wrong = touching_groups(p, PatchGeometry{40, 40, 1.2e-4, 0.0}, 0.01);
+  const TouchingGroups wrong = touching_groups(self, p, scene, 0.0, 0.01);
   ASSERT_EQ(wrong.groups.size(), 1u);
   EXPECT_EQ(wrong.groups[0].members, 2u);
 }
@@ -207,7 +226,7 @@ TEST(Analysis, WakeSpectrumRecoversTheWavelengthAndPitchOfAShearedSinusoid) {
   const double wavelength = 2 * pi / std::hypot(kx, ky);
   const double pitch = std::atan2(ky, kx) * 180 / pi;
   const ParticleStore p = sinusoidal_patch(g, kx, ky, 0.5, 40000, 17);
-  const PatchGrid grid = grid_of_patch(p, g, 2.0, GridWeight::mass);
+  const PatchGrid grid = grid_of_patch(self, p, g, 2.0, GridWeight::mass);
   const WakeSpectrum spectrum = sheared_power_spectrum(grid, g.lx, g.ly, g.shear_offset);
   const std::vector<double> acf = autocorrelation(spectrum);
   const WakeMeasure w = dominant_wake(spectrum, acf);
@@ -251,7 +270,7 @@ TEST(Analysis, WakeOfAnAxisymmetricWaveHasNoPitch) {
   const PatchGeometry g{200, 400, 1.2e-4, 0.0};
   const double kx = 2 * pi / g.lx * 4;
   const ParticleStore p = sinusoidal_patch(g, kx, 0, 0.8, 20000, 5);
-  const PatchGrid grid = grid_of_patch(p, g, 2.0, GridWeight::mass);
+  const PatchGrid grid = grid_of_patch(self, p, g, 2.0, GridWeight::mass);
   const WakeSpectrum spectrum = sheared_power_spectrum(grid, g.lx, g.ly, g.shear_offset);
   const WakeMeasure w = dominant_wake(spectrum, autocorrelation(spectrum));
   std::printf("rings: lambda %.3f m (true 50), pitch %.3f deg, from the ACF %.3f deg\n",
@@ -269,13 +288,13 @@ TEST(Analysis, LocalOpticalDepthHistogramOfAHalfFilledLattice) {
     for (int j = 0; j < 20; ++j)
       p.append(ball(p.size(), -1, {-50 + 5 * i + 2.5, -50 + 5 * j + 2.5, 0}));
   const PatchGeometry g{100, 100, 1.2e-4, 0.0};
-  const TauHistogram h = local_optical_depth(p, g, 5.0, 0.05, 10);
+  const TauHistogram h = local_optical_depth(self, p, g, 5.0, 0.05, 10);
   EXPECT_NEAR(h.share[0], 0.5, 1e-12);
   EXPECT_NEAR(h.share[2], 0.5, 1e-12);
-  EXPECT_NEAR(h.mean, dynamical_optical_depth(p, g), 1e-12);
+  EXPECT_NEAR(h.mean, dynamical_optical_depth(self, p, g), 1e-12);
   EXPECT_NEAR(h.sigma, 0.5 * pi / 25, 1e-12);
   // Denser cells than the last bin land in it.
-  const TauHistogram clipped = local_optical_depth(p, g, 5.0, 0.01, 5);
+  const TauHistogram clipped = local_optical_depth(self, p, g, 5.0, 0.01, 5);
   EXPECT_NEAR(clipped.share[4], 0.5, 1e-12);
 }
 
@@ -294,7 +313,7 @@ TEST(Analysis, GapEdgesHalfWidthAndEdgeWavesOfASyntheticGap) {
     const double decay = std::exp(-(x0 - W) / (0.2 * W));  // waves strongest at the edge
     p.append(ball(p.size(), -1, {side * (x0 + A * decay * std::sin(2 * pi * y / lambda)), y, 0}));
   }
-  const GapProfile gap = gap_profile(p, g, GapOptions{});
+  const GapProfile gap = gap_profile(self, p, g, GapOptions{});
   const double bin = lx / 240;
   std::printf(
       "gap: edges %.0f m and %.0f m (true -+%.0f; the wave moves them by up to %.0f m), half-width "
@@ -313,7 +332,107 @@ TEST(Analysis, GapEdgesHalfWidthAndEdgeWavesOfASyntheticGap) {
   ParticleStore full;
   for (int k = 0; k < 20000; ++k)
     full.append(ball(k, -1, {lx * (random.uniform() - 0.5), ly * (random.uniform() - 0.5), 0}));
-  EXPECT_TRUE(std::isnan(gap_profile(full, g, GapOptions{}).outer_edge));
+  EXPECT_TRUE(std::isnan(gap_profile(self, full, g, GapOptions{}).outer_edge));
+}
+
+TEST(Analysis, OneSnapshotSharedByTheRanksGivesTheRowAndBodiesOfTheWholeSnapshot) {
+  // A 60 x 60 m patch at shear offset 13 m: 500 spheres of 0.8-1.2 m outside a gap |x| < 8 m
+  // (many touching groups, some across the boundaries and the ranks' domains), a rod of four
+  // bonded spheres across the radial boundary and a bonded pair across the azimuthal one. Each
+  // rank holds every size-th particle (no spatial order); the shared analysis must give what one
+  // rank gives for the whole snapshot: sums to rounding, the same rays, groups and fits.
+  const parallel::Communicator world = parallel::Communicator::world();
+  const Scene scene = patch_scene(60, 60, 1.2e-4);
+  const double s = 13;
+  io::StateFile whole;
+  whole.header.time = time_of_offset(scene, s);
+  whole.header.omega = scene.omega;
+  whole.header.lx = scene.lx;
+  whole.header.ly = scene.ly;
+  ParticleStore& p = whole.particles;
+  Random random(29);
+  std::uint64_t id = 0;
+  for (int k = 0; k < 4; ++k) {  // x = 25.1 ... 31.1, the last two wrapped into box 0
+    const double x = 25.1 + 2.0 * k;
+    p.append(ball(id++, 2, x < 30 ? Vec3(x, 5, 0) : Vec3(x - 60, 5 + s, 0)));
+  }
+  p.append(ball(id++, 5, {-14, 29.2, 0.3}));
+  p.append(ball(id++, 5, {-14, 31.2 - 60, 0.3}));
+  for (int k = 0; k < 30; ++k) p.append(ball(id++, -1, {-20, -29 + 2.0 * k, -1.5}));  // percolates
+  while (p.size() < 536) {
+    const double x = 60 * (random.uniform() - 0.5), y = 60 * (random.uniform() - 0.5);
+    if (std::abs(x) < 8) continue;
+    ParticleRecord r =
+        ball(id++, -1, {x, y, 3 * (random.uniform() - 0.5)}, 0.8 + 0.4 * random.uniform());
+    for (int k = 0; k < 3; ++k) r.velocity[k] = 1e-3 * (random.uniform() - 0.5);
+    r.velocity[1] -= 1.5 * scene.omega * x;
+    p.append(r);
+  }
+  AnalysisOptions options;
+  options.rays = 20000;
+  options.gap = true;
+  const SnapshotAnalysis alone = analyze_snapshot(self, whole, options);
+  io::StateFile share = whole;
+  share.particles = ParticleStore{};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank())
+      share.particles.append(p.record(i));
+  const SnapshotAnalysis shared = analyze_snapshot(world, share, options);
+  int compared = 0;
+  for (std::size_t k = 0; k < column_names.size(); ++k) {
+    const double a = alone.row[k], b = shared.row[k];
+    if (std::isnan(a)) {
+      EXPECT_TRUE(std::isnan(b)) << column_names[k];
+      continue;
+    }
+    EXPECT_NEAR(b, a, 1e-9 * std::max(1.0, std::abs(a))) << column_names[k];
+    ++compared;
+  }
+  EXPECT_EQ(shared.row[8], alone.row[8]);  // tau_phys: the same rays, bit for bit
+  EXPECT_EQ(shared.tau_histogram, alone.tau_histogram);
+  ASSERT_EQ(shared.gap_profile.size(), alone.gap_profile.size());
+  for (std::size_t k = 0; k < alone.gap_profile.size(); ++k)
+    EXPECT_NEAR(shared.gap_profile[k], alone.gap_profile[k], 1e-12 * alone.gap_profile[k] + 1e-15);
+  // The bodies and groups of all ranks together are those of the whole snapshot.
+  auto sorted = [](std::vector<BodySize> v) {
+    std::sort(v.begin(), v.end(), [](const BodySize& a, const BodySize& b) {
+      return std::tie(a.aggregate, a.members, a.radius) <
+             std::tie(b.aggregate, b.members, b.radius);
+    });
+    return v;
+  };
+  for (auto [mine, all] : {std::pair{&shared.bodies, &alone.bodies},
+                           std::pair{&shared.gravitational, &alone.gravitational}}) {
+    const std::vector<BodySize> a = sorted(*all), b = sorted(world.all_gather(*mine));
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(b[k].aggregate, a[k].aggregate);
+      EXPECT_EQ(b[k].members, a[k].members);
+      EXPECT_NEAR(b[k].radius, a[k].radius, 1e-9);
+    }
+  }
+  auto value = [&](const char* name) {
+    for (std::size_t k = 0; k < column_names.size(); ++k)
+      if (std::string(column_names[k]) == name) return alone.row[k];
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  EXPECT_EQ(value("n_aggregates"), 2);
+  EXPECT_NEAR(value("r_max"), std::cbrt(std::sqrt(1 + 5 * 5.0)), 1e-9);  // the rod of four
+  EXPECT_GT(value("n_gravitational"), 20);
+  EXPECT_GE(value("percolating_groups"), 1);
+  // Several ranks: groups did span the domains (the join across ranks was exercised).
+  const TouchingGroups spread =
+      touching_groups(world, share.particles, scene, whole.header.time, 0.01);
+  if (world.size() > 1) {
+    EXPECT_GT(spread.spanning, 0u);
+  }
+  if (world.is_root())
+    std::printf(
+        "%d ranks: %d columns equal; %g touching groups (largest %.2f m, %g percolating), "
+        "gap half-width %.2f m, tau_phys %.4f; %zu groups spanning ranks (particles dealt "
+        "round-robin)\n",
+        world.size(), compared, value("n_gravitational"), value("r_max_gravitational"),
+        value("percolating_groups"), value("gap_half_width"), value("tau_phys"), spread.spanning);
 }
 
 TEST(Analysis, TimeAveragesCombineScatterAndFitErrors) {

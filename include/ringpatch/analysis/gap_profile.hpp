@@ -30,7 +30,9 @@ struct GapProfile {
   std::vector<double> radial_profile;                 // Sigma(x) in radial_bins over [-lx/2, lx/2)
 };
 
-GapProfile gap_profile(const ParticleStore& p, const PatchGeometry& g, const GapOptions& options);
+// Collective: every rank passes its particles and gets the profile of all of them.
+GapProfile gap_profile(const parallel::Communicator& comm, const ParticleStore& p,
+                       const PatchGeometry& g, const GapOptions& options);
 
 // The first peak of the autocorrelation of a periodic profile sampled every `spacing`, after its
 // first zero crossing, refined by a parabola through the peak and its neighbours; NaN if none.

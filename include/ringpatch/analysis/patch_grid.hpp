@@ -26,8 +26,9 @@ enum class GridWeight { mass, cross_section };  // surface density, or local dyn
 
 // Cells of about `cell` metres on a side (at least one, whole cells per side; larger when the
 // patch would need more than 2^22 of them).
-PatchGrid grid_of_patch(const ParticleStore& p, const PatchGeometry& g, double cell,
-                        GridWeight weight);
+// Collective: every rank adds its particles and holds the whole grid.
+PatchGrid grid_of_patch(const parallel::Communicator& comm, const ParticleStore& p,
+                        const PatchGeometry& g, double cell, GridWeight weight);
 
 // The histogram of local dynamical optical depths, sum pi R^2 over a cell's area, on cells of
 // about `cell` metres (Perrine (2011) §5.2: Tiscareno et al. 2010a find it trimodal, one tau for
@@ -38,7 +39,8 @@ struct TauHistogram {
   std::vector<double> share;   // sums to 1
   double mean = 0, sigma = 0;  // of the cells' tau
 };
-TauHistogram local_optical_depth(const ParticleStore& p, const PatchGeometry& g, double cell,
-                                 double bin_width, std::size_t bins);
+TauHistogram local_optical_depth(const parallel::Communicator& comm, const ParticleStore& p,
+                                 const PatchGeometry& g, double cell, double bin_width,
+                                 std::size_t bins);
 
 }  // namespace ringpatch::analysis

@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "ringpatch/parallel/communicator.hpp"
+
 namespace ringpatch::analysis {
 
 struct SlopeFit {
@@ -15,7 +17,9 @@ struct SlopeFit {
   int bins = 0;          // non-empty bins in the fit
 };
 
-SlopeFit fit_binned_power_law(const std::vector<double>& values, double bin_width, double minimum);
+// Collective: each rank passes its values; the histogram is of all of them.
+SlopeFit fit_binned_power_law(const parallel::Communicator& comm, const std::vector<double>& values,
+                              double bin_width, double minimum);
 
 // Least squares y = p + q x: q and its 1 sigma from the residuals (n - 2 degrees of freedom).
 SlopeFit fit_line(const std::vector<double>& x, const std::vector<double>& y);

@@ -86,8 +86,12 @@ struct SnapshotAnalysis {
   std::vector<double> gap_profile;  // with AnalysisOptions::gap: Sigma(x) in 240 radial bins
 };
 
-// A snapshot read on one rank: bodies from /Aggregates (exact) or assembled from the members.
-SnapshotAnalysis analyze_snapshot(const io::StateFile& state, const AnalysisOptions& options);
+// Collective over the ranks that share the snapshot, each holding a part of its particles (any
+// part: they are moved to ORB domains first); Communicator::self() for a snapshot read whole.
+// Bodies come from /Aggregates (exact) or are assembled from the members. Every rank gets the row,
+// histogram, profile and maps; `bodies` and `gravitational` are this rank's share of the lists.
+SnapshotAnalysis analyze_snapshot(const parallel::Communicator& comm, const io::StateFile& state,
+                                  const AnalysisOptions& options);
 
 // Mean and 1 sigma of each column over the rows at or after `start_orbits`; alpha's sigma
 // combines the scatter with each row's fit error, sqrt(var + <alpha_err^2>) (§3.2, Fig. 3.3).

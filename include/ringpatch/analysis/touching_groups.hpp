@@ -2,22 +2,35 @@
 // paragraph, its future work): friends-of-friends groups of particles that touch, bonded or not,
 // through the sheared periodic images, measured like bonded bodies (body_sizes.hpp) so that the
 // two size distributions can be compared on the same footing.
+//
+// Several ranks: each holds the particles of its ORB domain; contacts across domains come from the
+// collision search's known set (ghosts and images, collide/known_set.hpp), groups that span ranks
+// are joined on the root with the periodic shifts between their parts, and each such group is
+// sized on one rank. The result does not depend on the rank count.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "ringpatch/analysis/body_sizes.hpp"
-#include "ringpatch/analysis/ring_structure.hpp"
+#include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/parallel/communicator.hpp"
+#include "ringpatch/scene/scene.hpp"
 
 namespace ringpatch::analysis {
 
 struct TouchingGroups {
-  std::vector<BodySize> groups;   // groups of two or more particles (aggregate = group index)
-  std::vector<BodySize> singles;  // particles touching no other
-  std::size_t percolating = 0;    // groups that reach their own periodic image (not sized)
+  // This rank's share: groups of two or more particles (aggregate = their smallest particle id,
+  // in increasing order), and the particles touching no other.
+  std::vector<BodySize> groups;
+  std::vector<BodySize> singles;
+  std::size_t percolating = 0;  // groups that reach their own periodic image (all ranks; unsized)
+  std::size_t spanning = 0;     // groups with members on more than one rank (all ranks)
 };
 
-// Particles i, j touch when their centres are closer than (R_i + R_j)(1 + tolerance).
-TouchingGroups touching_groups(const ParticleStore& p, const PatchGeometry& g, double tolerance);
+// Collective. Particles i, j touch when their centres are closer than (R_i + R_j)(1 + tolerance);
+// the images are those of `scene`'s boundaries at `time` (the shear offset s(t)).
+TouchingGroups touching_groups(const parallel::Communicator& comm, const ParticleStore& p,
+                               const Scene& scene, double time, double tolerance);
 
 }  // namespace ringpatch::analysis

@@ -43,6 +43,10 @@ struct AnalyzeRequest {
   bool maps = false;                        // /Wakes power spectra and autocorrelations
   bool gap = false;       // a moonlet's gap and edge waves (Perrine (2011) §5.1.2)
   double gap_centre = 0;  // m
+  // snapshots: snapshot k is read whole by rank k mod size; particles: every rank reads a part of
+  // every snapshot (its memory is then a share of the largest); auto: particles when there are
+  // fewer snapshots than ranks.
+  std::string split = "auto";
 };
 int analyze(const parallel::Communicator& comm, const AnalyzeRequest& request);
 
