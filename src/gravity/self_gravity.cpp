@@ -66,6 +66,7 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
     for (std::size_t r = 0; r < ranks; ++r)
       if (static_cast<int>(r) != comm_.rank() && !boxes[r].empty)
         serialize(essential_tree(tree, boxes[r], offsets, settings_.theta), outgoing[r]);
+    for (const auto& bytes : outgoing) totals_.bytes_sent += bytes.size();
     const std::vector<KdTree> remotes = deserialize_all(comm_.exchange(outgoing));
     timing_.exchange = seconds_since(start);
     start = Clock::now();
@@ -74,6 +75,10 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
     timing_.walk += seconds_since(start);
   }
 
+  ++totals_.evaluations;
+  totals_.seconds.tree += timing_.tree;
+  totals_.seconds.exchange += timing_.exchange;
+  totals_.seconds.walk += timing_.walk;
   potential_.resize(p.size());
   cost_.resize(p.size());
   const auto& order = tree.order();

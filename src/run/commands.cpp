@@ -64,6 +64,22 @@ std::string collision_summary(const parallel::Communicator& comm,
   return buffer;
 }
 
+// What self-gravity cost over the run, and what it sent (the essential trees).
+std::string gravity_summary(const parallel::Communicator& comm,
+                            const gravity::SelfGravity::Totals& t) {
+  const double n = static_cast<double>(std::max<std::uint64_t>(t.evaluations, 1));
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "gravity: %llu evaluations; %.3f ms each (tree %.3f, exchange %.3f, walk %.3f; "
+                "slowest rank); %.1f kB of essential trees sent per evaluation (all ranks)",
+                static_cast<unsigned long long>(t.evaluations),
+                1e3 * comm.max(t.seconds.tree + t.seconds.exchange + t.seconds.walk) / n,
+                1e3 * comm.max(t.seconds.tree) / n, 1e3 * comm.max(t.seconds.exchange) / n,
+                1e3 * comm.max(t.seconds.walk) / n,
+                static_cast<double>(comm.sum(t.bytes_sent)) / n / 1024);
+  return buffer;
+}
+
 // What the aggregate module did (Perrine (2011) §2.2): bodies now, their outcomes over the run,
 // and the overlaps frozen inside bodies (§2.3.6).
 std::string aggregate_summary(const aggregate::Aggregates& a, std::int64_t steps) {
@@ -382,9 +398,13 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
                  fresh ? initial.time : initial.progress->start_time, fresh ? 0 : initial.step);
   if (fresh && scene.has_boundaries()) ShearedBoundary(scene).wrap(sim.particles(), sim.time());
   warn_if_steps_are_long(comm, sim.particles(), scene);
-  if (scene.enabled.gravity)
-    sim.add_force(std::make_unique<gravity::SelfGravity>(
-        scene, gravity::GravitySettings::from(params), comm));
+  gravity::SelfGravity* gravity = nullptr;
+  if (scene.enabled.gravity) {
+    auto module =
+        std::make_unique<gravity::SelfGravity>(scene, gravity::GravitySettings::from(params), comm);
+    gravity = module.get();
+    sim.add_force(std::move(module));
+  }
   if (params.boolean("perturber.enabled"))
     sim.add_force(std::make_unique<Perturber>(scene, PerturberOrbit::from(params)));
   if (params.text("patch.azimuthal_wrap") == "random")
@@ -468,6 +488,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
   if (last_step > 0 && out.last_checkpoint_step() != sim.step()) out.checkpoint(sim);
   say(comm, "done: " + timing + "; " + std::to_string(out.progress.next_snapshot_index) +
                 " snapshot(s) in " + dir.string());
+  if (gravity) say(comm, gravity_summary(comm, gravity->totals()));
   if (collisions) say(comm, collision_summary(comm, collisions->totals()));
   if (aggregates) say(comm, aggregate_summary(*aggregates, sim.step() - initial_step));
   if (sim.random_wrap()) say(comm, random_wrap_summary(comm, *sim.random_wrap()));

@@ -4,6 +4,8 @@
 // evaluation (slowest rank, mean of 3), interactions per particle, and the rms relative force
 // error against direct summation over the same replicas on 2000 sampled particles.
 // Run through scripts/bench/gravity.sh (np = 1 and 2); sweeps: theta, replicas, bucket, order.
+// `bench_gravity theta STATE.h5` measures the opening angles of the atlas (0.25 ... 1) on a saved
+// state instead (its patch, Omega and time; scripts/atlas/run_atlas.sh).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +18,7 @@
 #include "ringpatch/gravity/replicas.hpp"
 #include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
+#include "ringpatch/io/state_file.hpp"
 #include "ringpatch/scene/random_ring.hpp"
 
 using namespace ringpatch;
@@ -24,11 +27,11 @@ using namespace ringpatch::gravity;
 namespace {
 
 constexpr int samples = 2000;
-constexpr double time_of_forces = 10000.0;  // a non-zero shear offset
 
 struct Setup {
   Scene scene;
   ParticleStore all;
+  double time = 10000.0;  // of the forces: a non-zero shear offset
 };
 
 struct Row {
@@ -42,7 +45,7 @@ std::vector<double> direct_samples(const parallel::Communicator& comm, const Set
   const std::size_t n = s.all.size();
   const SourceParticles sources{s.all.position[0], s.all.position[1], s.all.position[2],
                                 s.all.mass};
-  const auto offsets = replica_offsets(s.scene, time_of_forces, replicas);
+  const auto offsets = replica_offsets(s.scene, s.time, replicas);
   std::vector<double> out(3 * samples, 0.0);
   for (int k = comm.rank(); k < samples; k += comm.size()) {
     const std::size_t i = static_cast<std::size_t>(k) * n / samples;
@@ -59,8 +62,7 @@ std::vector<double> direct_samples(const parallel::Communicator& comm, const Set
 
 Row measure(const parallel::Communicator& comm, const Setup& s, const GravitySettings& g,
             const std::vector<double>& reference) {
-  Simulation sim(s.scene, comm, comm.is_root() ? s.all : ParticleStore{}, s.all.size(),
-                 time_of_forces, 0);
+  Simulation sim(s.scene, comm, comm.is_root() ? s.all : ParticleStore{}, s.all.size(), s.time, 0);
   auto module = std::make_unique<SelfGravity>(s.scene, g, comm);
   SelfGravity* gravity = module.get();
   sim.add_force(std::move(module));
@@ -72,7 +74,7 @@ Row measure(const parallel::Communicator& comm, const Setup& s, const GravitySet
     field.zero(sim.particles().size());
     comm.barrier();
     const auto start = std::chrono::steady_clock::now();
-    gravity->add_accelerations(sim.particles(), time_of_forces, field);
+    gravity->add_accelerations(sim.particles(), s.time, field);
     const double local =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     seconds += comm.max(local);
@@ -136,10 +138,21 @@ int main(int argc, char** argv) {
   const auto params =
       config::Params::parse("[patch]\nlx = 354.5\nly = 886.2\n[initial]\nseed = 3\n", "bench");
   Setup s{Scene::from(params), {}};
-  s.all = generate_random_ring(s.scene, RandomRingSpec::from(params));
+  const bool from_file = argc > 2;
+  if (from_file) {
+    io::StateFile state = io::read_state_file(parallel::Communicator::self(), argv[2]);
+    s.scene.lx = state.header.lx;
+    s.scene.ly = state.header.ly;
+    s.scene.omega = s.scene.omega_z = state.header.omega;
+    s.time = state.header.time;
+    s.all = std::move(state.particles);
+  } else {
+    s.all = generate_random_ring(s.scene, RandomRingSpec::from(params));
+  }
   if (comm.is_root())
-    std::printf("A-ring patch %.1f m x %.1f m, N = %zu, %d rank(s), %s threads per rank\n",
-                s.scene.lx, s.scene.ly, s.all.size(), comm.size(),
+    std::printf("%s: patch %.1f m x %.1f m, N = %zu, t = %.0f s, %d rank(s), %s threads per rank\n",
+                from_file ? argv[2] : "A-ring patch", s.scene.lx, s.scene.ly, s.all.size(), s.time,
+                comm.size(),
                 std::getenv("OMP_NUM_THREADS") ? std::getenv("OMP_NUM_THREADS") : "default");
   GravitySettings base;
   base.theta = 0.5;
@@ -154,7 +167,9 @@ int main(int argc, char** argv) {
   };
   if (sweep == "all" || sweep == "theta") {
     header(comm, "theta");
-    for (double theta : {0.3, 0.5, 0.7, 1.0}) {
+    const std::vector<double> thetas = from_file ? std::vector<double>{0.25, 0.35, 0.5, 0.7, 1.0}
+                                                 : std::vector<double>{0.3, 0.5, 0.7, 1.0};
+    for (double theta : thetas) {
       GravitySettings g = base;
       g.theta = theta;
       row(comm, "theta", g, measure(comm, s, g, reference_for(1)));

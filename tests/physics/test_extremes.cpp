@@ -3,6 +3,7 @@
 // behaviour each asserts is in its name; every case takes well under a few seconds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/scene/random_ring.hpp"
+#include "ringpatch/scene/sheared_boundary.hpp"
 
 namespace ringpatch {
 namespace {
@@ -282,6 +284,48 @@ TEST(Extremes, EveryParticleInOneAggregateMovesAsOneBody) {
   ASSERT_EQ(run.aggregates->bodies().size(), 1u);
   EXPECT_EQ(run.aggregates->bodies()[0].members.size(), 16u);
   EXPECT_TRUE(all_finite(everyone(run.sim->particles())));
+}
+
+TEST(Extremes, AnAggregateLongerThanHalfThePatchStaysOneRigidBodyAcrossTheBoundaries) {
+  // A radial rod of 13 bonded spheres (26 m) in a 40 m wide patch, across the radial boundary,
+  // with gravity and collisions: its members are placed from the body (never by the nearest
+  // image), so it stays one body of unchanged shape and meets none of its own images.
+  const auto params = every_module("strength_tensile = inf\nstrength_shear = inf\n");
+  const Scene scene = Scene::from(params);
+  const double omega = scene.omega;
+  ParticleStore all;
+  for (int k = 0; k < 13; ++k) {
+    const double x = 8.0 + 2.0 * k;  // 8 ... 32 m: the outer half lies beyond lx / 2 = 20 m
+    all.append(sphere(k, {x, 0, 0}, {0, -1.5 * omega * x, 0}, omega, 0));
+  }
+  ShearedBoundary(scene).wrap(all, 0.0);
+  SceneRun run = start(params, all);
+  std::uint64_t overlaps = 0;
+  for (int s = 0; s < 200; ++s) overlaps += run.sim->advance().overlaps;
+  ASSERT_EQ(run.aggregates->bodies().size(), 1u);
+  EXPECT_EQ(run.aggregates->bodies()[0].members.size(), 13u);
+  const auto after = everyone(run.sim->particles());
+  ASSERT_EQ(after.size(), 13u);
+  EXPECT_TRUE(all_finite(after));
+  EXPECT_EQ(overlaps, 0u);
+  // Neighbours along the rod are still 2 m apart (nearest image through the sheared boundary).
+  std::vector<Vec3> at(13);
+  for (const ParticleRecord& r : after)
+    at[r.id] = Vec3(r.position[0], r.position[1], r.position[2]);
+  const ShearedBoundary boundary(scene);
+  const double time = run.sim->time();
+  double worst = 0;
+  for (int k = 0; k + 1 < 13; ++k) {
+    double nearest = 1e300;
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        nearest = std::min(nearest, (at[k + 1] + boundary.image_offset(i, j, time) - at[k]).norm());
+    worst = std::max(worst, std::abs(nearest - 2.0));
+  }
+  if (world().is_root())
+    std::printf("26 m rod in a 40 m patch after 200 steps: neighbours 2 m apart to %.2g m\n",
+                worst);
+  EXPECT_LT(worst, 1e-9);
 }
 
 }  // namespace

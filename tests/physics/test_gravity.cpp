@@ -122,15 +122,25 @@ TEST(Gravity, TreeMatchesDirectSummationWithinItsTolerance) {
       std::printf("theta %.1f order %d ranks %d: rms relative force error %.3g\n", c.theta, c.order,
                   world().size(), error);
   }
+}
+
+TEST(Gravity, OpeningAngleZeroIsTheDirectSumAndNearlyOneStaysWithinItsScaledBound) {
+  // The extremes of gravity.theta (issue 8) on the same patch as above.
+  const auto params = config::Params::parse(patch_2000, "test");
+  const Scene scene = Scene::from(params);
+  const ParticleStore all = generate_random_ring(scene, RandomRingSpec::from(params));
+  const double time = 12345.0;
+  const auto direct = direct_field(scene, all, 1, time);
   // theta = 0 opens every cell: the direct sum to round-off.
-  EXPECT_LT(rms_relative_error(tree_field(scene, all, settings(0.0, 1), time), direct), 1e-12);
-  // theta = 0.99 (issue 8, the extreme): the bounds above scale as theta^3.4 (5x from 0.5 to
-  // 0.8), which gives 2.1e-2 at 0.99.
+  const double exact = rms_relative_error(tree_field(scene, all, settings(0.0, 1), time), direct);
+  EXPECT_LT(exact, 1e-12);
+  // theta = 0.99: the bounds of the test above scale as theta^3.4 (5x from 0.5 to 0.8), which
+  // gives 2.1e-2 at 0.99.
   const double loose =
       rms_relative_error(tree_field(scene, all, settings(0.99, 1, 4), time), direct);
   if (world().is_root())
-    std::printf("theta 0.99 order 4 ranks %d: rms relative force error %.3g\n", world().size(),
-                loose);
+    std::printf("theta 0: rms relative force error %.3g; theta 0.99 order 4: %.3g (ranks %d)\n",
+                exact, loose, world().size());
   EXPECT_LE(loose, 2.1e-2);
 }
 

@@ -5,6 +5,7 @@
 // received ones. Per-particle interaction counts are the cost weights of the ORB domains.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "ringpatch/config/params.hpp"
@@ -43,6 +44,13 @@ class SelfGravity : public ForceModule {
     double tree = 0, exchange = 0, walk = 0;
   };
   const Timing& timing() const { return timing_; }
+  // Over the run, this rank: evaluations, their phases' seconds and the bytes of essential trees
+  // this rank sent (the communication volume of gravity; docs/scaling.md).
+  struct Totals {
+    std::uint64_t evaluations = 0, bytes_sent = 0;
+    Timing seconds;
+  };
+  const Totals& totals() const { return totals_; }
 
  private:
   Scene scene_;
@@ -51,6 +59,7 @@ class SelfGravity : public ForceModule {
   std::vector<double> potential_, cost_;
   WalkStats stats_;
   Timing timing_;
+  Totals totals_;
 };
 
 }  // namespace ringpatch::gravity
