@@ -15,6 +15,7 @@
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
+#include "ringpatch/core/random.hpp"
 #include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/scene/random_ring.hpp"
@@ -218,9 +219,26 @@ TEST(Extremes, StrengthZeroFreesEveryMemberAndInfinityKeepsTheBodyWhole) {
   }
 }
 
-TEST(Extremes, MergeLimitEqualToFragmentationLimitIsAValidScene) {
-  EXPECT_NO_THROW(Scene::from(config::Params::parse(
-      "[aggregates]\nenabled = true\nmerge_limit = 0.5\nfrag_limit = 0.5\n", "equal.toml")));
+TEST(Extremes, MergeLimitEqualToFragmentationLimitMergesSlowerImpactsAndBouncesFasterOnes) {
+  // merge_limit = frag_limit = 0.5 v_esc leaves no band between sticking and bouncing. Two 1 m
+  // spheres side by side in azimuth (no shear between them) 2 cm apart meet at 0.1 and 2 v_esc
+  // (v_esc = sqrt(2 G (m1 + m2) / (R1 + R2)) = 5.3e-4 m/s here, the speed the rules compare).
+  const auto params = every_module("merge_limit = 0.5\nfrag_limit = 0.5\n");
+  const double omega = Scene::from(params).omega;
+  const double mass = 4.0 / 3.0 * constants::pi * 500;
+  const double v_esc = std::sqrt(2 * constants::gravitational_constant * 2 * mass / 2.0);
+  for (const double speed : {0.1 * v_esc, 2 * v_esc}) {
+    ParticleStore all;
+    all.append(sphere(0, {0, -1.01, 0}, {0, 0.5 * speed, 0}, omega));
+    all.append(sphere(1, {0, 1.01, 0}, {0, -0.5 * speed, 0}, omega));
+    SceneRun run = start(params, all);
+    std::uint64_t collisions = 0;
+    for (int s = 0; s < 100 && collisions == 0; ++s) collisions += run.sim->advance().collisions;
+    EXPECT_GE(collisions, 1u) << speed / v_esc << " v_esc";
+    const bool slow = speed < 0.5 * v_esc;
+    EXPECT_EQ(run.aggregates->bodies().size(), slow ? 1u : 0u) << speed / v_esc << " v_esc";
+    EXPECT_TRUE(all_finite(everyone(run.sim->particles())));
+  }
 }
 
 std::string config_message(const std::string& toml) {
@@ -251,7 +269,7 @@ TEST(Extremes, APatchTooCloseToThePlanetForItsStepIsRefusedAndAFarOneRuns) {
   EXPECT_TRUE(all_finite(after));
 }
 
-TEST(Extremes, ANearlyClosePackedPatchStopsWithAClearErrorAndAnEmptyOneRuns) {
+TEST(Extremes, ARandomPatchBeyondClosePackingStopsWithAClearErrorAndAnEmptyOneRuns) {
   const auto packed = config::Params::parse(
       "[patch]\nlx = 20.0\nly = 20.0\n[initial]\nsurface_density = 20000.0\nthickness = 4.0\n",
       "packed.toml");
@@ -269,6 +287,42 @@ TEST(Extremes, ANearlyClosePackedPatchStopsWithAClearErrorAndAnEmptyOneRuns) {
   std::uint64_t collisions = 0;
   for (int s = 0; s < 50; ++s) collisions += run.sim->advance().collisions;
   EXPECT_EQ(collisions, 0u);
+}
+
+TEST(Extremes, ASimpleCubicLatticeAtHalfVolumeFillingRunsWithoutLossOrDeepOverlaps) {
+  // Close packing from a file rather than the random generator: three layers of spheres 2.02 m
+  // apart (volume filling pi/6 (2/2.02)^3 = 0.51, the simple cubic lattice's 0.52 nearly), in the
+  // shear flow with random motions of 1 mm/s (a gap of 2 cm is crossed in ~4 steps), with every
+  // module.
+  const auto params = every_module();
+  const Scene scene = Scene::from(params);
+  Random random(8);
+  ParticleStore all;
+  for (int i = 0; i < 19; ++i)
+    for (int j = 0; j < 39; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 r(-19.0 + 2.02 * i, -39.0 + 2.02 * j, 2.02 * (k - 1));
+        Vec3 v(0, -1.5 * scene.omega * r[0], 0);
+        for (int c = 0; c < 3; ++c) v[c] += 2e-3 * (random.uniform() - 0.5);
+        all.append(sphere(all.size(), r, v, scene.omega));
+      }
+  SceneRun run = start(params, all);
+  std::uint64_t collisions = 0;
+  double deepest = 0;
+  for (int s = 0; s < 20; ++s) {
+    const StepStats st = run.sim->advance();
+    collisions += st.collisions;
+    deepest = std::max(deepest, st.deepest_overlap);
+  }
+  const auto after = everyone(run.sim->particles());
+  EXPECT_EQ(after.size(), all.size());
+  EXPECT_TRUE(all_finite(after));
+  EXPECT_GT(collisions, 0u);
+  EXPECT_LT(deepest, 0.01);  // in radii
+  if (world().is_root())
+    std::printf(
+        "%zu spheres at filling 0.51: %llu collisions in 20 steps, deepest overlap %.2g R\n",
+        all.size(), static_cast<unsigned long long>(collisions), deepest);
 }
 
 TEST(Extremes, EveryParticleInOneAggregateMovesAsOneBody) {
