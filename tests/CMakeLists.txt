@@ -10,6 +10,7 @@ function(ringpatch_gtest name label)
   cmake_parse_arguments(ARG "" "" "SOURCES;RANKS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:ringpatch_test_main>)
   target_link_libraries(${name} PRIVATE ringpatch::ringpatch GTest::gtest ringpatch_options)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # tools/*.hpp
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "${label}" ENVIRONMENT "${RINGPATCH_MPI_ENV}")
   foreach(np IN LISTS ARG_RANKS)

@@ -27,6 +27,7 @@
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/core/random.hpp"
 #include "ringpatch/integrate/simulation.hpp"
+#include "tools/sphere_record.hpp"
 
 namespace ringpatch::aggregate {
 namespace {
@@ -39,19 +40,10 @@ const parallel::Communicator& world() {
   return c;
 }
 
+// The aggregate id first: most spheres here are members.
 ParticleRecord sphere(std::uint64_t id, std::int64_t aggregate, const Vec3& r, const Vec3& v,
                       double omega = 0, double radius = 1.0) {
-  ParticleRecord p{};
-  p.id = id;
-  p.aggregate_id = aggregate;
-  p.radius = radius;
-  p.mass = 4.0 / 3.0 * pi * density * radius * radius * radius;
-  for (int k = 0; k < 3; ++k) {
-    p.position[k] = r[k];
-    p.velocity[k] = v[k];
-  }
-  p.momentum_y = v[1] + 2 * omega * r[0];
-  return p;
+  return testing::sphere(id, r, v, omega, aggregate, radius, density);
 }
 
 struct BodyRun {

@@ -22,6 +22,7 @@
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/scene/random_ring.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
+#include "tools/sphere_record.hpp"
 
 namespace ringpatch::collide {
 namespace {
@@ -31,19 +32,10 @@ const parallel::Communicator& world() {
   return c;
 }
 
+// Free spheres without Hill terms (P_y = v_y).
 ParticleRecord sphere(std::uint64_t id, double radius, double density, const Vec3& x,
                       const Vec3& v) {
-  ParticleRecord r{};
-  r.id = id;
-  r.aggregate_id = -1;
-  r.radius = radius;
-  r.mass = 4.0 / 3.0 * 3.141592653589793 * radius * radius * radius * density;
-  for (int k = 0; k < 3; ++k) {
-    r.position[k] = x[k];
-    r.velocity[k] = v[k];
-  }
-  r.momentum_y = v[1];
-  return r;
+  return testing::sphere(id, x, v, 0, -1, radius, density);
 }
 
 // Random non-overlapping spheres (radii from `radius`) in the patch with velocities of size

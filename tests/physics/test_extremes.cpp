@@ -20,6 +20,7 @@
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/scene/random_ring.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
+#include "tools/sphere_record.hpp"
 
 namespace ringpatch {
 namespace {
@@ -29,20 +30,7 @@ const parallel::Communicator& world() {
   return c;
 }
 
-ParticleRecord sphere(std::uint64_t id, const Vec3& r, const Vec3& v, double omega,
-                      std::int64_t aggregate = -1, double radius = 1.0) {
-  ParticleRecord p{};
-  p.id = id;
-  p.aggregate_id = aggregate;
-  p.radius = radius;
-  p.mass = 4.0 / 3.0 * constants::pi * 500 * radius * radius * radius;
-  for (int k = 0; k < 3; ++k) {
-    p.position[k] = r[k];
-    p.velocity[k] = v[k];
-  }
-  p.momentum_y = v[1] + 2 * omega * r[0];
-  return p;
-}
+using testing::sphere;
 
 // Every module the parameters enable, as `ringpatch run` assembles them.
 struct SceneRun {

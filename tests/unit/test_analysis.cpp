@@ -21,6 +21,7 @@
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
 #include "ringpatch/scene/scene.hpp"
+#include "tools/sphere_record.hpp"
 
 namespace ringpatch::analysis {
 namespace {
@@ -28,14 +29,9 @@ namespace {
 constexpr double pi = constants::pi;
 const parallel::Communicator self = parallel::Communicator::self();
 
+// A sphere at rest (analysis tests set velocities where they need them).
 ParticleRecord ball(std::uint64_t id, std::int64_t aggregate, const Vec3& r, double radius = 1.0) {
-  ParticleRecord p{};
-  p.id = id;
-  p.aggregate_id = aggregate;
-  p.radius = radius;
-  p.mass = 4.0 / 3.0 * pi * 500 * radius * radius * radius;
-  for (int k = 0; k < 3; ++k) p.position[k] = r[k];
-  return p;
+  return testing::sphere(id, r, Vec3::Zero(), 0, aggregate, radius);
 }
 
 // A sheared patch of lx x ly at Omega, and the time at which its shear offset is s.
