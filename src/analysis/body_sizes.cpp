@@ -27,16 +27,20 @@ BodySize size_of(const aggregate::RigidBody& body) {
   return s;
 }
 
+BodySize size_of_sphere(double mass, double radius) {
+  BodySize s;
+  s.mass = mass;
+  s.a = s.b = s.c = s.radius = radius;
+  return s;
+}
+
 std::vector<BodySize> body_sizes(const ParticleStore& particles,
                                  const std::vector<aggregate::RigidBody>& bodies) {
   std::vector<BodySize> out;
   out.reserve(particles.size());
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (particles.aggregate_id[i] >= 0) continue;
-    BodySize s;
-    s.mass = particles.mass[i];
-    s.a = s.b = s.c = s.radius = particles.radius[i];
-    out.push_back(s);
+    if (particles.aggregate_id[i] < 0)
+      out.push_back(size_of_sphere(particles.mass[i], particles.radius[i]));
   }
   for (const aggregate::RigidBody& body : bodies) out.push_back(size_of(body));
   return out;

@@ -71,7 +71,10 @@ SnapshotAnalysis analyze_snapshot(const parallel::Communicator& comm, const io::
   }
   SnapshotAnalysis out;
   // This rank's free particles; the aggregates (replicated) are the root's to list.
-  out.bodies = body_sizes(p, comm.is_root() ? bodies : std::vector<aggregate::RigidBody>{});
+  const std::vector<BodySize> aggregate_sizes = body_sizes(ParticleStore{}, bodies);
+  out.bodies = body_sizes(p, {});
+  if (comm.is_root())
+    out.bodies.insert(out.bodies.end(), aggregate_sizes.begin(), aggregate_sizes.end());
   Row& row = out.row;
   row.fill(nan);
   auto set = [&](const char* name, double value) { row[column(name)] = value; };
@@ -85,7 +88,7 @@ SnapshotAnalysis analyze_snapshot(const parallel::Communicator& comm, const io::
   set("free_percent", n > 0 ? 100.0 * static_cast<double>(free) / n : nan);
   set("n_aggregates", static_cast<double>(bodies.size()));
   double r_max = nan, r_max_members = nan, min_density = nan;
-  for (const BodySize& b : body_sizes(ParticleStore{}, bodies)) {
+  for (const BodySize& b : aggregate_sizes) {
     if (!(b.radius <= r_max)) {
       r_max = b.radius;
       r_max_members = static_cast<double>(b.members);

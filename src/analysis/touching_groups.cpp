@@ -175,12 +175,6 @@ class ShiftedUnion {
   std::map<std::int64_t, Node> nodes_;
 };
 
-BodySize size_of_members(const std::vector<aggregate::MemberState>& states, std::int64_t id) {
-  BodySize s = size_of(aggregate::assemble(states, 0.0, id));
-  s.aggregate = id;
-  return s;
-}
-
 }  // namespace
 
 TouchingGroups touching_groups(const parallel::Communicator& comm, const ParticleStore& p,
@@ -192,6 +186,10 @@ TouchingGroups touching_groups(const parallel::Communicator& comm, const Particl
   const std::size_t locals = p.size();
   const std::vector<std::vector<Link>> links = contacts(known, locals, tolerance);
   const double loop_tolerance = 1e-6 * (scene.lx + scene.ly);
+  // Where the other end of i's contact l lies in the frame of i's part.
+  auto seen_at = [&](const std::vector<Vec3>& unwrapped, std::uint32_t i, const Link& l) -> Vec3 {
+    return unwrapped[i] - known.movers[i].position + known.movers[l.other].position + l.offset;
+  };
 
   // This rank's parts: breadth-first through local contacts, each member unwrapped next to the
   // one that reached it; a member reached again at another place means the part wraps.
@@ -210,8 +208,7 @@ TouchingGroups touching_groups(const parallel::Communicator& comm, const Particl
       const std::uint32_t i = part.members[k];
       for (const Link& l : links[i]) {
         if (l.other >= locals) continue;
-        const Vec3 at =
-            unwrapped[i] - known.movers[i].position + known.movers[l.other].position + l.offset;
+        const Vec3 at = seen_at(unwrapped, i, l);
         if (part_of[l.other] < 0) {
           part_of[l.other] = index;
           unwrapped[l.other] = at;
@@ -226,35 +223,30 @@ TouchingGroups touching_groups(const parallel::Communicator& comm, const Particl
       part.label = std::min(part.label, static_cast<std::int64_t>(known.movers[i].id));
     parts.push_back(std::move(part));
   }
-  for (std::size_t i = 0; i < locals; ++i)
+  // Contacts with other ranks' particles (ghosts), and the question to each ghost's owner: which
+  // of its parts holds that particle, and where.
+  std::vector<std::vector<std::uint64_t>> asks(static_cast<std::size_t>(comm.size()));
+  for (std::uint32_t i = 0; i < locals; ++i)
     for (const Link& l : links[i]) {
       if (l.other < locals) continue;
+      const Part& part = parts[static_cast<std::size_t>(part_of[i])];
       CrossLink c;
-      c.from = parts[static_cast<std::size_t>(part_of[i])].label;
+      c.from = part.label;
       c.to = known.movers[l.other].id;
-      put(c.expected,
-          unwrapped[i] - known.movers[i].position + known.movers[l.other].position + l.offset);
-      c.from_wraps = parts[static_cast<std::size_t>(part_of[i])].wraps;
+      put(c.expected, seen_at(unwrapped, i, l));
+      c.from_wraps = part.wraps;
       cross.push_back(c);
+      asks[static_cast<std::size_t>(known.movers[l.other].owner)].push_back(c.to);
     }
 
   // Parts that touch other ranks' particles are joined on the root.
   std::map<std::int64_t, Joined> joined;  // by part label
   if (comm.size() > 1) {
     const auto ranks = static_cast<std::size_t>(comm.size());
-    std::vector<std::vector<CrossLink>> to_root(ranks);
-    to_root[0] = cross;
-    const std::vector<CrossLink> all_links = comm.exchange(to_root);
-    // The owners say which of their parts holds each ghost end, and where.
-    std::vector<std::vector<std::uint64_t>> asks(ranks);
-    for (std::size_t i = 0; i < locals; ++i)
-      for (const Link& l : links[i])
-        if (l.other >= locals)
-          asks[static_cast<std::size_t>(known.movers[l.other].owner)].push_back(
-              known.movers[l.other].id);
+    const std::vector<CrossLink> all_links = comm.gather_to_root(cross);
     std::unordered_map<std::uint64_t, std::uint32_t> local_index;
     for (std::size_t i = 0; i < locals; ++i) local_index[p.id[i]] = static_cast<std::uint32_t>(i);
-    std::vector<std::vector<PartOf>> answers(ranks);
+    std::vector<PartOf> answers;
     for (std::uint64_t id : comm.exchange(asks)) {
       const std::uint32_t i = local_index.at(id);
       const Part& part = parts[static_cast<std::size_t>(part_of[i])];
@@ -263,9 +255,9 @@ TouchingGroups touching_groups(const parallel::Communicator& comm, const Particl
       a.label = part.label;
       put(a.at, unwrapped[i]);
       a.wraps = part.wraps;
-      answers[0].push_back(a);
+      answers.push_back(a);
     }
-    const std::vector<PartOf> ends = comm.exchange(answers);
+    const std::vector<PartOf> ends = comm.gather_to_root(answers);
     std::vector<std::vector<Joined>> result(ranks);
     if (comm.is_root()) {
       std::unordered_map<std::uint64_t, const PartOf*> end_of;
@@ -305,10 +297,7 @@ TouchingGroups touching_groups(const parallel::Communicator& comm, const Particl
     const auto found = joined.find(part.label);
     if (found == joined.end()) {
       if (part.members.size() == 1) {
-        BodySize s;
-        s.mass = p.mass[part.members[0]];
-        s.a = s.b = s.c = s.radius = p.radius[part.members[0]];
-        out.singles.push_back(s);
+        out.singles.push_back(size_of_sphere(p.mass[part.members[0]], p.radius[part.members[0]]));
       } else if (part.wraps) {
         ++percolating;
       } else {
@@ -339,7 +328,7 @@ TouchingGroups touching_groups(const parallel::Communicator& comm, const Particl
   for (auto& [id, states] : groups) {
     std::sort(states.begin(), states.end(),
               [](const auto& a, const auto& b) { return a.id < b.id; });
-    out.groups.push_back(size_of_members(states, id));
+    out.groups.push_back(size_of(aggregate::assemble(states, 0.0, id)));
   }
   out.percolating = static_cast<std::size_t>(comm.sum(static_cast<std::uint64_t>(percolating)));
   out.spanning = static_cast<std::size_t>(comm.sum(static_cast<std::uint64_t>(spanning)));

@@ -29,7 +29,7 @@ void refuse_coincident_particles(const parallel::Communicator& comm, const Parti
   for (std::size_t i = 0; i < wrapped.size(); ++i)
     mine.push_back({wrapped.position[0][i], wrapped.position[1][i], wrapped.position[2][i],
                     wrapped.radius[i], wrapped.id[i]});
-  std::vector<Point> all = comm.all_gather(mine);
+  std::vector<Point> all = comm.gather_to_root(mine);  // the root alone checks
   parallel::collective(comm, [&] {
     if (!comm.is_root()) return;
     std::sort(all.begin(), all.end(), [](const Point& a, const Point& b) { return a.x < b.x; });

@@ -28,6 +28,7 @@
 #include "ringpatch/core/random.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/scene/random_ring.hpp"
+#include "tools/sphere_record.hpp"
 
 namespace ringpatch::collide {
 namespace {
@@ -47,21 +48,10 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// P_y = v_y without Hill terms (the patch test uses the generator's).
 ParticleRecord sphere(std::uint64_t id, double mass, double radius, double x, double y, double z,
                       double vx, double vy, double vz) {
-  ParticleRecord r{};
-  r.id = id;
-  r.aggregate_id = -1;
-  r.mass = mass;
-  r.radius = radius;
-  r.position[0] = x;
-  r.position[1] = y;
-  r.position[2] = z;
-  r.velocity[0] = vx;
-  r.velocity[1] = vy;
-  r.velocity[2] = vz;
-  r.momentum_y = vy;  // P_y = v_y without Hill terms (the patch test uses the generator's)
-  return r;
+  return testing::particle(id, mass, radius, {x, y, z}, {vx, vy, vz});
 }
 
 // A simulation with collisions, all particles given to rank 0 and then spread by the ORB.

@@ -15,6 +15,7 @@
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/scene/random_ring.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
+#include "tools/sphere_record.hpp"
 
 namespace ringpatch::gravity {
 namespace {
@@ -39,15 +40,7 @@ GravitySettings settings(double theta, int replicas, int order = 4) {
 
 ParticleStore particle_at(std::uint64_t id, double mass, double x, double y, double z) {
   ParticleStore p;
-  ParticleRecord r{};
-  r.id = id;
-  r.aggregate_id = -1;
-  r.mass = mass;
-  r.radius = 1;
-  r.position[0] = x;
-  r.position[1] = y;
-  r.position[2] = z;
-  p.append(r);
+  p.append(testing::particle(id, mass, 1, {x, y, z}, Vec3::Zero()));
   return p;
 }
 

@@ -21,6 +21,7 @@
 #include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/scene/perturber.hpp"
 #include "ringpatch/scene/random_wrap.hpp"
+#include "tools/sphere_record.hpp"
 
 namespace ringpatch {
 namespace {
@@ -28,6 +29,39 @@ namespace {
 const parallel::Communicator& world() {
   static const parallel::Communicator c = parallel::Communicator::world();
   return c;
+}
+
+// The random-wrap tests' patch: 100 x 100 m, dt = 20 s, no forces but Hill's.
+Scene wrap_scene() {
+  config::Params params = config::Params::defaults();
+  params.set("patch.lx", 100.0);
+  params.set("patch.ly", 100.0);
+  params.set("run.dt", 20.0);
+  return Scene::from(params);
+}
+
+// A free particle of radius 1 m on a circular orbit at (x, y): v_y = -(3/2) Omega x.
+ParticleRecord circular(std::uint64_t id, double mass, double x, double y, double omega) {
+  return testing::particle(id, mass, 1, {x, y, 0}, {0, -1.5 * omega * x, 0}, omega);
+}
+
+// `all` for one orbit under Hill's equations and the random wrap: every rank's particles after
+// it, and this rank's re-entry totals.
+struct WrapRun {
+  std::vector<ParticleRecord> after;
+  RandomWrapTotals totals;
+};
+WrapRun one_orbit_with_random_wrap(const Scene& scene, const RandomWrapSettings& settings,
+                                   const ParticleStore& all) {
+  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
+  sim.set_random_wrap(std::make_unique<RandomWrap>(scene, settings));
+  sim.rebalance();
+  const int steps = static_cast<int>(scene.orbital_period() / scene.dt);
+  for (int s = 0; s < steps; ++s) sim.advance();
+  std::vector<ParticleRecord> mine;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    mine.push_back(sim.particles().record(i));
+  return {world().all_gather(mine), sim.random_wrap()->totals()};
 }
 
 TEST(Perturber, EccentricInclinedOrbitSolvesHillsEquations) {
@@ -125,11 +159,7 @@ TEST(Perturber, PassingParticlesGetTheImpulseApproximationsEccentricity) {
 // on, so over the re-entered particles <u_x^2 + 4 u_y^2> = sigma_x^2 + 4 sigma_y^2 and <u_z^2 +
 // Omega^2 z^2> = 2 sigma_z^2.
 TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersion) {
-  config::Params params = config::Params::defaults();
-  params.set("patch.lx", 100.0);
-  params.set("patch.ly", 100.0);
-  params.set("run.dt", 20.0);
-  const Scene scene = Scene::from(params);
+  const Scene scene = wrap_scene();
   const double omega = scene.omega;
   RandomWrapSettings settings;
   // Epicycles of sigma / Omega ~ 1.6 m, well inside the radial margins: a draw large enough to
@@ -143,26 +173,11 @@ TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersi
   ParticleStore all;
   Random random(11);
   for (std::size_t k = 0; k < n; ++k) {
-    ParticleRecord r{};
-    r.id = k;
-    r.aggregate_id = -1;
-    r.mass = 1.0 + static_cast<double>(k % 7);
-    r.radius = 1;
-    r.position[0] = 80 * (random.uniform() - 0.5);
-    r.position[1] = 100 * (random.uniform() - 0.5);
-    r.velocity[1] = -1.5 * omega * r.position[0];
-    r.momentum_y = r.velocity[1] + 2 * omega * r.position[0];
-    all.append(r);
+    const double x = 80 * (random.uniform() - 0.5), y = 100 * (random.uniform() - 0.5);
+    all.append(circular(k, 1.0 + static_cast<double>(k % 7), x, y, omega));
   }
-  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  sim.set_random_wrap(std::make_unique<RandomWrap>(scene, settings));
-  sim.rebalance();
-  const int steps = static_cast<int>(scene.orbital_period() / scene.dt);
-  for (int s = 0; s < steps; ++s) sim.advance();
-  std::vector<ParticleRecord> mine;
-  for (std::size_t i = 0; i < sim.particles().size(); ++i)
-    mine.push_back(sim.particles().record(i));
-  const std::vector<ParticleRecord> after = world().all_gather(mine);
+  const WrapRun run = one_orbit_with_random_wrap(scene, settings, all);
+  const std::vector<ParticleRecord>& after = run.after;
   ASSERT_EQ(after.size(), n);
   double mass = 0, worst_guide = 0, planar = 0, vertical = 0;
   std::size_t entered = 0;
@@ -184,9 +199,8 @@ TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersi
   planar /= static_cast<double>(entered);
   vertical /= static_cast<double>(entered);
   const double want_planar = 4e-8 + 4 * 1e-8, want_vertical = 2 * 2.25e-8;
-  std::vector<double> totals = {
-      static_cast<double>(sim.random_wrap()->totals().entries), sim.random_wrap()->totals().sum_ux2,
-      sim.random_wrap()->totals().sum_uy2, sim.random_wrap()->totals().sum_uz2};
+  std::vector<double> totals = {static_cast<double>(run.totals.entries), run.totals.sum_ux2,
+                                run.totals.sum_uy2, run.totals.sum_uz2};
   world().sum_in_place(totals);
   std::printf(
       "random wrap: %.0f re-entries (%zu particles re-entered); guiding centres kept to %.1e m; "
@@ -212,37 +226,18 @@ TEST(RandomWrap, KeepsParticlesMassAndGuidingCentresAndDrawsTheRequestedDispersi
 // Strips (patch.wrap_strip_min/max): only guiding centres with |x_g| in [25, 40) m wrap randomly;
 // the others wrap periodically and keep their circular orbits (no epicycle ever drawn).
 TEST(RandomWrap, OnlyGuidingCentresInsideTheStripsReEnterRandomly) {
-  config::Params params = config::Params::defaults();
-  params.set("patch.lx", 100.0);
-  params.set("patch.ly", 100.0);
-  params.set("run.dt", 20.0);
-  const Scene scene = Scene::from(params);
+  const Scene scene = wrap_scene();
   const double omega = scene.omega;
   RandomWrapSettings settings;
   settings.sigma_x = settings.sigma_y = settings.sigma_z = 2e-4;
   settings.strip_min = 25;
   settings.strip_max = 40;
   ParticleStore all;
-  for (int k = 0; k < 90; ++k) {
-    ParticleRecord r{};
-    r.id = static_cast<std::uint64_t>(k);
-    r.aggregate_id = -1;
-    r.mass = r.radius = 1;
-    r.position[0] = (k % 2 ? 1 : -1) * (1.0 + 0.5 * k);  // |x| from 1 to 45.5 m
-    r.position[1] = 50.0 * std::sin(k);
-    r.velocity[1] = -1.5 * omega * r.position[0];
-    r.momentum_y = r.velocity[1] + 2 * omega * r.position[0];
-    all.append(r);
-  }
-  Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  sim.set_random_wrap(std::make_unique<RandomWrap>(scene, settings));
-  sim.rebalance();
-  for (int s = 0; s < static_cast<int>(scene.orbital_period() / scene.dt); ++s) sim.advance();
-  std::vector<ParticleRecord> mine;
-  for (std::size_t i = 0; i < sim.particles().size(); ++i)
-    mine.push_back(sim.particles().record(i));
+  for (int k = 0; k < 90; ++k)  // |x| from 1 to 45.5 m
+    all.append(circular(static_cast<std::uint64_t>(k), 1, (k % 2 ? 1 : -1) * (1.0 + 0.5 * k),
+                        50.0 * std::sin(k), omega));
   int inside = 0, drawn_inside = 0, drawn_outside = 0;
-  for (const ParticleRecord& r : world().all_gather(mine)) {
+  for (const ParticleRecord& r : one_orbit_with_random_wrap(scene, settings, all).after) {
     const double guide = std::abs(2 * r.momentum_y / omega);
     const bool drawn = std::abs(r.velocity[0]) > 1e-9 || std::abs(r.velocity[2]) > 1e-9;
     // |x_g| >= 25 m crosses ly within an orbit ((3/2) Omega 25 m x 1 orbit = 236 m).

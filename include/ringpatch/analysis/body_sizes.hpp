@@ -23,6 +23,8 @@ struct BodySize {
 };
 
 BodySize size_of(const aggregate::RigidBody& body);
+// A lone sphere: a = b = c = its radius.
+BodySize size_of_sphere(double mass, double radius);
 
 // Every free particle and every aggregate of a snapshot (`bodies` assembled from its members).
 std::vector<BodySize> body_sizes(const ParticleStore& particles,

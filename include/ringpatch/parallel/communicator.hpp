@@ -70,6 +70,13 @@ class Communicator {
   std::vector<T> all_gather(const std::vector<T>& mine) const {
     return exchange(std::vector<std::vector<T>>(static_cast<std::size_t>(size_), mine));
   }
+  // Every rank's `mine`, concatenated in rank order, on the root only (empty elsewhere).
+  template <class T>
+  std::vector<T> gather_to_root(const std::vector<T>& mine) const {
+    std::vector<std::vector<T>> outgoing(static_cast<std::size_t>(size_));
+    outgoing[0] = mine;
+    return exchange(outgoing);
+  }
 
   // Opaque MPI_Comm, for parallel/ only.
   const void* native() const { return &handle_; }
