@@ -128,6 +128,48 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
   return groups;
 }
 
+bool stays_connected_without(const RigidBody& body, const std::vector<std::size_t>& leaving,
+                             double tolerance) {
+  const std::vector<Member>& members = body.members;
+  double largest = 0;
+  for (const Member& m : members) largest = std::max(largest, m.radius);
+  std::vector<bool> leaves(members.size(), false);
+  for (std::size_t k : leaving) leaves[k] = true;
+  auto touches = [&](const Member& a, const Member& b) {
+    const double reach = (a.radius + b.radius) * (1 + tolerance);
+    return (a.offset - b.offset).squaredNorm() < reach * reach;
+  };
+  // The neighbourhood: remaining members within three diameters of a leaving one's surface, where
+  // the detours around it run in a packed body; `ends` are the ones touching a leaving member.
+  const double around = 6 * largest * (1 + tolerance);
+  std::vector<std::size_t> near, ends;
+  for (std::size_t j = 0; j < members.size(); ++j) {
+    if (leaves[j]) continue;
+    bool is_near = false, is_end = false;
+    for (std::size_t k : leaving) {
+      const double reach = members[k].radius + around;
+      is_near = is_near || (members[j].offset - members[k].offset).squaredNorm() < reach * reach;
+      is_end = is_end || touches(members[j], members[k]);
+    }
+    if (is_near) near.push_back(j);
+    if (is_end) ends.push_back(near.size() - 1);  // an end is near: its index in `near`
+  }
+  if (ends.size() < 2) return true;  // a leaf (or an isolated member) disconnects nothing
+  // Breadth-first from one end through the neighbourhood; O(near^2) without an adjacency list.
+  std::vector<bool> reached(near.size(), false);
+  std::vector<std::size_t> queue{ends[0]};
+  reached[ends[0]] = true;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Member& from = members[near[queue[head]]];
+    for (std::size_t u = 0; u < near.size(); ++u)
+      if (!reached[u] && touches(from, members[near[u]])) {
+        reached[u] = true;
+        queue.push_back(u);
+      }
+  }
+  return std::all_of(ends.begin(), ends.end(), [&](std::size_t u) { return reached[u]; });
+}
+
 collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance) {
   collide::OverlapStats out;
   for_each_close_pair(body, 1 - tolerance, [&](std::size_t j, std::size_t k) {
@@ -153,23 +195,11 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
     out.freed.insert(out.freed.end(), rest.begin(), rest.end());
     return out;
   }
-  // A member touching at most one other is a leaf of the contact graph: no path between two
-  // others runs through it, so without it the rest stays one body (bodies are connected: built
-  // by merges at contact and split into connected parts). The common case costs one pass.
-  auto touches = [&](std::size_t j, std::size_t k) {
-    const double reach =
-        (body.members[j].radius + body.members[k].radius) * (1 + touching_tolerance);
-    return (body.members[j].offset - body.members[k].offset).squaredNorm() < reach * reach;
-  };
-  bool leaves_only = true;
-  for (std::size_t k : leaving) {
-    int neighbours = 0;
-    for (std::size_t j = 0; j < body.members.size() && neighbours < 2; ++j)
-      if (j != k && touches(j, k)) ++neighbours;
-    leaves_only = leaves_only && neighbours < 2;
-  }
+  // Most liberations leave the rest in one piece, and a look at the members around the leaving
+  // ones shows it; otherwise the rest is split into its touching groups (bodies are connected:
+  // built by merges at contact and split into connected parts).
   std::vector<std::vector<std::size_t>> groups;
-  if (leaves_only) {
+  if (stays_connected_without(body, leaving)) {
     groups.emplace_back(rest.size());
     std::iota(groups[0].begin(), groups[0].end(), 0);
   } else {

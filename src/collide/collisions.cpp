@@ -112,6 +112,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   }
   const ParticleStore& drifting = replicated ? everyone : p;
   const parallel::Communicator& search = replicated ? self_ : comm_;
+  settings_.keep_histories = comm_.size() > 1 && !replicated;  // read by histories_agree only
   double margin = search_margin_;
   KnownSet known;
   DriftBodies bodies;

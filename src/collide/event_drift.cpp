@@ -248,6 +248,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
 }
 
 void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind) {
+  if (!settings_->keep_histories) return;
   const Mover& mover = (*movers_)[m];
   const std::int64_t previous = last_record_[m];
   std::uint64_t h = previous >= 0 ? records_[static_cast<std::size_t>(previous)].hash : mover.id;
@@ -389,6 +390,8 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
       appearance_list_[fill[appearances_[k].mover]++] = static_cast<std::uint32_t>(k);
   }
   versions_.assign(n, 0);
+  touch_stamp_.assign(n, 0);
+  touch_epoch_ = 0;
   last_record_.assign(n, -1);
   records_.clear();
   events_.clear();
@@ -652,8 +655,15 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
     }
   }
   // Bookkeeping of every mover whose path changed: P_y (eq. (2.2)), envelope, history, events.
-  std::sort(touched.begin(), touched.end());
-  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  // Each mover once (a stamp per mover, in the order first touched: no sort of a body's members).
+  ++touch_epoch_;
+  std::size_t kept = 0;
+  for (std::uint32_t k : touched)
+    if (touch_stamp_[k] != touch_epoch_) {
+      touch_stamp_[k] = touch_epoch_;
+      touched[kept++] = k;
+    }
+  touched.resize(kept);
   // The bodies whose COM velocity may have changed are those of the touched members: O(members).
   std::vector<std::int32_t> changed_bodies;
   for (std::uint32_t k : touched)

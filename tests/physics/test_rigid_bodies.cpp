@@ -386,7 +386,7 @@ TEST(RigidBody, SplitsEqualTheBruteForceComponentsOfARandomCluster) {
       if (touch(j, k, 1 + touching_tolerance)) brute.emplace_back(j, k);
   std::sort(swept.begin(), swept.end());
   EXPECT_EQ(swept, brute);
-  int leaves = 0, splits = 0;
+  int leaves = 0, splits = 0, shown_locally = 0;
   for (std::size_t gone = 0; gone < n; ++gone) {
     std::vector<std::size_t> parent(n);
     std::iota(parent.begin(), parent.end(), 0);
@@ -402,6 +402,11 @@ TEST(RigidBody, SplitsEqualTheBruteForceComponentsOfARandomCluster) {
     std::vector<std::vector<std::uint64_t>> expected, found;
     for (auto& [r, ids] : groups)
       if (ids.size() > 1) expected.push_back(ids);
+    // The local look may only ever say "whole" when the rest is whole.
+    if (stays_connected_without(cluster, {gone})) {
+      ++shown_locally;
+      EXPECT_EQ(groups.size(), 1u) << "member " << gone << " leaving";
+    }
     std::int64_t next_id = 1;
     const Breakup parts = break_up(cluster, {gone}, 0.0, next_id);
     for (const RigidBody& part : parts.parts) {
@@ -421,10 +426,41 @@ TEST(RigidBody, SplitsEqualTheBruteForceComponentsOfARandomCluster) {
         }() + 1);
     (groups.size() == 1 ? leaves : splits) += 1;
   }
-  std::printf("random cluster of %zu: %d members leave it whole, %d split it; all as brute force\n",
-              n, leaves, splits);
+  std::printf(
+      "random cluster of %zu: %d members leave it whole (%d seen so from their neighbourhood), %d "
+      "split it; all as brute force\n",
+      n, leaves, shown_locally, splits);
   EXPECT_GT(splits, 0);
   EXPECT_GT(leaves, 0);
+  EXPECT_GT(shown_locally, 0);
+}
+
+TEST(RigidBody, ALongLoopStaysWholeWhenOneMemberLeavesThoughTheDetourIsFarAway) {
+  // 60 spheres of 1 m in a circle of 19 m radius: without one the rest is a chain, connected
+  // only the long way round, beyond the neighbourhood the local look examines. The split must
+  // then be found by the whole-body search: one body of 59 and no one freed but the leaving one.
+  std::vector<MemberState> loop;
+  const std::size_t n = 60;
+  const double ring = 1.0 / std::sin(std::acos(-1.0) / static_cast<double>(n));
+  for (std::size_t k = 0; k < n; ++k) {
+    const double phi = 2 * std::acos(-1.0) * static_cast<double>(k) / static_cast<double>(n);
+    loop.push_back(sphere_at(k, {ring * std::cos(phi), ring * std::sin(phi), 0}));
+  }
+  const RigidBody body = assemble(loop, 0.0, 0);
+  EXPECT_FALSE(stays_connected_without(body, {7}));
+  std::int64_t next_id = 1;
+  const Breakup parts = break_up(body, {7}, 0.0, next_id);
+  ASSERT_EQ(parts.parts.size(), 1u);
+  EXPECT_EQ(parts.parts[0].members.size(), n - 1);
+  EXPECT_EQ(parts.freed.size(), 1u);
+  // Two leaving members cut it in two chains of 29.
+  const Breakup halves = break_up(body, {0, 30}, 0.0, next_id);
+  ASSERT_EQ(halves.parts.size(), 2u);
+  EXPECT_EQ(halves.parts[0].members.size() + halves.parts[1].members.size(), n - 2);
+  EXPECT_EQ(halves.freed.size(), 2u);
+  std::printf("loop of %zu: one leaving keeps %zu members whole, two leaving give %zu + %zu\n", n,
+              parts.parts[0].members.size(), halves.parts[0].members.size(),
+              halves.parts[1].members.size());
 }
 
 }  // namespace

@@ -95,6 +95,13 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
 void for_each_close_pair(const RigidBody& body, double reach_factor,
                          const std::function<void(std::size_t, std::size_t)>& f);
 
+// Whether the body, which is connected, stays connected without the members `leaving`: shown
+// when every remaining member touching a leaving one reaches the others through remaining
+// members near the leaving ones (then any path through a leaving member has a detour). O(members)
+// plus the few hundred members around them; false means only "not shown here" (split it).
+bool stays_connected_without(const RigidBody& body, const std::vector<std::size_t>& leaving,
+                             double tolerance = touching_tolerance);
+
 // Members of one body that overlap (frozen overlaps, Perrine (2011) §2.3.6: they cannot be
 // corrected while the bond holds), deeper than `tolerance` of R_j + R_k.
 collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance);

@@ -64,6 +64,9 @@ struct DriftSettings {
   // Rigid aggregates (nullptr: none, and the drift is exactly the hard-sphere one). The engine
   // moves and changes them in place; members' movers must carry body, member and box.
   DriftBodies* bodies = nullptr;
+  // Keep each mover's event history (history_hash): only ranks that verify each other's share of
+  // the drift read it, and it costs a hash per touched mover per event (every member of a body).
+  bool keep_histories = true;
 };
 
 class EventDrift {
@@ -219,6 +222,8 @@ class EventDrift {
   std::vector<Capsule> listed_;
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
+  std::vector<std::uint32_t> touch_stamp_;  // resolve_with_bodies' once-per-event mark
+  std::uint32_t touch_epoch_ = 0;
   std::vector<Record> records_;
   std::vector<std::int64_t> last_record_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> event_movers_;
