@@ -76,6 +76,8 @@ add_test(NAME validation_suite_small COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/
 set_tests_properties(validation_suite_small PROPERTIES LABELS "validation" TIMEOUT 10800)
 add_test(NAME validation_keeler_gap COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/keeler_gap.sh)
 set_tests_properties(validation_keeler_gap PROPERTIES LABELS "validation" TIMEOUT 3600)
+add_test(NAME validation_heating COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/heating.sh)
+set_tests_properties(validation_heating PROPERTIES LABELS "validation" TIMEOUT 3600)
 add_test(NAME validation_atlas COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/atlas/run_atlas.sh)
 set_tests_properties(validation_atlas PROPERTIES LABELS "validation" TIMEOUT 10800)
 add_test(NAME validation_cost_vs_size COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/bench/cost_vs_size.sh)

@@ -22,7 +22,8 @@
 # time (default 2, one core each: every row is measured under the same load). Resumable: finished
 # rows are kept in $OUT/rows_span$SPAN. Environment: OUT (out/atlas), SCALE, EQUIL_ORBITS, SPAN, JOBS,
 # PYTHON (.venv/bin/python, made by scripts/setup.sh), FIGURES (docs/figures), TRADEOFFS
-# (docs/tradeoffs.md).
+# (docs/tradeoffs.md); STATE_ONLY=1 makes (or finds) the state, prints its path and stops (other
+# scripts continue from the same state: scripts/validation/heating.sh).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -57,6 +58,10 @@ if [ ! -f "$state" ] || [ "$(cat "$out/equilibrated.key" 2> /dev/null)" != "$key
   cp "$last" "$state.tmp" && mv "$state.tmp" "$state"
   echo "$key" > "$out/equilibrated.key"
   echo "state made in $(($(date +%s) - t0)) s: $state"
+fi
+if [ "${STATE_ONLY:-0}" = 1 ]; then
+  echo "$state"
+  exit 0
 fi
 start_time=$(h5dump -a /Header/Time "$state" | sed -n 's/ *(0): //p')
 

@@ -392,6 +392,11 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   versions_.assign(n, 0);
   touch_stamp_.assign(n, 0);
   touch_epoch_ = 0;
+  mover_of_id_.clear();
+  if (bodies_) {
+    for (std::uint32_t m = 0; m < n; ++m) mover_of_id_.emplace_back(movers[m].id, m);
+    std::sort(mover_of_id_.begin(), mover_of_id_.end());
+  }
   last_record_.assign(n, -1);
   records_.clear();
   events_.clear();
@@ -458,18 +463,13 @@ EventDrift::Motion EventDrift::motion_at(const Mover& m, double t) const {
   return {m.position + m.velocity * tau + 0.5 * tau * tau * q, m.velocity + tau * q, q};
 }
 
-Vec3 EventDrift::image_at(int ix, int iy, double t) const {
-  const ImageGeometry& g = settings_->images;
-  return g.offset(ix, iy) + g.velocity_shift(ix) * t;
-}
-
-void EventDrift::sync_members(std::uint32_t b) {
+void EventDrift::sync_members(std::uint32_t b, bool positions) {
   const DriftBody& d = bodies_->bodies[b];
   const Vec3 w = d.body.patch_spin(bodies_->frame_rate), spin = d.body.space_spin();
   for (std::size_t k = 0; k < d.movers.size(); ++k) {
     Mover& m = (*movers_)[d.movers[k]];
     const Vec3 arm = d.body.arm(k);
-    m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
+    if (positions) m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
     m.velocity = d.body.velocity + w.cross(arm) - settings_->images.velocity_shift(m.box_x);
     m.spin = spin;
     m.since = d.since;
@@ -647,7 +647,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
         aggregate::RigidBody& body = bodies.bodies[b].body;
         body.velocity += dv;
         body.spin = body.orientation.transpose() * (body.space_spin() + dspin);
-        sync_members(b);
+        sync_members(b, false);  // moved to t above: only the velocities change
         add(bodies.bodies[b].movers);
       };
       apply(p, j.dv1, j.dspin1);
@@ -793,11 +793,9 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
       aggregate::break_up(old.body, {static_cast<std::size_t>(movers[mover].member)},
                           bodies.frame_rate, bodies.next_id);
   // Mover of each member id (the members' movers keep their positions: synced at t).
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> mover_of;
-  for (std::uint32_t m : old.movers) mover_of.emplace_back(movers[m].id, m);
-  std::sort(mover_of.begin(), mover_of.end());
   auto find = [&](std::uint64_t id) {
-    return std::lower_bound(mover_of.begin(), mover_of.end(), std::make_pair(id, 0u))->second;
+    return std::lower_bound(mover_of_id_.begin(), mover_of_id_.end(), std::make_pair(id, 0u))
+        ->second;
   };
   // Pairs across the split were never partners: every freed member and every part but the
   // largest (the one that keeps the old id) is searched afresh; the largest part's pairs with

@@ -92,6 +92,20 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
     refuse_coincident_particles(comm, s.particles, scene, s.time,
                                 params.origin("initial.file") + ": initial.file " + path);
     s.origin = "file " + path;
+    if (!params.boolean("aggregates.enabled")) {
+      // Without the aggregate module nothing holds the bonds: the members go free, and the
+      // snapshots say so (no AggregateIDs pointing at bodies that are not there).
+      std::uint64_t bonded = 0;
+      for (std::int64_t& id : s.particles.aggregate_id) {
+        bonded += id >= 0 ? 1 : 0;
+        id = -1;
+      }
+      bonded = comm.sum(bonded);
+      if (bonded > 0)
+        s.origin += " (aggregates.enabled = false: its " + std::to_string(bonded) +
+                    " bonded particles start free)";
+      s.aggregates = {};
+    }
     return s;
   }
   const RandomRingSpec spec = RandomRingSpec::from(params);

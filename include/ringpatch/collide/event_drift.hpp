@@ -183,8 +183,12 @@ class EventDrift {
   void resolve(const Pending& e);
   // Rigid aggregates (drift_bodies.hpp).
   static bool same_image_of_body(const Mover& a, const Mover& b, int ix, int iy);
-  Vec3 image_at(int ix, int iy, double t) const;
-  void sync_members(std::uint32_t body);
+  Vec3 image_at(int ix, int iy, double t) const {
+    return settings_->images.offset(ix, iy) + settings_->images.velocity_shift(ix) * t;
+  }
+  // Members' movers from their body's state (positions at the body's time unless only the
+  // velocities changed).
+  void sync_members(std::uint32_t body, bool positions = true);
   void move_to(std::uint32_t mover, double t);
   double exact_gap(const Pending& e, double t) const;
   void resolve_with_bodies(const Pending& e);
@@ -222,6 +226,7 @@ class EventDrift {
   std::vector<Capsule> listed_;
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> mover_of_id_;  // sorted (with bodies)
   std::vector<std::uint32_t> touch_stamp_;  // resolve_with_bodies' once-per-event mark
   std::uint32_t touch_epoch_ = 0;
   std::vector<Record> records_;

@@ -2,7 +2,8 @@
 
 Owns only the public names; each concept lives in its own module:
 snapshot (one file), series (a run directory), collisions (the collision log), colours,
-plot (face-on view), population (aggregate census per snapshot), units (characteristic scales), plots (suite figures),
+plot (face-on view), population (aggregate census per snapshot), stirring (bodies' dispersion against
+the largest one's escape speed), units (characteristic scales), plots (suite figures),
 __main__ (the `python -m ringpatch` command line).
 """
 from .collisions import collision_log
@@ -11,10 +12,11 @@ from .plot import draw_face_on, plot_face_on
 from .population import census, plot_population, population_series
 from .series import last_snapshot, series, snapshot_paths
 from .snapshot import Snapshot, load, read_header
+from .stirring import stirring
 from . import plots, units
 
 __all__ = [
     "FREE_COLOUR", "Snapshot", "aggregate_colours", "census", "collision_log", "draw_face_on", "last_snapshot",
     "load", "particle_colours", "plot_face_on", "plot_population", "population_series", "read_header", "series",
-    "plots", "snapshot_paths", "units",
+    "plots", "snapshot_paths", "stirring", "units",
 ]

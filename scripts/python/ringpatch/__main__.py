@@ -1,4 +1,4 @@
-"""Command line for shell scripts: `python -m ringpatch face-on|summary|population|figures ...`.
+"""Command line for shell scripts: `python -m ringpatch face-on|summary|population|stirring|figures ...`.
 
 Owns argument parsing and exit codes only; the work is done by the library.
 Exit codes follow the ringpatch executable (DESIGN.md, sysexits): 0 done,
@@ -18,6 +18,7 @@ from .plots import plot_distributions, plot_time_series, plot_wakes
 from .population import plot_population, population_series
 from .series import snapshot_paths
 from .snapshot import GADGET_TYPE, load, orbits, read_header
+from .stirring import stirring
 
 EX_USAGE, EX_NOINPUT, EX_IOERR = 64, 66, 74
 
@@ -101,6 +102,22 @@ def _figures(args: argparse.Namespace) -> int:
     return 0
 
 
+def _stirring(args: argparse.Namespace) -> int:
+    print("# orbits bonded_% sigma_x_mm/s bodies_sigma_x_mm/s internal_rms_x_mm/s largest_members "
+          "largest_radius_m largest_v_esc_mm/s sigma_x/v_esc")
+    for path in args.snapshots:
+        try:
+            r = stirring(load(path))
+        except (OSError, ValueError, KeyError) as error:
+            print(f"ringpatch stirring: {path}: {error}", file=sys.stderr)
+            return EX_NOINPUT
+        print(f"{r['orbits']:8.4f} {r['bonded_percent']:7.2f} {1e3 * r['sigma_x']:8.3f} "
+              f"{1e3 * r['bodies_sigma_x']:8.3f} {1e3 * r['internal_rms_x']:8.3f} "
+              f"{r['largest_members']:7d} {r['largest_radius']:8.2f} "
+              f"{1e3 * r['largest_escape_speed']:8.3f} {r['sigma_x_over_escape']:7.3f}")
+    return 0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = _Parser(prog="python -m ringpatch", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -118,6 +135,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     population.add_argument("run_dir")
     population.add_argument("--png", help="also plot them against time")
     population.set_defaults(run=_population)
+    stir = commands.add_parser(
+        "stirring", help="dispersion of particles and of bodies against the largest body's v_esc")
+    stir.add_argument("snapshots", nargs="+", help="snapshot_NNNNN.h5 files")
+    stir.set_defaults(run=_stirring)
     figures = commands.add_parser(
         "figures", help="size/density distributions, time series (and wakes) of an analysed run")
     figures.add_argument("analysis", help="the .h5 twin of `ringpatch analyze --out T.csv`")

@@ -54,3 +54,20 @@ def test_population_plot(tmp_path, run_ringpatch):
     run_ringpatch(["run", "p.toml", "--output", "out"], cwd=tmp_path)
     ringpatch.plot_population(tmp_path / "out", tmp_path / "pop.png")
     assert (tmp_path / "pop.png").stat().st_size > 1000
+
+
+def test_a_state_with_aggregates_read_without_the_module_starts_with_every_particle_free(
+        tmp_path, run_ringpatch):
+    (tmp_path / "p.toml").write_text(TOML)
+    run_ringpatch(["run", "p.toml", "--output", "out"], cwd=tmp_path)
+    state = ringpatch.last_snapshot(tmp_path / "out")
+    bonded = int(np.sum(state.aggregate_ids >= 0))
+    assert bonded > 0
+    done = run_ringpatch(["run", "p.toml", "--output", "free", "--set", "initial.source=file",
+                          "--set", f"initial.file={state.path}", "--set", "aggregates.enabled=false",
+                          "--set", f"run.t_end={state.time + 50.0}"], cwd=tmp_path)
+    assert f"aggregates.enabled = false: its {bonded} bonded particles start free" in done.stdout
+    for _, path in ringpatch.snapshot_paths(tmp_path / "free"):
+        s = ringpatch.load(path)
+        assert np.all(s.aggregate_ids == -1), path
+        assert len(s.aggregates.get("AggregateIDs", [])) == 0, path

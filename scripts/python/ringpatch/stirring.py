@@ -1,0 +1,76 @@
+"""Who heats a ring with aggregates: the dispersion of the bodies against the largest one's escape speed.
+
+Owns the per-snapshot measures behind the reading "the large aggregates stir the rest" (Perrine
+2011 §4.8: the scale height grows with R_max beyond ~20 m; Safronov 1972: the largest bodies stir
+the others to a fraction of their escape speed):
+- the velocity dispersion relative to the shear over particles, as `ringpatch analyze` gives it;
+- over bodies: free particles and aggregate centres of mass (/Aggregates), mass-weighted — if an
+  aggregate's own rotation were read as heat, this would be the smaller;
+- the members' rms velocity about their body's centre of mass, over all the mass;
+- the largest aggregate (most massive): members, the radius of the uniform sphere of its mass and
+  mean moment of inertia, its escape speed, and sigma_x over that speed.
+Velocities relative to the shear, u = v + (3/2) Omega x y-hat, do not change across the radial
+boundary (x and v_y shift together), so neither bodies nor members need unwrapping.
+"""
+from __future__ import annotations
+
+from typing import Dict
+
+import numpy as np
+
+from .snapshot import Snapshot
+from .units import GRAVITATIONAL_CONSTANT
+
+
+def _shear_relative(positions: np.ndarray, velocities: np.ndarray, omega: float) -> np.ndarray:
+    u = np.array(velocities, dtype=float, copy=True)
+    u[:, 1] += 1.5 * omega * positions[:, 0]
+    return u
+
+
+def _dispersion(u: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    mean = np.average(u, axis=0, weights=weights)
+    return np.sqrt(np.average((u - mean) ** 2, axis=0, weights=weights))
+
+
+def stirring(snapshot: Snapshot) -> Dict[str, float]:
+    """The measures above for one snapshot (SI units); NaN where there is no aggregate."""
+    s = snapshot
+    u = _shear_relative(s.coordinates, s.velocities, s.omega)
+    free = s.is_free
+    out: Dict[str, float] = {"time": s.time, "orbits": s.orbits,
+                             "bonded_percent": 100.0 * float(np.mean(~free)) if s.n else 0.0}
+    for axis, value in zip("xyz", _dispersion(u, np.ones(s.n))):
+        out[f"sigma_{axis}"] = float(value)
+    table = s.aggregates
+    ids = np.asarray(table.get("AggregateIDs", np.zeros(0, dtype=np.int64)))
+    body_mass = np.asarray(table.get("Mass", np.zeros(0)))
+    body_u = (_shear_relative(table["CentreOfMass"], table["Velocity"], s.omega)
+              if ids.size else np.zeros((0, 3)))
+    bodies_u = np.vstack([u[free], body_u])
+    bodies_m = np.concatenate([s.masses[free], body_mass])
+    for axis, value in zip("xyz", _dispersion(bodies_u, bodies_m)):
+        out[f"bodies_sigma_{axis}"] = float(value)
+    # Members about their centre of mass: each member's u less its body's.
+    row_of = {int(i): k for k, i in enumerate(ids)}
+    internal = np.zeros(3)
+    for k in np.flatnonzero(~free):
+        row = row_of.get(int(s.aggregate_ids[k]))
+        if row is None:
+            raise ValueError(f"{s.path}: particle {int(s.ids[k])} belongs to aggregate "
+                             f"{int(s.aggregate_ids[k])}, which /Aggregates does not list")
+        internal += s.masses[k] * (u[k] - body_u[row]) ** 2
+    total = float(np.sum(s.masses))
+    for axis, value in zip("xyz", np.sqrt(internal / total) if total > 0 else np.zeros(3)):
+        out[f"internal_rms_{axis}"] = float(value)
+    out.update(largest_members=0, largest_radius=np.nan, largest_escape_speed=np.nan,
+               sigma_x_over_escape=np.nan)
+    if ids.size:
+        k = int(np.argmax(body_mass))
+        mass = float(body_mass[k])
+        # A uniform sphere has each principal moment (2/5) M R^2.
+        radius = float(np.sqrt(5.0 * np.sum(table["PrincipalMoments"][k]) / (6.0 * mass)))
+        escape = float(np.sqrt(2.0 * GRAVITATIONAL_CONSTANT * mass / radius))
+        out.update(largest_members=int(table["NumMembers"][k]), largest_radius=radius,
+                   largest_escape_speed=escape, sigma_x_over_escape=out["sigma_x"] / escape)
+    return out
