@@ -128,6 +128,10 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
   return groups;
 }
 
+namespace {
+constexpr std::size_t max_neighbourhood = 1024;  // members; ~170 around a leaving 1 m sphere
+}  // namespace
+
 bool stays_connected_without(const RigidBody& body, const std::vector<std::size_t>& leaving,
                              double tolerance) {
   const std::vector<Member>& members = body.members;
@@ -155,6 +159,9 @@ bool stays_connected_without(const RigidBody& body, const std::vector<std::size_
     if (is_end) ends.push_back(near.size() - 1);  // an end is near: its index in `near`
   }
   if (ends.size() < 2) return true;  // a leaf (or an isolated member) disconnects nothing
+  // The look is quadratic in the neighbourhood: with a member much larger than the leaving one
+  // (a moonlet in the body) it may hold the whole body, and the split's O(n log n) is cheaper.
+  if (near.size() > max_neighbourhood) return false;
   // Breadth-first from one end through the neighbourhood; O(near^2) without an adjacency list.
   std::vector<bool> reached(near.size(), false);
   std::vector<std::size_t> queue{ends[0]};
