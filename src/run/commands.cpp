@@ -457,6 +457,17 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
     out.snapshot(sim);  // snapshot_00000: the initial state
   } else {
     out.progress = *initial.progress;
+    // A cadence changed at the restart (--set output.checkpoint_every=...) holds from now on, not
+    // from the stored schedule's next due time; an unchanged one keeps that schedule (it is due
+    // within one interval anyway).
+    auto resumed = [&](double stored, const std::string& key) {
+      const double every = params.real(key);
+      return every > 0 ? std::min(stored, sim.time() + every) : never;
+    };
+    out.progress.next_snapshot_time =
+        resumed(out.progress.next_snapshot_time, "output.snapshot_every");
+    out.progress.next_checkpoint_time =
+        resumed(out.progress.next_checkpoint_time, "output.checkpoint_every");
   }
 
   StopMonitor monitor(dir, params.real("run.max_wall_seconds"));
