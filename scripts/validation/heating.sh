@@ -56,7 +56,9 @@ for c in "${cases[@]}"; do
   continue_case "$c" &
   pids+=($!)
 done
-for p in "${pids[@]}"; do wait "$p"; done
+failed=0
+for p in "${pids[@]}"; do wait "$p" || failed=1; done
+[ "$failed" = 0 ] || exit 1
 "$python" - "$out" "${cases[@]}" << 'PY'
 import csv
 import sys
@@ -67,9 +69,9 @@ from ringpatch import load, stirring
 from ringpatch.series import snapshot_paths
 
 out = Path(sys.argv[1])
-print("| case | dE/E per orbit | sigma_x start -> end (mm/s) | bodies' sigma_x end | members about COM, x | "
+print("| case | dE/E per orbit | sigma_x start -> end (mm/s) | end, mass-weighted = bodies (+) members about COM | "
       "largest body: members, R (m), v_esc (mm/s) | sigma_x / v_esc |")
-print("|---|---|---|---|---|---|---|")
+print("|---|---|---|---|---|---|")
 for case in sys.argv[2:]:
     name = case.split("|")[0]
     with open(out / name / "analysis.csv", newline="") as f:
@@ -78,7 +80,7 @@ for case in sys.argv[2:]:
     paths = [p for _, p in snapshot_paths(out / name / "run")]
     first, last = stirring(load(paths[0])), stirring(load(paths[-1]))
     print(f"| {name} | {atlas_report.energy_trend(later):+.2f} | {1e3 * first['sigma_x']:.2f} -> "
-          f"{1e3 * last['sigma_x']:.2f} | {1e3 * last['bodies_sigma_x']:.2f} | "
+          f"{1e3 * last['sigma_x']:.2f} | {1e3 * last['sigma_mass_x']:.2f} = {1e3 * last['bodies_sigma_x']:.2f} (+) "
           f"{1e3 * last['internal_rms_x']:.2f} | {last['largest_members']}, {last['largest_radius']:.1f}, "
           f"{1e3 * last['largest_escape_speed']:.2f} | {last['sigma_x_over_escape']:.2f} |")
 PY

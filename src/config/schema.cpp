@@ -214,10 +214,10 @@ std::vector<ParamSpec> build_schema() {
       // [output]
       text("output", "dir", "out", "Output directory (the command line's --output overrides it)."),
       real("output", "snapshot_every", 0.0, "s", 0, inf, open,
-           "Interval between snapshots (0: only the initial and the final state); changed at a "
+           "Interval between snapshots (0: only the initial and the final state); shortened at a "
            "restart, it holds from the restart on."),
       real("output", "checkpoint_every", 0.0, "s", 0, inf, open,
-           "Interval between checkpoints (0: only at the end and when stopped); changed at a "
+           "Interval between checkpoints (0: only at the end and when stopped); shortened at a "
            "restart, it holds from the restart on."),
       integer("output", "log_every", 100, 1, 9.2e18, "steps",
               "Rank 0 prints a progress line every this many steps."),

@@ -457,12 +457,14 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
     out.snapshot(sim);  // snapshot_00000: the initial state
   } else {
     out.progress = *initial.progress;
-    // A cadence changed at the restart (--set output.checkpoint_every=...) holds from now on, not
-    // from the stored schedule's next due time; an unchanged one keeps that schedule (it is due
-    // within one interval anyway).
+    // A cadence shortened (or switched on) at the restart, --set output.checkpoint_every=...,
+    // holds from now on instead of waiting for the stored schedule's next due time. An unchanged
+    // one keeps the stored schedule to the bit (its next due time is within one interval, up to
+    // the due test's tolerance), so outputs fall on the same steps as without the restart.
     auto resumed = [&](double stored, const std::string& key) {
       const double every = params.real(key);
-      return every > 0 ? std::min(stored, sim.time() + every) : never;
+      if (!(every > 0)) return never;
+      return stored > sim.time() + every + 0.5 * scene.dt ? sim.time() + every : stored;
     };
     out.progress.next_snapshot_time =
         resumed(out.progress.next_snapshot_time, "output.snapshot_every");

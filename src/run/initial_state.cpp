@@ -48,6 +48,23 @@ void refuse_coincident_particles(const parallel::Communicator& comm, const Parti
   });
 }
 
+// Without the aggregate module nothing holds the bonds: a state's members go free, and the
+// snapshots say so (no AggregateIDs pointing at bodies that are not there).
+void dissolve_without_module(const parallel::Communicator& comm, const config::Params& params,
+                             InitialState& s) {
+  if (params.boolean("aggregates.enabled")) return;
+  std::uint64_t bonded = 0;
+  for (std::int64_t& id : s.particles.aggregate_id) {
+    bonded += id >= 0 ? 1 : 0;
+    id = -1;
+  }
+  bonded = comm.sum(bonded);
+  if (bonded > 0)
+    s.origin += " (aggregates.enabled = false: its " + std::to_string(bonded) +
+                " bonded particles start free)";
+  s.aggregates = {};
+}
+
 }  // namespace
 
 InitialState make_initial_state(const parallel::Communicator& comm, const config::Params& params,
@@ -66,6 +83,7 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
     s.progress = f.progress;
     s.aggregates = std::move(f.aggregates);
     s.origin = "checkpoint " + checkpoint + " (step " + std::to_string(s.step) + ")";
+    dissolve_without_module(comm, params, s);
     return s;
   }
   if (params.text("initial.source") == "file") {
@@ -92,20 +110,7 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
     refuse_coincident_particles(comm, s.particles, scene, s.time,
                                 params.origin("initial.file") + ": initial.file " + path);
     s.origin = "file " + path;
-    if (!params.boolean("aggregates.enabled")) {
-      // Without the aggregate module nothing holds the bonds: the members go free, and the
-      // snapshots say so (no AggregateIDs pointing at bodies that are not there).
-      std::uint64_t bonded = 0;
-      for (std::int64_t& id : s.particles.aggregate_id) {
-        bonded += id >= 0 ? 1 : 0;
-        id = -1;
-      }
-      bonded = comm.sum(bonded);
-      if (bonded > 0)
-        s.origin += " (aggregates.enabled = false: its " + std::to_string(bonded) +
-                    " bonded particles start free)";
-      s.aggregates = {};
-    }
+    dissolve_without_module(comm, params, s);
     return s;
   }
   const RandomRingSpec spec = RandomRingSpec::from(params);

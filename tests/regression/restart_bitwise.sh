@@ -40,7 +40,7 @@ rp 1 run "$tiny" --set "$full" --output "$dir" --restart "$dir/checkpoint_00000.
   fail "restart from an explicit checkpoint"
 same_particles "$reference" "$(ls "$dir"/snapshot_*.h5 | sort | tail -1)" "restart from an explicit path"
 
-# A cadence changed at the restart holds from the restart on: a first half that would checkpoint
+# A cadence shortened at the restart holds from the restart on: a first half that would checkpoint
 # only after 1e9 s, continued with a checkpoint every 1000 s (10 steps) over n steps.
 dir="$work/cadence"
 rp 1 run "$tiny" --set "$half" --set output.checkpoint_every=1e9 --output "$dir" > /dev/null 2>&1 ||
@@ -50,8 +50,8 @@ rp 1 run "$tiny" --set "$full" --set output.checkpoint_every=1000.0 --output "$d
   > /dev/null 2>&1 || fail "cadence: restart"
 new=$(($(ls "$dir"/checkpoint_*.h5 | wc -l) - before))
 if [ "$new" -ge $((n / 10)) ]; then
-  pass "checkpoint_every changed at the restart: $new checkpoints in the $n steps after it"
+  pass "checkpoint_every shortened at the restart: $new checkpoints in the $n steps after it"
 else
-  fail "checkpoint_every changed at the restart: $new checkpoints in the $n steps after it, expected $((n / 10))"
+  fail "checkpoint_every shortened at the restart: $new checkpoints in the $n steps after it, expected $((n / 10))"
 fi
 finish

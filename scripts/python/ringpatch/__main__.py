@@ -103,8 +103,8 @@ def _figures(args: argparse.Namespace) -> int:
 
 
 def _stirring(args: argparse.Namespace) -> int:
-    print("# orbits bonded_% sigma_x_mm/s bodies_sigma_x_mm/s internal_rms_x_mm/s largest_members "
-          "largest_radius_m largest_v_esc_mm/s sigma_x/v_esc")
+    print("# orbits bonded_% sigma_x_mm/s mass_weighted_mm/s bodies_sigma_x_mm/s internal_rms_x_mm/s "
+          "largest_members largest_radius_m largest_v_esc_mm/s sigma_x/v_esc")
     for path in args.snapshots:
         try:
             r = stirring(load(path))
@@ -112,6 +112,7 @@ def _stirring(args: argparse.Namespace) -> int:
             print(f"ringpatch stirring: {path}: {error}", file=sys.stderr)
             return EX_NOINPUT
         print(f"{r['orbits']:8.4f} {r['bonded_percent']:7.2f} {1e3 * r['sigma_x']:8.3f} "
+              f"{1e3 * r['sigma_mass_x']:8.3f} "
               f"{1e3 * r['bodies_sigma_x']:8.3f} {1e3 * r['internal_rms_x']:8.3f} "
               f"{r['largest_members']:7d} {r['largest_radius']:8.2f} "
               f"{1e3 * r['largest_escape_speed']:8.3f} {r['sigma_x_over_escape']:7.3f}")

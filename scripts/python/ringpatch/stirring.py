@@ -3,10 +3,13 @@
 Owns the per-snapshot measures behind the reading "the large aggregates stir the rest" (Perrine
 2011 §4.8: the scale height grows with R_max beyond ~20 m; Safronov 1972: the largest bodies stir
 the others to a fraction of their escape speed):
-- the velocity dispersion relative to the shear over particles, as `ringpatch analyze` gives it;
-- over bodies: free particles and aggregate centres of mass (/Aggregates), mass-weighted — if an
-  aggregate's own rotation were read as heat, this would be the smaller;
-- the members' rms velocity about their body's centre of mass, over all the mass;
+- the velocity dispersion relative to the shear over particles, as `ringpatch analyze` gives it
+  (every particle alike), and mass-weighted;
+- over bodies: free particles and aggregate centres of mass (/Aggregates), mass-weighted;
+- the members' rms velocity about their body's centre of mass, over all the mass. The three
+  mass-weighted ones add up: sigma_mass^2 = bodies_sigma^2 + internal_rms^2 (a centre of mass
+  moves at its members' mass-weighted mean), so the internal part is the aggregates' own
+  rotation read as dispersion;
 - the largest aggregate (most massive): members, the radius of the uniform sphere of its mass and
   mean moment of inertia, its escape speed, and sigma_x over that speed.
 Velocities relative to the shear, u = v + (3/2) Omega x y-hat, do not change across the radial
@@ -42,6 +45,8 @@ def stirring(snapshot: Snapshot) -> Dict[str, float]:
                              "bonded_percent": 100.0 * float(np.mean(~free)) if s.n else 0.0}
     for axis, value in zip("xyz", _dispersion(u, np.ones(s.n))):
         out[f"sigma_{axis}"] = float(value)
+    for axis, value in zip("xyz", _dispersion(u, s.masses)):
+        out[f"sigma_mass_{axis}"] = float(value)
     table = s.aggregates
     ids = np.asarray(table.get("AggregateIDs", np.zeros(0, dtype=np.int64)))
     body_mass = np.asarray(table.get("Mass", np.zeros(0)))

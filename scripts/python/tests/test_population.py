@@ -71,3 +71,10 @@ def test_a_state_with_aggregates_read_without_the_module_starts_with_every_parti
         s = ringpatch.load(path)
         assert np.all(s.aggregate_ids == -1), path
         assert len(s.aggregates.get("AggregateIDs", [])) == 0, path
+    # The same from a checkpoint: a restart without the module frees the members too.
+    done = run_ringpatch(["run", "p.toml", "--output", "out", "--restart", "auto", "--set",
+                          "aggregates.enabled=false", "--set", f"run.t_end={state.time + 50.0}"],
+                         cwd=tmp_path)
+    assert "bonded particles start free" in done.stdout
+    last = ringpatch.last_snapshot(tmp_path / "out")
+    assert last.time > state.time and np.all(last.aggregate_ids == -1)

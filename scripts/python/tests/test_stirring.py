@@ -54,6 +54,12 @@ def test_stirring_measures_equal_their_closed_forms():
     # Over bodies (four free of mass M, the dumbbell of 2M at rest): the dumbbell's spin is not heat.
     assert r["bodies_sigma_x"] == pytest.approx(math.sqrt(2 * M * a * a / (6 * M)), rel=1e-12)
     assert r["bodies_sigma_y"] == pytest.approx(math.sqrt(2 * M * b * b / (6 * M)), rel=1e-12)
+    # Equal masses: the mass-weighted dispersion is the plain one, and it splits into the
+    # bodies' part and the members' motion about their centres.
+    for axis in "xyz":
+        assert r[f"sigma_mass_{axis}"] == pytest.approx(r[f"sigma_{axis}"], rel=1e-12)
+        assert r[f"sigma_mass_{axis}"] ** 2 == pytest.approx(
+            r[f"bodies_sigma_{axis}"] ** 2 + r[f"internal_rms_{axis}"] ** 2, rel=1e-12, abs=1e-30)
     # Members about the COM: two of mass M at w d in y, over the whole mass 6M.
     assert r["internal_rms_y"] == pytest.approx(math.sqrt(2 * M * w * w / (6 * M)), rel=1e-12)
     assert r["internal_rms_x"] == pytest.approx(0.0, abs=1e-15)
@@ -92,4 +98,4 @@ def test_stirring_command_prints_a_row_per_snapshot(tmp_path, run_ringpatch):
     rows = [line.split() for line in done.stdout.splitlines() if not line.startswith("#")]
     assert len(rows) == len(snapshots) >= 2
     assert float(rows[0][1]) == 0.0  # the random start has no aggregate
-    assert rows[-1][5] != "0" and float(rows[-1][7]) > 0  # one has formed, with an escape speed
+    assert rows[-1][6] != "0" and float(rows[-1][8]) > 0  # one has formed, with an escape speed
