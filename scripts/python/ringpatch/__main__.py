@@ -18,7 +18,7 @@ from .plots import plot_distributions, plot_time_series, plot_wakes
 from .population import plot_population, population_series
 from .series import snapshot_paths
 from .snapshot import GADGET_TYPE, load, orbits, read_header
-from .stirring import stirring
+from .stirring import plot_stirring, stirring
 
 EX_USAGE, EX_NOINPUT, EX_IOERR = 64, 66, 74
 
@@ -105,17 +105,25 @@ def _figures(args: argparse.Namespace) -> int:
 def _stirring(args: argparse.Namespace) -> int:
     print("# orbits bonded_% sigma_x_mm/s mass_weighted_mm/s bodies_sigma_x_mm/s internal_rms_x_mm/s "
           "largest_members largest_radius_m largest_v_esc_mm/s sigma_x/v_esc")
+    rows = []
     for path in args.snapshots:
         try:
             r = stirring(load(path))
         except (OSError, ValueError, KeyError) as error:
             print(f"ringpatch stirring: {path}: {error}", file=sys.stderr)
             return EX_NOINPUT
+        rows.append(r)
         print(f"{r['orbits']:8.4f} {r['bonded_percent']:7.2f} {1e3 * r['sigma_x']:8.3f} "
               f"{1e3 * r['sigma_mass_x']:8.3f} "
               f"{1e3 * r['bodies_sigma_x']:8.3f} {1e3 * r['internal_rms_x']:8.3f} "
               f"{r['largest_members']:7d} {r['largest_radius']:8.2f} "
               f"{1e3 * r['largest_escape_speed']:8.3f} {r['sigma_x_over_escape']:7.3f}")
+    if args.png:
+        try:
+            plot_stirring(rows, args.png, title=str(Path(args.snapshots[0]).parent))
+        except OSError as error:
+            print(f"ringpatch stirring: {args.png}: {error}", file=sys.stderr)
+            return EX_IOERR
     return 0
 
 
@@ -139,6 +147,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     stir = commands.add_parser(
         "stirring", help="dispersion of particles and of bodies against the largest body's v_esc")
     stir.add_argument("snapshots", nargs="+", help="snapshot_NNNNN.h5 files")
+    stir.add_argument("--png", help="also plot them against time")
     stir.set_defaults(run=_stirring)
     figures = commands.add_parser(
         "figures", help="size/density distributions, time series (and wakes) of an analysed run")

@@ -17,12 +17,16 @@ boundary (x and v_y shift together), so neither bodies nor members need unwrappi
 """
 from __future__ import annotations
 
-from typing import Dict
+from pathlib import Path
+from typing import Dict, List, Union
 
 import numpy as np
 
+from .plot import save_png
 from .snapshot import Snapshot
 from .units import GRAVITATIONAL_CONSTANT
+
+PathLike = Union[str, Path]
 
 
 def _shear_relative(positions: np.ndarray, velocities: np.ndarray, omega: float) -> np.ndarray:
@@ -79,3 +83,32 @@ def stirring(snapshot: Snapshot) -> Dict[str, float]:
         out.update(largest_members=int(table["NumMembers"][k]), largest_radius=radius,
                    largest_escape_speed=escape, sigma_x_over_escape=out["sigma_x"] / escape)
     return out
+
+
+def plot_stirring(rows: List[Dict[str, float]], png_path: PathLike, *, title: str = "",
+                  dpi: int = 120) -> None:
+    """stirring() rows against orbits: the dispersions (particles, bodies, members about their
+    centres) with the largest body's escape speed, and sigma_x over that speed; atomic PNG."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = np.array([r["orbits"] for r in rows])
+    column = {key: np.array([r[key] for r in rows]) * 1e3
+              for key in ("sigma_x", "bodies_sigma_x", "internal_rms_x", "largest_escape_speed")}
+    fig, axes = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
+    axes[0].plot(t, column["sigma_x"], "k-", label="sigma_x, particles")
+    axes[0].plot(t, column["bodies_sigma_x"], "b--", label="sigma_x, bodies")
+    axes[0].plot(t, column["internal_rms_x"], "g:", label="members about their centres (x)")
+    axes[0].plot(t, column["largest_escape_speed"], "r-", label="v_esc of the largest body")
+    axes[0].set_ylabel("speed (mm/s)")
+    axes[0].legend(fontsize=8)
+    axes[1].plot(t, [r["sigma_x_over_escape"] for r in rows], "k-")
+    axes[1].set_ylabel("sigma_x / v_esc(largest)")
+    axes[1].set_xlabel("time (orbits)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    try:
+        save_png(fig, png_path, dpi=dpi)
+    finally:
+        plt.close(fig)

@@ -93,8 +93,10 @@ def test_stirring_command_prints_a_row_per_snapshot(tmp_path, run_ringpatch):
         "[aggregates]\nenabled = true\n[output]\nsnapshot_every = 1287.0\n")
     run_ringpatch(["run", "p.toml", "--output", "out"], cwd=tmp_path)
     snapshots = sorted(str(p) for p in (tmp_path / "out").glob("snapshot_*.h5"))
-    done = subprocess.run([sys.executable, "-m", "ringpatch", "stirring", *snapshots],
+    png = tmp_path / "stirring.png"
+    done = subprocess.run([sys.executable, "-m", "ringpatch", "stirring", *snapshots, "--png", str(png)],
                           capture_output=True, text=True, check=True)
+    assert png.stat().st_size > 1000
     rows = [line.split() for line in done.stdout.splitlines() if not line.startswith("#")]
     assert len(rows) == len(snapshots) >= 2
     assert float(rows[0][1]) == 0.0  # the random start has no aggregate
