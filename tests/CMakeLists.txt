@@ -71,7 +71,7 @@ ringpatch_gtest(test_moonlets physics SOURCES physics/test_moonlets.cpp RANKS 2)
 ringpatch_gtest(test_extremes physics SOURCES physics/test_extremes.cpp RANKS 2)
 # Long physics validations (ctest -L validation; not in CI).
 add_test(NAME validation_aggregates COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/aggregates.sh)
-set_tests_properties(validation_aggregates PROPERTIES LABELS "validation" TIMEOUT 7200)
+set_tests_properties(validation_aggregates PROPERTIES LABELS "validation" TIMEOUT 36000)
 add_test(NAME validation_suite_small COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/suite_small.sh)
 set_tests_properties(validation_suite_small PROPERTIES LABELS "validation" TIMEOUT 10800)
 add_test(NAME validation_keeler_gap COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/validation/keeler_gap.sh)

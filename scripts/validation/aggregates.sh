@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # scripts/validation/aggregates.sh — the issue-5 science checks of cohesive aggregates (ctest label
-# `validation`; not part of CI: the A-ring run takes ~1.5 hours on 2 cores):
+# `validation`; not part of CI: the A-ring run takes ~7 hours on 2 cores with this code — under an
+# hour to 1 orbit, then ~1 s per step and more as the largest bodies grow; resumable):
 #  1. Perrine (2011) Fig. 2.1: 200 particles of 1 m with merging and fragmentation (params/fig2_1);
 #  2. the fiducial A-ring run (params/a_ring_aggregates.toml: merge 0.5 v_esc, frag 1 v_esc,
 #     100 Pa, Sigma 500 kg/m^2, a = 136,530 km, 2 x 5 critical wavelengths, 3 orbits): free
-#     fraction, number of aggregates and largest aggregate versus time, plotted;
+#     fraction, number of aggregates and largest aggregate versus time, plotted; the dispersion
+#     against the largest body's escape speed, plotted; resumable (run it again after a stop);
 #  3. the cost of the aggregate machinery: the same scene with and without aggregates
 #     (ORBITS_COST orbits each, one after the other), particle-steps per second of both;
 #  4. overlaps with and without the refinement of predicted contact times
@@ -31,9 +33,15 @@ echo "== 1. Fig. 2.1: 200 particles"
 "$python" -m ringpatch face-on "$(ls "$out"/fig2_1/snapshot_*.h5 | tail -1)" "$out/fig2_1_face_on.png"
 
 echo "== 2. fiducial A ring, ${ORBITS:-3} orbits"
+# Hours late in the run (the largest bodies grow): a checkpoint every 0.05 orbit, and a run
+# interrupted (signal, STOP file, crash) continues from its latest checkpoint when run again.
+resume=()
+ls "$out"/a_ring/checkpoint_*.h5 > /dev/null 2>&1 && resume=(--restart auto)
 "$exe" run params/a_ring_aggregates.toml --output "$out/a_ring" --set "run.orbits=${ORBITS:-3}" \
-  | grep -E "^(step .*000/|done|collisions|aggregates)"
+  --set output.checkpoint_every=2574 "${resume[@]}" | grep -E "^(step .*000/|done|collisions|aggregates)"
 "$python" -m ringpatch population "$out/a_ring" --png "$out/a_ring_population.png"
+# Who heats the ring: the dispersions against the largest body's escape speed (heating.sh).
+"$python" -m ringpatch stirring "$out"/a_ring/snapshot_*.h5 --png "$out/a_ring_stirring.png" | tail -4
 
 echo "== 3. cost with and without aggregates (${ORBITS_COST:-0.1} orbits each)"
 for enabled in true false; do
