@@ -192,14 +192,19 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
   std::vector<bool> leaves(body.members.size(), false);
   for (std::size_t k : leaving) leaves[k] = true;
   std::vector<MemberState> rest;
+  std::vector<std::size_t> rest_from;  // rest's index -> the body's member index
   for (std::size_t k = 0; k < body.members.size(); ++k) {
-    if (leaves[k])
+    if (leaves[k]) {
       out.freed.push_back(body.member_state(k, frame_rate));
-    else
+      out.freed_from.push_back(k);
+    } else {
       rest.push_back(body.member_state(k, frame_rate));
+      rest_from.push_back(k);
+    }
   }
   if (rest.size() < 2) {
     out.freed.insert(out.freed.end(), rest.begin(), rest.end());
+    out.freed_from.insert(out.freed_from.end(), rest_from.begin(), rest_from.end());
     return out;
   }
   // Most liberations leave the rest in one piece, and a look at the members around the leaving
@@ -221,11 +226,17 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
   for (std::size_t g = 0; g < groups.size(); ++g) {
     if (groups[g].size() == 1) {
       out.freed.push_back(rest[groups[g][0]]);
+      out.freed_from.push_back(rest_from[groups[g][0]]);
       continue;
     }
     std::vector<MemberState> states;
-    for (std::size_t k : groups[g]) states.push_back(rest[k]);
+    std::vector<std::size_t> from;
+    for (std::size_t k : groups[g]) {
+      states.push_back(rest[k]);
+      from.push_back(rest_from[k]);
+    }
     out.parts.push_back(assemble(states, frame_rate, g == largest ? body.id : next_id++));
+    out.parts_from.push_back(std::move(from));
   }
   return out;
 }

@@ -392,11 +392,6 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   versions_.assign(n, 0);
   touch_stamp_.assign(n, 0);
   touch_epoch_ = 0;
-  mover_of_id_.clear();
-  if (bodies_) {
-    for (std::uint32_t m = 0; m < n; ++m) mover_of_id_.emplace_back(movers[m].id, m);
-    std::sort(mover_of_id_.begin(), mover_of_id_.end());
-  }
   last_record_.assign(n, -1);
   records_.clear();
   events_.clear();
@@ -786,49 +781,49 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
   std::vector<Mover>& movers = *movers_;
   DriftBodies& bodies = *bodies_;
   const auto slot = static_cast<std::uint32_t>(movers[mover].body);
-  const DriftBody old = bodies.bodies[slot];  // a copy: the slot is reused below
+  // Moved out (no copy of its members): the slot is reused below, and is dead until then.
+  const DriftBody old = std::move(bodies.bodies[slot]);
   bodies.bodies[slot].alive = false;
   ++bodies.liberations;
-  const aggregate::Breakup parts =
+  aggregate::Breakup parts =
       aggregate::break_up(old.body, {static_cast<std::size_t>(movers[mover].member)},
                           bodies.frame_rate, bodies.next_id);
-  // Mover of each member id (the members' movers keep their positions: synced at t).
-  auto find = [&](std::uint64_t id) {
-    return std::lower_bound(mover_of_id_.begin(), mover_of_id_.end(), std::make_pair(id, 0u))
-        ->second;
-  };
+  // old.movers[k] is the mover of the old body's member k (the members' movers keep their
+  // positions: synced at t).
   // Pairs across the split were never partners: every freed member and every part but the
   // largest (the one that keeps the old id) is searched afresh; the largest part's pairs with
   // them are found from their side.
-  for (const aggregate::RigidBody& part : parts.parts)
-    if (part.id != old.body.id)
-      for (const auto& member : part.members) fresh.push_back(find(member.id));
-  for (const aggregate::MemberState& freed : parts.freed) {
-    fresh.push_back(find(freed.id));
-    Mover& m = movers[find(freed.id)];
+  for (std::size_t p = 0; p < parts.parts.size(); ++p)
+    if (parts.parts[p].id != old.body.id)
+      for (std::size_t k : parts.parts_from[p]) fresh.push_back(old.movers[k]);
+  for (std::size_t j = 0; j < parts.freed.size(); ++j) {
+    const aggregate::MemberState& freed = parts.freed[j];
+    const std::uint32_t index = old.movers[parts.freed_from[j]];
+    fresh.push_back(index);
+    Mover& m = movers[index];
     m.body = m.member = -1;
     m.aggregate = -1;
     m.velocity = freed.velocity - settings_->images.velocity_shift(m.box_x);
     m.spin = freed.spin;
     m.box_x = m.box_y = 0;
   }
-  for (const aggregate::RigidBody& part : parts.parts) {
+  for (std::size_t p = 0; p < parts.parts.size(); ++p) {
     std::uint32_t target = slot;
     if (bodies.bodies[slot].alive) {
       target = static_cast<std::uint32_t>(bodies.bodies.size());
       bodies.bodies.emplace_back();
     }
     DriftBody& d = bodies.bodies[target];
-    d.body = part;
+    d.body = std::move(parts.parts[p]);
     d.since = t;
     d.alive = true;
     d.movers.clear();
-    for (std::size_t k = 0; k < part.members.size(); ++k) {
-      const std::uint32_t index = find(part.members[k].id);
+    for (std::size_t k = 0; k < d.body.members.size(); ++k) {
+      const std::uint32_t index = old.movers[parts.parts_from[p][k]];
       Mover& m = movers[index];
       m.body = static_cast<std::int32_t>(target);
       m.member = static_cast<std::int32_t>(k);
-      m.aggregate = part.id;
+      m.aggregate = d.body.id;
       d.movers.push_back(index);
     }
     sync_members(target);

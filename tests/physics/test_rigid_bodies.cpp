@@ -409,6 +409,16 @@ TEST(RigidBody, SplitsEqualTheBruteForceComponentsOfARandomCluster) {
     }
     std::int64_t next_id = 1;
     const Breakup parts = break_up(cluster, {gone}, 0.0, next_id);
+    // Every freed member and part member names the cluster member it came from.
+    ASSERT_EQ(parts.freed_from.size(), parts.freed.size());
+    for (std::size_t j = 0; j < parts.freed.size(); ++j)
+      EXPECT_EQ(cluster.members[parts.freed_from[j]].id, parts.freed[j].id);
+    ASSERT_EQ(parts.parts_from.size(), parts.parts.size());
+    for (std::size_t p = 0; p < parts.parts.size(); ++p) {
+      ASSERT_EQ(parts.parts_from[p].size(), parts.parts[p].members.size());
+      for (std::size_t k = 0; k < parts.parts[p].members.size(); ++k)
+        EXPECT_EQ(cluster.members[parts.parts_from[p][k]].id, parts.parts[p].members[k].id);
+    }
     for (const RigidBody& part : parts.parts) {
       std::vector<std::uint64_t> ids;
       for (const Member& m : part.members) ids.push_back(m.id);

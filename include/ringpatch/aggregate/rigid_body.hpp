@@ -113,6 +113,10 @@ collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance);
 struct Breakup {
   std::vector<MemberState> freed;  // the liberated members and the lone ones
   std::vector<RigidBody> parts;
+  // Where each came from: the body's member index of every freed one, and of every part's
+  // members in the part's order (so callers map members to their own records without a search).
+  std::vector<std::size_t> freed_from;
+  std::vector<std::vector<std::size_t>> parts_from;
 };
 Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving, double frame_rate,
                  std::int64_t& next_id);

@@ -226,7 +226,6 @@ class EventDrift {
   std::vector<Capsule> listed_;
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> mover_of_id_;  // sorted (with bodies)
   std::vector<std::uint32_t> touch_stamp_;  // resolve_with_bodies' once-per-event mark
   std::uint32_t touch_epoch_ = 0;
   std::vector<Record> records_;
