@@ -135,9 +135,11 @@ def test_particle_datasets_have_the_contract_types(initial_run):
     assert all(dtype == np.float64 for dtype in kinds.values()), kinds
 
 
-def test_aggregate_ids_and_spins_from_the_file_survive_a_run(tmp_path, ringpatch_exe):
-    """AggregateIDs and Spins of an IC file are stored (the aggregates issue will use them) and
-    carried unchanged through steps, wraps and migration between 2 ranks."""
+def test_spins_from_the_file_survive_a_run_and_bonds_without_the_module_go_free(tmp_path, ringpatch_exe):
+    """Spins of an IC file are carried unchanged through steps, wraps and migration between 2
+    ranks; its AggregateIDs, with aggregates.enabled = false, start free (nothing holds the bonds,
+    and the snapshots do not name bodies that are not there). With the module on they become
+    rigid bodies: tests/regression/aggregates_cli.sh and test_population.py."""
     ic = initial_conditions(seed=5)
     rng = np.random.default_rng(6)
     aggregate_ids = np.where(np.arange(N) < 20, np.arange(N) // 4, -1).astype(np.int64)
@@ -156,7 +158,8 @@ def test_aggregate_ids_and_spins_from_the_file_survive_a_run(tmp_path, ringpatch
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     last = ringpatch.last_snapshot(tmp_path / "out").by_id()
     assert last.orbits == pytest.approx(0.5, abs=1e-3)
-    np.testing.assert_array_equal(last.aggregate_ids, aggregate_ids)
+    assert "aggregates.enabled = false: its 20 bonded particles start free" in done.stdout
+    np.testing.assert_array_equal(last.aggregate_ids, np.full(N, -1))
     np.testing.assert_array_equal(last.spins, spins)
     # The particles did move (the check above is not comparing the initial state with itself).
     assert np.abs(last.coordinates[:, 1] - ic["Coordinates"][:, 1]).max() > 1.0
