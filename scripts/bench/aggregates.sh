@@ -7,7 +7,8 @@
 #     merges, contact revisions, missed predictions, mean overlaps (census of the progress line)
 #     and frozen overlaps inside aggregates at the end (the accuracy bought);
 #   rotation_tolerance 1e-6 .. 1e-12: ms/step of the aggregate hooks.
-# One run after the other on the same machine: compare rows as ratios.
+# One run after the other on the same machine: compare rows as ratios. ROWS=REGEX runs only the
+# rows whose label matches (ROWS='aggregates o' for the machinery's cost alone).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -22,6 +23,7 @@ dt=5.0
 row() {  # row LABEL --set ...
   local label=$1
   shift
+  if [ -n "${ROWS:-}" ] && ! [[ $label =~ $ROWS ]]; then return 0; fi
   "$exe" run params/a_ring_aggregates.toml --set initial.source=file --set "initial.file=$state" \
     --set "run.t_end=$(awk -v s="$steps" -v dt=$dt -v t0="$(h5dump -a /Header/Time "$state" | sed -n 's/ *(0): //p')" 'BEGIN {printf "%.6f", t0 + s * dt}')" \
     --set output.snapshot_every=0 --set output.checkpoint_every=0 --set output.log_every=10 \
