@@ -76,6 +76,17 @@ RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, s
   return b;
 }
 
+namespace {
+constexpr std::size_t max_neighbourhood = 1024;  // stays_connected_without; ~170 around 1 m
+
+// Whether two members' centres are closer than (R_a + R_b) reach_factor: "touching" with
+// 1 + tolerance, overlapping with 1 - tolerance.
+bool closer_than(const Member& a, const Member& b, double reach_factor) {
+  const double reach = (a.radius + b.radius) * reach_factor;
+  return (a.offset - b.offset).squaredNorm() < reach * reach;
+}
+}  // namespace
+
 void for_each_close_pair(const RigidBody& body, double reach_factor,
                          const std::function<void(std::size_t, std::size_t)>& f) {
   // Sweep and prune along the body's longest extent: members sorted by that coordinate, each
@@ -99,8 +110,7 @@ void for_each_close_pair(const RigidBody& body, double reach_factor,
     const Member& a = body.members[order[u].second];
     for (std::size_t w = u + 1; w < n && order[w].first - order[u].first < slab; ++w) {
       const Member& b = body.members[order[w].second];
-      const double reach = (a.radius + b.radius) * reach_factor;
-      if ((a.offset - b.offset).squaredNorm() < reach * reach)
+      if (closer_than(a, b, reach_factor))
         f(std::min(order[u].second, order[w].second), std::max(order[u].second, order[w].second));
     }
   }
@@ -128,10 +138,6 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
   return groups;
 }
 
-namespace {
-constexpr std::size_t max_neighbourhood = 1024;  // members; ~170 around a leaving 1 m sphere
-}  // namespace
-
 bool stays_connected_without(const RigidBody& body, const std::vector<std::size_t>& leaving,
                              double tolerance) {
   const std::vector<Member>& members = body.members;
@@ -139,10 +145,6 @@ bool stays_connected_without(const RigidBody& body, const std::vector<std::size_
   for (const Member& m : members) largest = std::max(largest, m.radius);
   std::vector<bool> leaves(members.size(), false);
   for (std::size_t k : leaving) leaves[k] = true;
-  auto touches = [&](const Member& a, const Member& b) {
-    const double reach = (a.radius + b.radius) * (1 + tolerance);
-    return (a.offset - b.offset).squaredNorm() < reach * reach;
-  };
   // The neighbourhood: remaining members within three diameters of a leaving one's surface, where
   // the detours around it run in a packed body; `ends` are the ones touching a leaving member.
   const double around = 6 * largest * (1 + tolerance);
@@ -153,7 +155,7 @@ bool stays_connected_without(const RigidBody& body, const std::vector<std::size_
     for (std::size_t k : leaving) {
       const double reach = members[k].radius + around;
       is_near = is_near || (members[j].offset - members[k].offset).squaredNorm() < reach * reach;
-      is_end = is_end || touches(members[j], members[k]);
+      is_end = is_end || closer_than(members[j], members[k], 1 + tolerance);
     }
     if (is_near) near.push_back(j);
     if (is_end) ends.push_back(near.size() - 1);  // an end is near: its index in `near`
@@ -169,7 +171,7 @@ bool stays_connected_without(const RigidBody& body, const std::vector<std::size_
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const Member& from = members[near[queue[head]]];
     for (std::size_t u = 0; u < near.size(); ++u)
-      if (!reached[u] && touches(from, members[near[u]])) {
+      if (!reached[u] && closer_than(from, members[near[u]], 1 + tolerance)) {
         reached[u] = true;
         queue.push_back(u);
       }
