@@ -15,10 +15,11 @@ import numpy as np
 
 from .plot import plot_face_on
 from .plots import plot_distributions, plot_time_series, plot_wakes
-from .population import plot_population, population_series
+from .population import plot_population_rows, population_rows
 from .series import snapshot_paths
 from .snapshot import GADGET_TYPE, load, orbits, read_header
 from .stirring import plot_stirring, stirring
+from .tables import read_rows, with_earlier, write_rows
 
 EX_USAGE, EX_NOINPUT, EX_IOERR = 64, 66, 74
 
@@ -59,19 +60,36 @@ def _summary(args: argparse.Namespace) -> int:
     return 0
 
 
+def _earlier(args: argparse.Namespace) -> List[dict]:
+    """The rows of the --earlier table (none without it)."""
+    return read_rows(args.earlier) if args.earlier else []
+
+
+def _write_table(rows: List[dict], args: argparse.Namespace, command: str) -> int:
+    if args.csv:
+        try:
+            write_rows(rows, args.csv)
+        except OSError as error:
+            print(f"ringpatch {command}: cannot write {args.csv}: {error}", file=sys.stderr)
+            return EX_IOERR
+    return 0
+
+
 def _population(args: argparse.Namespace) -> int:
     try:
-        s = population_series(args.run_dir)
+        rows = population_rows(args.run_dir, _earlier(args))
     except (OSError, ValueError) as error:
         print(f"ringpatch population: {error}", file=sys.stderr)
         return EX_NOINPUT
     print("# orbits free_percent n_aggregates largest_members largest_radius_m")
-    for k in range(len(s["orbits"])):
-        print(f"{s['orbits'][k]:10.4f} {s['free_percent'][k]:8.2f} {int(s['n_aggregates'][k]):8d} "
-              f"{int(s['largest_members'][k]):6d} {s['largest_radius'][k]:8.3f}")
+    for r in rows:
+        print(f"{r['orbits']:10.4f} {r['free_percent']:8.2f} {int(r['n_aggregates']):8d} "
+              f"{int(r['largest_members']):6d} {r['largest_radius']:8.3f}")
+    if _write_table(rows, args, "population"):
+        return EX_IOERR
     if args.png:
         try:
-            plot_population(args.run_dir, args.png)
+            plot_population_rows(rows, args.png, title=args.run_dir)
         except OSError as error:
             print(f"ringpatch population: cannot write {args.png}: {error}", file=sys.stderr)
             return EX_IOERR
@@ -103,21 +121,29 @@ def _figures(args: argparse.Namespace) -> int:
 
 
 def _stirring(args: argparse.Namespace) -> int:
-    print("# orbits bonded_% sigma_x_mm/s mass_weighted_mm/s bodies_sigma_x_mm/s internal_rms_x_mm/s "
-          "largest_members largest_radius_m largest_v_esc_mm/s sigma_x/v_esc")
+    try:
+        earlier = _earlier(args)
+    except (OSError, ValueError) as error:
+        print(f"ringpatch stirring: {error}", file=sys.stderr)
+        return EX_NOINPUT
     rows = []
     for path in args.snapshots:
         try:
-            r = stirring(load(path))
+            rows.append(stirring(load(path)))
         except (OSError, ValueError, KeyError) as error:
             print(f"ringpatch stirring: {path}: {error}", file=sys.stderr)
             return EX_NOINPUT
-        rows.append(r)
+    rows = with_earlier(rows, earlier)
+    print("# orbits bonded_% sigma_x_mm/s mass_weighted_mm/s bodies_sigma_x_mm/s internal_rms_x_mm/s "
+          "largest_members largest_radius_m largest_v_esc_mm/s sigma_x/v_esc")
+    for r in rows:
         print(f"{r['orbits']:8.4f} {r['bonded_percent']:7.2f} {1e3 * r['sigma_x']:8.3f} "
               f"{1e3 * r['sigma_mass_x']:8.3f} "
               f"{1e3 * r['bodies_sigma_x']:8.3f} {1e3 * r['internal_rms_x']:8.3f} "
-              f"{r['largest_members']:7d} {r['largest_radius']:8.2f} "
+              f"{int(r['largest_members']):7d} {r['largest_radius']:8.2f} "
               f"{1e3 * r['largest_escape_speed']:8.3f} {r['sigma_x_over_escape']:7.3f}")
+    if _write_table(rows, args, "stirring"):
+        return EX_IOERR
     if args.png:
         try:
             plot_stirring(rows, args.png, title=str(Path(args.snapshots[0]).parent))
@@ -143,11 +169,17 @@ def main(argv: Optional[List[str]] = None) -> int:
         "population", help="free %%, aggregates and largest aggregate per snapshot of a run")
     population.add_argument("run_dir")
     population.add_argument("--png", help="also plot them against time")
+    population.add_argument("--csv", help="also write the rows as a CSV table (atomically)")
+    population.add_argument("--earlier", help="a --csv table of the run's earlier snapshots "
+                            "(gone from RUN_DIR: a run continued elsewhere from a checkpoint)")
     population.set_defaults(run=_population)
     stir = commands.add_parser(
         "stirring", help="dispersion of particles and of bodies against the largest body's v_esc")
     stir.add_argument("snapshots", nargs="+", help="snapshot_NNNNN.h5 files")
     stir.add_argument("--png", help="also plot them against time")
+    stir.add_argument("--csv", help="also write the rows as a CSV table (atomically)")
+    stir.add_argument("--earlier", help="a --csv table of earlier snapshots (rows before the "
+                      "first of SNAPSHOTS are put in front)")
     stir.set_defaults(run=_stirring)
     figures = commands.add_parser(
         "figures", help="size/density distributions, time series (and wakes) of an analysed run")

@@ -7,13 +7,14 @@ against time. The full analysis of issue 6 (size distributions, optical depth, .
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List, Union
+from typing import Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
 from .plot import save_png
 from .series import snapshot_paths
 from .snapshot import Snapshot, load
+from .tables import with_earlier
 
 PathLike = Union[str, Path]
 
@@ -43,21 +44,37 @@ def census(snapshot: Snapshot) -> Dict[str, float]:
     }
 
 
-def population_series(run_dir: PathLike) -> Dict[str, np.ndarray]:
-    """census() of every snapshot of a run directory, as columns in snapshot order."""
+def population_rows(run_dir: PathLike,
+                    earlier: Optional[Sequence[Dict[str, float]]] = None) -> List[Dict[str, float]]:
+    """census() of every snapshot of a run directory in snapshot order, after the rows of an
+    `earlier` table (ringpatch.tables) from before its first snapshot."""
     rows: List[Dict[str, float]] = [census(load(path)) for _, path in snapshot_paths(run_dir)]
     if not rows:
         raise FileNotFoundError(f"no snapshot_NNNNN.h5 files in {run_dir}")
+    return with_earlier(rows, earlier or [])
+
+
+def population_series(run_dir: PathLike,
+                      earlier: Optional[Sequence[Dict[str, float]]] = None) -> Dict[str, np.ndarray]:
+    """population_rows() as columns."""
+    rows = population_rows(run_dir, earlier)
     return {key: np.array([row[key] for row in rows]) for key in rows[0]}
 
 
-def plot_population(run_dir: PathLike, png_path: PathLike, *, dpi: int = 120) -> None:
+def plot_population(run_dir: PathLike, png_path: PathLike, *, dpi: int = 120,
+                    earlier: Optional[Sequence[Dict[str, float]]] = None) -> None:
     """Free %, number of aggregates and largest aggregate versus orbits; written atomically."""
+    plot_population_rows(population_rows(run_dir, earlier), png_path, title=str(run_dir), dpi=dpi)
+
+
+def plot_population_rows(rows: Sequence[Dict[str, float]], png_path: PathLike, *,
+                         title: str = "", dpi: int = 120) -> None:
+    """plot_population() of census() rows (a run's, or a table's: ringpatch.tables)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    s = population_series(run_dir)
+    s = {key: np.array([row[key] for row in rows]) for key in rows[0]}
     fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True)
     axes[0].plot(s["orbits"], s["free_percent"], "k-")
     axes[0].set_ylabel("free particles (%)")
@@ -69,7 +86,7 @@ def plot_population(run_dir: PathLike, png_path: PathLike, *, dpi: int = 120) ->
     twin.plot(s["orbits"], s["largest_radius"], "r--", label="(sum R^3)^(1/3)")
     twin.set_ylabel("largest radius (m)", color="r")
     axes[2].set_xlabel("time (orbits)")
-    fig.suptitle(str(run_dir))
+    fig.suptitle(title)
     fig.tight_layout()
     try:
         save_png(fig, png_path, dpi=dpi)
