@@ -312,11 +312,15 @@ std::size_t Aggregates::wrap_centres(double time, RandomWrap* random, std::int64
 }
 
 void Aggregates::after_wrap(double time, ParticleStore& p, RandomWrap* random, std::int64_t step) {
-  if (wrap_centres(time, random, step) > 0) {
-    // The forces that follow need the members where their bodies now are.
-    index_particles(p);
-    place_members(p, time, true);
-  }
+  if (bodies_.empty()) return;
+  wrap_centres(time, random, step);
+  // The forces that follow see the members exactly where the closing placement (and so a
+  // checkpoint) puts them. The drift leaves a member where its mover ended, which is that place
+  // only to round-off (a member across a boundary: its image offset summed another way); a
+  // restart evaluates its first forces on the stored positions, and would part from the
+  // uninterrupted run in the last bits, which chaos makes the whole state.
+  index_particles(p);
+  place_members(p, time, true);
 }
 
 void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc) {

@@ -26,6 +26,7 @@
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/core/random.hpp"
+#include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "tools/sphere_record.hpp"
 
@@ -52,14 +53,21 @@ struct BodyRun {
   std::shared_ptr<Aggregates> aggregates;
 };
 
+// A run from `all` at step `step` (time step dt) in the domains `domains` when given: as a
+// restart from a checkpoint on the same rank count would be.
 BodyRun start(const std::string& toml, const ParticleStore& all,
-              const AggregateTable* stored = nullptr) {
+              const AggregateTable* stored = nullptr, std::int64_t step = 0,
+              const parallel::OrbDecomposition* domains = nullptr) {
   const auto params = config::Params::parse(toml, "test_aggregates");
   BodyRun run;
   run.scene = Scene::from(params);
+  const double time = static_cast<double>(step) * run.scene.dt;
   run.sim = std::make_unique<Simulation>(
-      run.scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  if (run.scene.has_boundaries()) ShearedBoundary(run.scene).wrap(run.sim->particles(), 0.0);
+      run.scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, step);
+  if (run.scene.has_boundaries()) ShearedBoundary(run.scene).wrap(run.sim->particles(), time);
+  if (run.scene.enabled.gravity)
+    run.sim->add_force(std::make_unique<gravity::SelfGravity>(
+        run.scene, gravity::GravitySettings::from(params), world()));
   collide::Collisions* collisions = nullptr;
   if (run.scene.enabled.collisions) {
     auto module = std::make_unique<collide::Collisions>(run.scene, world(), params);
@@ -67,10 +75,13 @@ BodyRun start(const std::string& toml, const ParticleStore& all,
     run.sim->set_drift(std::move(module));
   }
   run.aggregates = std::make_shared<Aggregates>(run.scene, world(), params);
-  run.aggregates->adopt(run.sim->particles(), 0.0, stored);
+  run.aggregates->adopt(run.sim->particles(), time, stored);
   run.sim->set_aggregates(run.aggregates);
   if (collisions) collisions->attach(run.aggregates);
-  run.sim->rebalance();
+  if (domains)
+    run.sim->adopt_decomposition(*domains);
+  else
+    run.sim->rebalance();
   return run;
 }
 
@@ -389,6 +400,87 @@ std::string cluster_toml(double merge, double frag) {
                 "rotation_tolerance = 1e-12\n",
                 merge, frag);
   return buffer;
+}
+
+// Every rank's accelerations by particle id, on every rank.
+std::vector<Vec3> accelerations_by_id(const Simulation& sim) {
+  struct Entry {
+    std::uint64_t id;
+    double a[3];
+  };
+  std::vector<Entry> mine;
+  const ParticleStore& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    mine.push_back(
+        {p.id[i],
+         {sim.accelerations().a[0][i], sim.accelerations().a[1][i], sim.accelerations().a[2][i]}});
+  std::vector<Vec3> out;
+  for (const Entry& e : world().all_gather(mine)) {
+    if (out.size() <= e.id) out.resize(e.id + 1, Vec3::Zero());
+    out[e.id] = Vec3(e.a[0], e.a[1], e.a[2]);
+  }
+  return out;
+}
+
+TEST(Aggregates, RunFromTheStateOfAnyStepContinuesBitForBit) {
+  // A restart (issue 2, point 8) with a body across the radial boundary, collisions and
+  // self-gravity. A checkpoint stores the members where their bodies place them; a restart
+  // evaluates its first forces there, so the uninterrupted run must have evaluated its forces
+  // there too (the collision drift leaves a member across the boundary there only to round-off,
+  // and in a ring of thousands of bodies that round-off becomes the whole state). From the state
+  // of every step k (particles and the /Aggregates table): the first forces equal the ones the
+  // uninterrupted run used, bit for bit, and the run on to step 60 equals it.
+  const std::string toml =
+      std::string(patch_toml()) + "[gravity]\nenabled = true\n[collisions]\nenabled = true\n";
+  const Scene scene = Scene::from(config::Params::parse(toml, "t"));
+  const double omega = scene.omega, X = 0.5 * scene.lx - 0.4;
+  const Vec3 offsets[] = {{-1.0, -0.5, 0}, {1.0, -0.5, 0}, {0.0, 1.2, 0.3}};
+  ParticleStore all;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 r = Vec3(X, 0, 0) + offsets[k];
+    const Vec3 v(2e-3 - 3e-4 * offsets[k][1], -1.5 * omega * r[0] + 3e-4 * offsets[k][0], 1e-4);
+    all.append(sphere(k, 0, r, v, omega));
+  }
+  constexpr int steps = 60;
+  BodyRun straight = start(toml, all);
+  std::vector<ParticleStore> states;
+  std::vector<AggregateTable> tables;
+  std::vector<parallel::OrbDecomposition> domains;
+  std::vector<std::vector<Vec3>> forces;  // the accelerations the step from state k starts with
+  for (int s = 0; s < steps; ++s) {
+    states.push_back(everyone(straight.sim->particles()));
+    tables.push_back(straight.aggregates->table());
+    domains.push_back(straight.sim->decomposition());
+    straight.sim->ensure_forces();
+    forces.push_back(accelerations_by_id(*straight.sim));
+    straight.sim->advance();
+  }
+  const ParticleStore end = everyone(straight.sim->particles());
+  const RigidBody& body = straight.aggregates->bodies().at(0);
+  int other_forces = 0, parted = 0;
+  for (int k = 1; k < steps; ++k) {
+    const auto at = static_cast<std::size_t>(k);
+    BodyRun restarted = start(toml, states[at], &tables[at], k, &domains[at]);
+    ASSERT_EQ(restarted.sim->time(), static_cast<double>(k) * scene.dt);
+    restarted.sim->ensure_forces();
+    other_forces += accelerations_by_id(*restarted.sim) != forces[at];
+    while (restarted.sim->time() < straight.sim->time()) restarted.sim->advance();
+    const ParticleStore b = everyone(restarted.sim->particles());
+    const RigidBody& other = restarted.aggregates->bodies().at(0);
+    bool same = b.size() == end.size() && body.centre == other.centre && body.spin == other.spin &&
+                body.orientation == other.orientation;
+    for (std::size_t i = 0; same && i < b.size(); ++i)
+      for (int c = 0; c < 3; ++c)
+        same = same && b.position[c][i] == end.position[c][i] &&
+               b.velocity[c][i] == end.velocity[c][i];
+    parted += !same;
+  }
+  std::printf(
+      "a body across the radial boundary, restarted at each of steps 1-%d: %d start "
+      "from other forces, %d part from the uninterrupted run by step %d\n",
+      steps - 1, other_forces, parted, steps);
+  EXPECT_EQ(other_forces, 0);
+  EXPECT_EQ(parted, 0);
 }
 
 TEST(Aggregates, JacobiConstantIsKeptThroughBouncesAndLiberationsAndLoweredByMerges) {
