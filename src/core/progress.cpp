@@ -34,9 +34,10 @@ std::string ProgressMeter::line(std::int64_t step, double time, std::uint64_t co
   const double ms_per_step = 1e3 * interval / static_cast<double>(steps);
   const double rate =
       static_cast<double>(particles_) * static_cast<double>(steps) / std::max(interval, 1e-12);
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double eta = elapsed / static_cast<double>(std::max<std::int64_t>(1, step - first_step_)) *
-                     static_cast<double>(final_step_ - step);
+  // At the pace of the last interval, not the run's mean: with aggregates a step costs more as
+  // the bodies grow (a 3-orbit ring run promised 20 minutes for two hours of steps).
+  const double eta =
+      interval / static_cast<double>(steps) * static_cast<double>(final_step_ - step);
   last_ = now;
   last_step_ = step;
   char buffer[256];
