@@ -14,7 +14,7 @@
 #  5. the same scene without aggregates for ORBITS_DISPERSION orbits: velocity dispersion, Toomre
 #     Q, h and tau_phys of both runs against time (is the heating the aggregates' or the wakes'?).
 # Environment: OUT (default out/validation/aggregates), ORBITS (3), ORBITS_COST (0.1),
-# ORBITS_DISPERSION (2), PYTHON
+# ORBITS_DISPERSION (2), CONTINUE (part 2 from a stored state, see there), PYTHON
 # (default .venv/bin/python, made by scripts/setup.sh).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -35,13 +35,24 @@ echo "== 1. Fig. 2.1: 200 particles"
 echo "== 2. fiducial A ring, ${ORBITS:-3} orbits"
 # Hours late in the run (the largest bodies grow): a checkpoint every 0.05 orbit, and a run
 # interrupted (signal, STOP file, crash) continues from its latest checkpoint when run again.
+# CONTINUE=DIR continues a run stored elsewhere (a checkpoint_NNNNN.h5 with population.csv and
+# stirring.csv, the tables of the snapshots before it: docs/figures/data/issue5_a_ring).
+earlier_population=() earlier_stirring=()
+if [ -n "${CONTINUE:-}" ]; then
+  mkdir -p "$out/a_ring"
+  ls "$out"/a_ring/checkpoint_*.h5 > /dev/null 2>&1 || cp "$CONTINUE"/checkpoint_*.h5 "$out/a_ring/"
+  earlier_population=(--earlier "$CONTINUE/population.csv")
+  earlier_stirring=(--earlier "$CONTINUE/stirring.csv")
+fi
 resume=()
 ls "$out"/a_ring/checkpoint_*.h5 > /dev/null 2>&1 && resume=(--restart auto)
 "$exe" run params/a_ring_aggregates.toml --output "$out/a_ring" --set "run.orbits=${ORBITS:-3}" \
   --set output.checkpoint_every=2574 "${resume[@]}" | grep -E "^(step .*000/|done|collisions|aggregates)"
-"$python" -m ringpatch population "$out/a_ring" --png "$out/a_ring_population.png"
+"$python" -m ringpatch population "$out/a_ring" "${earlier_population[@]}" \
+  --csv "$out/a_ring_population.csv" --png "$out/a_ring_population.png"
 # Who heats the ring: the dispersions against the largest body's escape speed (heating.sh).
-"$python" -m ringpatch stirring "$out"/a_ring/snapshot_*.h5 --png "$out/a_ring_stirring.png" | tail -4
+"$python" -m ringpatch stirring "$out"/a_ring/snapshot_*.h5 "${earlier_stirring[@]}" \
+  --csv "$out/a_ring_stirring.csv" --png "$out/a_ring_stirring.png" | tail -4
 
 echo "== 3. cost with and without aggregates (${ORBITS_COST:-0.1} orbits each)"
 for enabled in true false; do
