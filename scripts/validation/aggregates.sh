@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # scripts/validation/aggregates.sh — the issue-5 science checks of cohesive aggregates (ctest label
-# `validation`; not part of CI: the A-ring run takes ~7 hours on 2 cores with this code — under an
-# hour to 1 orbit, then ~1 s per step and more as the largest bodies grow; resumable):
+# `validation`; not part of CI: the A-ring run takes about 3 hours on 2 cores otherwise idle — 1
+# orbit in 11 minutes, 2 in 42, then 0.6-1.2 s per step as the largest bodies grow; resumable):
 #  1. Perrine (2011) Fig. 2.1: 200 particles of 1 m with merging and fragmentation (params/fig2_1);
 #  2. the fiducial A-ring run (params/a_ring_aggregates.toml: merge 0.5 v_esc, frag 1 v_esc,
 #     100 Pa, Sigma 500 kg/m^2, a = 136,530 km, 2 x 5 critical wavelengths, 3 orbits): free
