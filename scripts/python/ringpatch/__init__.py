@@ -2,7 +2,7 @@
 
 Owns only the public names; each concept lives in its own module:
 snapshot (one file), series (a run directory), collisions (the collision log), colours,
-plot (face-on view), population (aggregate census per snapshot), stirring (bodies' dispersion against
+files (atomic writes), plot (face-on view), population (aggregate census per snapshot), stirring (bodies' dispersion against
 the largest one's escape speed), tables (their rows as CSV, for runs continued elsewhere), units (characteristic scales), plots (suite figures),
 __main__ (the `python -m ringpatch` command line).
 """

@@ -9,7 +9,6 @@ file off-screen with Agg and never touches pyplot's global state.
 from __future__ import annotations
 
 import os
-import secrets
 from pathlib import Path
 from typing import Union
 
@@ -21,6 +20,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
 from .colours import particle_colours
+from .files import write_atomically
 from .snapshot import PathLike, Snapshot, load
 
 SnapshotLike = Union[Snapshot, str, os.PathLike]
@@ -98,14 +98,4 @@ def plot_face_on(snapshot: SnapshotLike, png_path: PathLike, *, dpi: int = 150,
 
 def save_png(figure, png_path: PathLike, *, dpi: int = 120) -> Path:
     """Writes `figure` to `png_path` completely or not at all (a temporary name, then a rename)."""
-    png_path = Path(png_path)
-    # Opened with "x" rather than mkstemp so the PNG gets the usual umask permissions.
-    temporary = png_path.with_name(f".{png_path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
-    try:
-        with open(temporary, "xb") as out:
-            figure.savefig(out, format="png", dpi=dpi)
-        os.replace(temporary, png_path)
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
-    return png_path
+    return write_atomically(png_path, lambda out: figure.savefig(out, format="png", dpi=dpi))

@@ -11,10 +11,10 @@ from __future__ import annotations
 import csv
 import io
 import math
-import os
-import secrets
 from pathlib import Path
 from typing import Dict, List, Sequence, Union
+
+from .files import write_atomically
 
 PathLike = Union[str, Path]
 Row = Dict[str, float]
@@ -32,14 +32,7 @@ def write_rows(rows: Sequence[Row], path: PathLike) -> Path:
     writer.writerow(keys)
     for row in rows:
         writer.writerow([repr(float(row[k])) if isinstance(row[k], float) else row[k] for k in keys])
-    temporary = path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
-    try:
-        temporary.write_text(text.getvalue())
-        os.replace(temporary, path)
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
-    return path
+    return write_atomically(path, lambda out: out.write(text.getvalue().encode()))
 
 
 def read_rows(path: PathLike) -> List[Row]:
