@@ -302,13 +302,12 @@ void Aggregates::end_drift(collide::DriftBodies&& result, ParticleStore& p) {
   loads_.assign(bodies_.size(), BodyLoad{});  // filled by take_loads before they are used
 }
 
-std::size_t Aggregates::wrap_centres(double time, RandomWrap* random, std::int64_t step) {
-  if (bodies_.empty() || !scene_.has_boundaries()) return 0;
+void Aggregates::wrap_centres(double time, RandomWrap* random, std::int64_t step) {
+  if (bodies_.empty() || !scene_.has_boundaries()) return;
   ParticleStore c = centres();
-  const std::size_t entered = random ? random->apply_to_bodies(c, step) : 0;
+  if (random) random->apply_to_bodies(c, step);
   boundary_.wrap(c, time);
   take_centres(c);
-  return entered;
 }
 
 void Aggregates::after_wrap(double time, ParticleStore& p, RandomWrap* random, std::int64_t step) {

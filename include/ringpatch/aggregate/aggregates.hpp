@@ -92,8 +92,8 @@ class Aggregates {
   collide::OverlapStats frozen() const;
 
  private:
-  // The COMs into the patch (randomly re-entered first with `random`); how many re-entered.
-  std::size_t wrap_centres(double time, RandomWrap* random, std::int64_t step);
+  // The COMs into the patch (randomly re-entered first with `random`).
+  void wrap_centres(double time, RandomWrap* random, std::int64_t step);
   // id -> index in `particles`, npos for ids not there (another rank's).
   void index_particles(const ParticleStore& particles);
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
