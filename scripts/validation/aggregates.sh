@@ -36,7 +36,8 @@ echo "== 2. fiducial A ring, ${ORBITS:-3} orbits"
 # Hours late in the run (the largest bodies grow): a checkpoint every 0.05 orbit, and a run
 # interrupted (signal, STOP file, crash) continues from its latest checkpoint when run again.
 # CONTINUE=DIR continues a run stored elsewhere (a checkpoint_NNNNN.h5 with population.csv and
-# stirring.csv, the tables of the snapshots before it: docs/figures/data/issue5_a_ring).
+# stirring.csv, the tables of the snapshots before it, as docs/figures/data/issue5_a_ring held
+# them until that run was finished).
 earlier_population=() earlier_stirring=()
 if [ -n "${CONTINUE:-}" ]; then
   mkdir -p "$out/a_ring"
