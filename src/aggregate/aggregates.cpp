@@ -238,6 +238,7 @@ collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers
   view.rules = rules_;
   view.refine = refine_;
   view.quartic = quartic_;
+  view.verify_listings = verify_listings_;
   view.rotation = rotation_.get();
   view.bodies.reserve(bodies_.size());
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
@@ -289,6 +290,8 @@ void Aggregates::end_drift(collide::DriftBodies&& result, ParticleStore& p) {
   totals_.refinements += result.refinements;
   totals_.misses += result.misses;
   totals_.jammed += result.jammed;
+  totals_.listings_kept += result.listings_kept;
+  totals_.listing_violations += result.listing_violations;
   next_id_ = result.next_id;
   bodies_.clear();
   for (collide::DriftBody& d : result.bodies)

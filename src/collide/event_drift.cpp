@@ -91,7 +91,7 @@ double segment_distance2(const Vec3& p0, const Vec3& p1, const Vec3& q0, const V
 }  // namespace
 
 EventDrift::Capsule EventDrift::capsule_of(const Appearance& a, double from, double pad) const {
-  const Mover& m = (*movers_)[a.mover];
+  const Mover& m = current(a.mover);
   const ImageGeometry& g = settings_->images;
   const double dt = settings_->dt;
   const Vec3 offset = g.offset(a.image_x, a.image_y), shift = g.velocity_shift(a.image_x);
@@ -140,6 +140,7 @@ void EventDrift::search(std::uint32_t m, double from, bool renew) {
     if (!renew && holds(listed_[k], capsule_of(self, from, 0.0))) continue;
     const Capsule padded = capsule_of(self, from, pad);
     listed_[k] = padded;
+    listed_epoch_[m] = 0;  // listed on its own: no longer with its body's listing
     const Box3 box = padded.box();
     grid_.insert(k, box);
     grid_.for_each_near(box, [&](std::uint32_t f) {
@@ -162,7 +163,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
     ix = -ix;
     iy = -iy;
   }
-  const Mover &p = movers[a], &q = movers[b];
+  const Mover &p = current(a), &q = current(b);
   const ImageGeometry& g = settings_->images;
   const double t0 = std::max(p.since, q.since);
   const Vec3 shift = g.velocity_shift(ix);
@@ -249,7 +250,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
 
 void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind) {
   if (!settings_->keep_histories) return;
-  const Mover& mover = (*movers_)[m];
+  const Mover& mover = current(m);
   const std::int64_t previous = last_record_[m];
   std::uint64_t h = previous >= 0 ? records_[static_cast<std::size_t>(previous)].hash : mover.id;
   h = mix(h, bits(time));
@@ -392,6 +393,14 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   versions_.assign(n, 0);
   touch_stamp_.assign(n, 0);
   touch_epoch_ = 0;
+  listed_epoch_.assign(n, 0);
+  synced_.assign(n, 0);  // members start where their bodies place them (state 0)
+  body_state_.assign(bodies_ ? bodies_->bodies.size() : 0, 0);
+  next_state_ = 0;
+  listings_.assign(bodies_ ? bodies_->bodies.size() : 0, Listing{});
+  body_stamp_.clear();
+  body_kept_.clear();
+  next_epoch_ = 1;
   last_record_.assign(n, -1);
   records_.clear();
   events_.clear();
@@ -404,10 +413,16 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   listed_.resize(appearances_.size());
   Box3 region;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    listed_[k] = capsule_of(appearances_[k], 0, 0.0);
+    // Members with the pad of a search: their bodies start listed (Listing), so that even the
+    // first event on a body needs no search of its members.
+    const Mover& m = movers[appearances_[k].mover];
+    listed_[k] = capsule_of(appearances_[k], 0, m.is_member() ? search_pad * m.radius : 0.0);
     boxes[k] = listed_[k].box();
     region.include(boxes[k]);
   }
+  if (bodies_)
+    for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b)
+      if (bodies_->bodies[b].alive) start_listing(b, 0.0);
   grid_.build(region, typical_extent(boxes), boxes);
   // Each pair of boxes from the lower id's side; ids copied so the loop stays in cache.
   std::vector<std::uint64_t> ids(boxes.size());
@@ -458,24 +473,32 @@ EventDrift::Motion EventDrift::motion_at(const Mover& m, double t) const {
   return {m.position + m.velocity * tau + 0.5 * tau * tau * q, m.velocity + tau * q, q};
 }
 
-void EventDrift::sync_members(std::uint32_t b, bool positions) {
+void EventDrift::body_changed(std::uint32_t b) {
+  if (body_state_.size() <= b) body_state_.resize(b + 1, 0);
+  body_state_[b] = ++next_state_;
+}
+
+const Mover& EventDrift::current(std::uint32_t k) const {
+  Mover& m = (*movers_)[k];
+  if (!m.is_member()) return m;
+  const auto b = static_cast<std::size_t>(m.body);
+  if (synced_[k] == body_state_[b]) return m;
   const DriftBody& d = bodies_->bodies[b];
-  const Vec3 w = d.body.patch_spin(bodies_->frame_rate), spin = d.body.space_spin();
-  for (std::size_t k = 0; k < d.movers.size(); ++k) {
-    Mover& m = (*movers_)[d.movers[k]];
-    const Vec3 arm = d.body.arm(k);
-    if (positions) m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
-    m.velocity = d.body.velocity + w.cross(arm) - settings_->images.velocity_shift(m.box_x);
-    m.spin = spin;
-    m.since = d.since;
-  }
+  const Vec3 arm = d.body.arm(static_cast<std::size_t>(m.member));
+  m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
+  m.velocity = d.body.velocity + d.body.patch_spin(bodies_->frame_rate).cross(arm) -
+               settings_->images.velocity_shift(m.box_x);
+  m.spin = d.body.space_spin();
+  m.since = d.since;
+  synced_[k] = body_state_[b];
+  return m;
 }
 
 void EventDrift::move_to(std::uint32_t mover, double t) {
   Mover& m = (*movers_)[mover];
   if (m.is_member()) {
     bodies_->advance(static_cast<std::uint32_t>(m.body), t);
-    sync_members(static_cast<std::uint32_t>(m.body));
+    body_changed(static_cast<std::uint32_t>(m.body));
   } else {
     m.position = m.at(t);
     m.since = t;
@@ -534,7 +557,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
     }
     if (g < -tolerance) {
       // Overlapping: bracket between the pair's last exact time and t (Illinois false position).
-      double lo = std::max(movers[e.a].since, movers[e.b].since), hi = t;
+      double lo = std::max(current(e.a).since, current(e.b).since), hi = t;
       double g_lo = exact_gap(e, lo), g_hi = g;
       if (g_lo > 0) {
         ++bodies.refinements;
@@ -560,7 +583,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   }
   move_to(e.a, t);
   move_to(e.b, t);
-  Mover &p = movers[e.a], &q = movers[e.b];
+  Mover &p = current(e.a), &q = current(e.b);
   const Vec3 shift = s.images.velocity_shift(e.image_x);
   const Vec3 r = (q.position - p.position) + s.images.offset(e.image_x, e.image_y) + shift * t;
   const double distance = r.norm();
@@ -630,6 +653,8 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
     } else {
       // Frictionless non-central impact (Perrine (2011) §2.2, Richardson et al. 2009).
       if (kind == e.kind) kind = Outcome::rigid_bounce;
+      current(e.a);  // a liberation re-assembled their bodies
+      current(e.b);
       bp = side(p, p.radius * n, Vec3::Zero());
       bq = side(q, -q.radius * n, shift);
       const aggregate::Impulse j = aggregate::rigid_impact(bp, bq, n, eps_n);
@@ -642,7 +667,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
         aggregate::RigidBody& body = bodies.bodies[b].body;
         body.velocity += dv;
         body.spin = body.orientation.transpose() * (body.space_spin() + dspin);
-        sync_members(b, false);  // moved to t above: only the velocities change
+        body_changed(b);  // members follow when read (current)
         add(bodies.bodies[b].movers);
       };
       apply(p, j.dv1, j.dspin1);
@@ -659,21 +684,41 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
       touched[kept++] = k;
     }
   touched.resize(kept);
-  // The bodies whose COM velocity may have changed are those of the touched members: O(members).
-  std::vector<std::int32_t> changed_bodies;
+  // The bodies whose COM velocity may have changed are those of the touched members (each once,
+  // by a stamp), and their members' stray per metre of arm (DriftBodies::turn).
+  std::vector<std::uint32_t> changed_bodies;
+  body_stamp_.resize(bodies.bodies.size(), 0);
+  body_turn_.resize(bodies.bodies.size(), 0.0);
   for (std::uint32_t k : touched)
-    if (movers[k].is_member()) changed_bodies.push_back(movers[k].body);
-  std::sort(changed_bodies.begin(), changed_bodies.end());
-  changed_bodies.erase(std::unique(changed_bodies.begin(), changed_bodies.end()),
-                       changed_bodies.end());
-  for (std::int32_t b : changed_bodies) {
-    aggregate::RigidBody& body = bodies.bodies[static_cast<std::size_t>(b)].body;
+    if (movers[k].is_member()) {
+      const auto b = static_cast<std::uint32_t>(movers[k].body);
+      if (body_stamp_[b] == touch_epoch_) continue;
+      body_stamp_[b] = touch_epoch_;
+      changed_bodies.push_back(b);
+    }
+  body_kept_.resize(bodies.bodies.size(), 0);
+  for (std::uint32_t b : changed_bodies) {
+    aggregate::RigidBody& body = bodies.bodies[b].body;
     body.momentum_y = s.hill ? momentum_y_after_event(body.velocity[0], body.velocity[1],
                                                       body.centre[0], t, s.dt, s.omega)
                              : body.velocity[1];
+    body_turn_[b] = bodies.turn(bodies.bodies[b], t);
+    if (still_listed(b, t)) body_kept_[b] = touch_epoch_;
   }
   for (std::uint32_t k : touched) {
-    Mover& m = movers[k];
+    const Mover& as_listed = movers[k];
+    if (as_listed.is_member() && !s.keep_histories) {
+      // Listed with its body, whose listing holds: its path lies in its listed capsule, which
+      // lies in its envelope (Listing::within_envelopes); members' P_y is unused (their body's
+      // is). Only its predictions are out of date: O(1), without reading its state.
+      const auto b = static_cast<std::size_t>(as_listed.body);
+      if (body_kept_[b] == touch_epoch_ && listings_[b].within_envelopes &&
+          listed_epoch_[k] == listings_[b].epoch) {
+        ++versions_[k];
+        continue;
+      }
+    }
+    Mover& m = current(k);
     m.momentum_y = s.hill ? momentum_y_after_event(m.velocity[0], m.velocity[1], m.position[0], t,
                                                    s.dt, s.omega)
                           : m.velocity[1];
@@ -682,7 +727,8 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
       Vec3 end = m.at(s.dt);
       if (m.is_member()) {
         const DriftBody& d = bodies.bodies[static_cast<std::size_t>(m.body)];
-        stray = bodies.stray(d, static_cast<std::size_t>(m.member), t);
+        stray = d.body.arm(static_cast<std::size_t>(m.member)).norm() *
+                body_turn_[static_cast<std::size_t>(m.body)];
         end = m.position + (d.body.velocity - s.images.velocity_shift(m.box_x)) * (s.dt - t);
       }
       if (!m.envelope.contains(Box3::swept(m.position, end, m.radius + stray)))
@@ -696,7 +742,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   // A member whose new path stays inside the capsule it was listed with has every partner it
   // can reach (a big body barely changes when it is hit); only pairs across a split are new.
   std::sort(fresh.begin(), fresh.end());
-  for (std::uint32_t k : touched) search(k, t, std::binary_search(fresh.begin(), fresh.end(), k));
+  search_touched(touched, changed_bodies, fresh, t);
   for (std::uint32_t k : touched)
     for (const Partner& partner : partners_[k]) predict(k, partner);
 }
@@ -753,8 +799,22 @@ std::vector<std::uint32_t> EventDrift::merge(std::uint32_t a, std::uint32_t b, i
   }
   if (p.is_member() && q.is_member() && q.body != p.body)
     bodies.bodies[static_cast<std::size_t>(q.body)].alive = false;
+  // The slot's body keeps its listing, carried onto the merged body (the other side's members
+  // are not in it and are searched on their own until the body is listed again).
+  Listing previous;
+  Vec3 centre_before = Vec3::Zero();
+  Mat3 orientation_before = Mat3::Identity();
+  int frame_x = 0, frame_y = 0;
+  if (p.is_member() || q.is_member()) {
+    previous = listing_of(slot);
+    centre_before = bodies.bodies[slot].body.centre;
+    orientation_before = bodies.bodies[slot].body.orientation;
+    if (!p.is_member()) frame_x = kx, frame_y = ky;
+  }
   DriftBody& merged = bodies.bodies[slot];
   merged.body = aggregate::assemble(states, omega, id);
+  listing_of(slot) =
+      carried(previous, centre_before, orientation_before, merged.body, frame_x, frame_y, t);
   merged.since = t;
   merged.alive = true;
   merged.movers.clear();
@@ -769,7 +829,7 @@ std::vector<std::uint32_t> EventDrift::merge(std::uint32_t a, std::uint32_t b, i
     merged.movers.push_back(entries[k].mover);
     touched.push_back(entries[k].mover);
   }
-  sync_members(slot);
+  body_changed(slot);
   ++bodies.merges;
   return touched;
 }
@@ -781,9 +841,12 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
   std::vector<Mover>& movers = *movers_;
   DriftBodies& bodies = *bodies_;
   const auto slot = static_cast<std::uint32_t>(movers[mover].body);
+  // The members' movers at t first: the freed ones leave from there (O(members), as break_up).
+  for (std::uint32_t k : bodies.bodies[slot].movers) current(k);
   // Moved out (no copy of its members): the slot is reused below, and is dead until then.
   const DriftBody old = std::move(bodies.bodies[slot]);
   bodies.bodies[slot].alive = false;
+  const Listing previous = listing_of(slot);
   ++bodies.liberations;
   aggregate::Breakup parts =
       aggregate::break_up(old.body, {static_cast<std::size_t>(movers[mover].member)},
@@ -806,6 +869,7 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
     m.velocity = freed.velocity - settings_->images.velocity_shift(m.box_x);
     m.spin = freed.spin;
     m.box_x = m.box_y = 0;
+    listed_epoch_[index] = 0;
   }
   for (std::size_t p = 0; p < parts.parts.size(); ++p) {
     std::uint32_t target = slot;
@@ -815,6 +879,10 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
     }
     DriftBody& d = bodies.bodies[target];
     d.body = std::move(parts.parts[p]);
+    // The part that keeps the id keeps the listing; the others are listed afresh.
+    listing_of(target) = d.body.id == old.body.id ? carried(previous, old.body.centre,
+                                                            old.body.orientation, d.body, 0, 0, t)
+                                                  : Listing{};
     d.since = t;
     d.alive = true;
     d.movers.clear();
@@ -826,7 +894,7 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
       m.aggregate = d.body.id;
       d.movers.push_back(index);
     }
-    sync_members(target);
+    body_changed(target);
   }
   return {old.movers.begin(), old.movers.end()};
 }
@@ -835,7 +903,128 @@ void EventDrift::finish_bodies() {
   for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b) {
     if (!bodies_->bodies[b].alive) continue;
     bodies_->advance(b, settings_->dt);
-    sync_members(b);
+    body_changed(b);
+    for (std::uint32_t k : bodies_->bodies[b].movers) current(k);  // every mover exact at dt
+  }
+}
+
+// ---- Listings of whole bodies (event_drift.hpp: Listing) ----
+//
+// Member k listed at time T with the body at (C, v, Lambda, turn m) has the capsule from
+// P_k(T) along v - shift(box) to the end of the drift, radius R_k + |a_k| m + pad_k. At a later
+// t, with the body at (C', v', Lambda', m'), its new capsule starts at P_k(t) with radius
+// R_k + |o_k| m'. Both end spheres lie inside the old capsule (EventDrift::holds) when
+//   |C' - C - v (t - T)| + |Lambda' - Lambda| |o_k| + |v' - v| (dt - t) <= room
+//     = |a_k| m + pad_k - |o_k| m',
+// and |a_k| >= |o_k| - |C - listed centre| (re-assemblies move the COM, not the members). So one
+// test with the smallest pad and the largest arm (enclosing radius) covers every member.
+
+EventDrift::Listing& EventDrift::listing_of(std::uint32_t body) {
+  if (listings_.size() <= body) listings_.resize(body + 1);
+  return listings_[body];
+}
+
+void EventDrift::list_body(std::uint32_t b, double t) {
+  for (std::uint32_t m : bodies_->bodies[b].movers) search(m, t, true);
+  start_listing(b, t);
+}
+
+void EventDrift::start_listing(std::uint32_t b, double t) {
+  const DriftBody& d = bodies_->bodies[b];
+  Listing& listing = listing_of(b);
+  listing = {
+      next_epoch_++,       t,  d.body.centre, d.body.velocity, d.body.orientation, d.body.centre,
+      bodies_->turn(d, t), 0.0};
+  double smallest = std::numeric_limits<double>::infinity();
+  listing.within_envelopes = true;
+  const double round_off = 1e-9 * (d.body.centre.norm() + d.body.enclosing_radius +
+                                   settings_->images.lx + settings_->images.ly);
+  for (std::uint32_t m : d.movers) {
+    listed_epoch_[m] = listing.epoch;
+    const Mover& mover = (*movers_)[m];
+    smallest = std::min(smallest, mover.radius);
+    if (!mover.local || !listing.within_envelopes) continue;
+    // Its own place (image (0, 0)): the capsule the envelope test of an event sweeps.
+    bool inside = false;
+    for (std::uint32_t n = appearance_start_[m]; n < appearance_start_[m + 1]; ++n) {
+      const Appearance& a = appearances_[appearance_list_[n]];
+      if (a.image_x == 0 && a.image_y == 0)
+        inside = mover.envelope.contains(listed_[appearance_list_[n]].box().grown(round_off));
+    }
+    listing.within_envelopes = inside;
+  }
+  listing.smallest_pad = search_pad * smallest;
+}
+
+bool EventDrift::still_listed(std::uint32_t b, double t) const {
+  if (b >= listings_.size() || listings_[b].epoch == 0) return false;
+  const Listing& listing = listings_[b];
+  const DriftBody& d = bodies_->bodies[b];
+  const ImageGeometry& g = settings_->images;
+  const double drift =
+      (d.body.centre - listing.centre - listing.velocity * (t - listing.time)).norm();
+  const double steer = (d.body.velocity - listing.velocity).norm() * (settings_->dt - t);
+  // Frobenius norm: a bound on |(Lambda' - Lambda) o| / |o| for any matrices.
+  const double turned = (d.body.orientation - listing.orientation).norm();
+  const double excess = std::max(0.0, bodies_->turn(d, t) + turned - listing.turn);
+  const double recentred = (listing.centre - listing.listed_centre).norm() * listing.turn;
+  // Positions are sums of terms up to the patch's size: their round-off, with room to spare.
+  const double round_off = 1e-9 * (d.body.centre.norm() + d.body.enclosing_radius + g.lx + g.ly +
+                                   std::abs(g.shear_offset));
+  return drift + steer + recentred + excess * d.body.enclosing_radius + round_off <=
+         listing.smallest_pad;
+}
+
+EventDrift::Listing EventDrift::carried(const Listing& listing, const Vec3& centre_before,
+                                        const Mat3& orientation_before,
+                                        const aggregate::RigidBody& after, int frame_x, int frame_y,
+                                        double t) const {
+  Listing out = listing;
+  if (out.epoch == 0) return out;
+  // Into `after`'s frame: there the listed members sit frame boxes further.
+  const Vec3 then = image_at(frame_x, frame_y, listing.time);
+  out.centre += then;
+  out.listed_centre += then;
+  out.velocity += settings_->images.velocity_shift(frame_x);
+  // A member at C + L o before is at C* + L* o* after: o = L^T (C* - C + L* o*).
+  const Mat3 back = out.orientation * orientation_before.transpose();
+  out.centre += back * (after.centre - (centre_before + image_at(frame_x, frame_y, t)));
+  out.orientation = back * after.orientation;
+  return out;
+}
+
+void EventDrift::search_touched(const std::vector<std::uint32_t>& touched,
+                                const std::vector<std::uint32_t>& bodies,
+                                const std::vector<std::uint32_t>& fresh, double t) {
+  auto is_fresh = [&](std::uint32_t k) {
+    return std::binary_search(fresh.begin(), fresh.end(), k);
+  };
+  for (std::uint32_t k : touched)
+    if (!(*movers_)[k].is_member()) search(k, t, is_fresh(k));
+  for (std::uint32_t b : bodies) {  // every member of a touched body is touched
+    const DriftBody& d = bodies_->bodies[b];
+    if (body_kept_[b] != touch_epoch_) {  // still_listed said no
+      list_body(b, t);
+      continue;
+    }
+    // Members that joined since the listing are searched on their own; many: list the body.
+    const std::uint64_t epoch = listings_[b].epoch;
+    std::size_t loose = 0;
+    for (std::uint32_t m : d.movers) loose += listed_epoch_[m] != epoch;
+    if (loose > 16 + d.movers.size() / 8) {
+      list_body(b, t);
+      continue;
+    }
+    for (std::uint32_t m : d.movers)
+      if (listed_epoch_[m] != epoch) search(m, t, is_fresh(m));
+    ++bodies_->listings_kept;
+    if (bodies_->verify_listings)  // tests: the bound's claim, member by member
+      for (std::uint32_t m : d.movers)
+        for (std::uint32_t n = appearance_start_[m]; n < appearance_start_[m + 1]; ++n) {
+          const std::uint32_t a = appearance_list_[n];
+          if (!holds(listed_[a], capsule_of(appearances_[a], t, 0.0)))
+            ++bodies_->listing_violations;
+        }
   }
 }
 

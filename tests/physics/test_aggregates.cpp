@@ -8,7 +8,9 @@
 //     falls into two dumbbells (no holes) — momentum and angular momentum kept throughout;
 //  4. Fig. 2.2: an aggregate straddling the sheared radial boundary moves exactly like the same
 //     aggregate in the middle of the patch, shifted by the uniform shear flow;
-//  5. a dumbbell in the tidal field librates about the radial direction at Omega sqrt(3(B-A)/C).
+//  5. a dumbbell in the tidal field librates about the radial direction at Omega sqrt(3(B-A)/C);
+//  6. the searches a body's listing spares after an event are never needed (the exact capsule
+//     test, member by member), through bounces, merges and liberations.
 // Runs on 1, 2 and 3 ranks (ctest): the particles start on rank 0 and are spread by the ORB;
 // every check reads all ranks' particles.
 #include <gtest/gtest.h>
@@ -534,6 +536,76 @@ TEST(Aggregates, JacobiConstantIsKeptThroughBouncesAndLiberationsAndLoweredByMer
       EXPECT_EQ(t.merges, 0u) << c.name;
     }
   }
+}
+
+// A spinning block of 6 x 6 x 2 members, whole or across the radial boundary, in a rain of 60
+// free spheres aimed at it (ids shuffled, so either side of a pair may be the free one).
+ParticleStore block_in_rain(double omega, double x) {
+  ParticleStore all;
+  Random random(11);
+  std::vector<std::uint64_t> ids(132);
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = k;
+  for (std::size_t k = ids.size(); k-- > 1;)
+    std::swap(ids[k], ids[static_cast<std::size_t>(random.uniform() * static_cast<double>(k + 1))]);
+  std::size_t next = 0;
+  const Vec3 centre(x, 0, 0);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 2; ++k) {
+        const Vec3 r = centre + Vec3(2.0 * i - 5, 2.0 * j - 5, 2.0 * k - 1);
+        all.append(sphere(ids[next++], 0, r, {0, -1.5 * omega * r[0], 0}, 4 * omega));
+      }
+  while (next < ids.size()) {
+    const double angle = random.uniform(0, 2 * pi), lift = random.uniform(-0.3, 0.3);
+    const Vec3 direction(std::cos(angle) * std::cos(lift), std::sin(angle) * std::cos(lift),
+                         std::sin(lift));
+    const Vec3 r = centre + direction * random.uniform(10.0, 13.0);
+    const Vec3 v = -direction * random.uniform(3e-3, 8e-3) + Vec3(0, -1.5 * omega * r[0], 0);
+    all.append(sphere(ids[next++], -1, r, v));
+  }
+  return all;
+}
+
+TEST(Aggregates, SearchesSparedByABodysListingAreNeverNeeded) {
+  // After an event on a body the drift searches none of the members listed with the body when
+  // one bound shows their new capsules inside the listed ones (EventDrift::Listing; issue 5
+  // item 8: the cost of an event not proportional to the members). The exact test, member by
+  // member, must agree every time — through bounces, merges (the listing carried onto the merged
+  // body, across the boundary too) and liberations (carried onto the part that keeps the id).
+  struct Case {
+    const char* name;
+    double merge, frag;  // m/s
+  };
+  const double omega = Scene::from(config::Params::parse(cluster_toml(0, 1), "t")).omega;
+  for (const double x : {0.0, 200.0 - 3.0})
+    for (const Case c :
+         {Case{"bounces", 0.0, 1.0}, Case{"merges", 1.0, 2.0}, Case{"liberations", 0.0, 2e-3}}) {
+      // Steps of 20 s: several impacts on the block in one drift.
+      std::string toml = cluster_toml(c.merge, c.frag);
+      toml.replace(toml.find("dt = 1.0"), 8, "dt = 20.0");
+      BodyRun run = start(toml, block_in_rain(omega, x));
+      run.aggregates->verify_listings(true);
+      std::uint64_t collisions = 0;
+      for (int s = 0; s < 150; ++s) collisions += run.sim->advance().collisions;
+      const AggregateTotals& t = run.aggregates->totals();
+      const auto sum = [](std::uint64_t n) { return world().sum(n); };
+      const std::uint64_t kept = sum(t.listings_kept), wrong = sum(t.listing_violations);
+      std::printf(
+          "%s, block at x = %g m: %llu collisions, %llu merges, %llu liberations; %llu "
+          "events spared the body's searches, %llu members wrongly spared\n",
+          c.name, x, static_cast<unsigned long long>(collisions),
+          static_cast<unsigned long long>(sum(t.merges)),
+          static_cast<unsigned long long>(sum(t.liberations)),
+          static_cast<unsigned long long>(kept), static_cast<unsigned long long>(wrong));
+      EXPECT_EQ(wrong, 0u) << c.name << " at x = " << x;
+      EXPECT_GT(kept, 10u) << c.name << " at x = " << x;  // the bound was put to the test
+      if (std::string(c.name) == "merges") {
+        EXPECT_GT(sum(t.merges), 10u);
+      }
+      if (std::string(c.name) == "liberations") {
+        EXPECT_GT(sum(t.liberations), 10u);
+      }
+    }
 }
 
 TEST(Aggregates, DumbbellLibratesInTheTidalFieldThroughTheStep) {

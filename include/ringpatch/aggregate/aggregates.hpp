@@ -52,6 +52,9 @@ struct AggregateTable {
 struct AggregateTotals {
   std::uint64_t merges = 0, liberations = 0, stress_liberations = 0, refinements = 0, misses = 0,
                 jammed = 0;
+  // Events after which a body's listed members needed no search (collide::DriftBodies), and the
+  // members wrongly spared so, counted only with verify_listings (tests).
+  std::uint64_t listings_kept = 0, listing_violations = 0;
   double seconds = 0;
 };
 
@@ -87,6 +90,8 @@ class Aggregates {
   const std::vector<RigidBody>& bodies() const { return bodies_; }
   AggregateTable table() const { return {bodies_, next_id_}; }
   const AggregateTotals& totals() const { return totals_; }
+  // Tests: the collision drift checks each search its bodies' listings spare (DriftBodies).
+  void verify_listings(bool on) { verify_listings_ = on; }
   // Members in bodies, and the frozen overlaps inside them (Perrine (2011) §2.3.6).
   std::uint64_t member_count() const;
   collide::OverlapStats frozen() const;
@@ -126,6 +131,7 @@ class Aggregates {
   Strength strength_;
   collide::StickingRules rules_;
   bool refine_, quartic_;
+  bool verify_listings_ = false;
   std::unique_ptr<RotationIntegrator> rotation_;
   std::vector<RigidBody> bodies_;
   std::vector<BodyLoad> loads_;

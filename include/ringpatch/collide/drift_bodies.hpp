@@ -54,16 +54,25 @@ struct DriftBodies {
   bool refine = true;    // iterate predicted contact times on the exact paths (§2.3.6 fn. 5)
   bool quartic = false;  // full quartic prediction instead of the quadratic
   aggregate::RotationIntegrator* rotation = nullptr;
-  // Counters of the drift.
-  std::uint64_t merges = 0, liberations = 0, refinements = 0, misses = 0, jammed = 0;
+  // Counters of the drift; listings_kept: events after which a body needed no search of its
+  // listed members (EventDrift::Listing).
+  std::uint64_t merges = 0, liberations = 0, refinements = 0, misses = 0, jammed = 0,
+                listings_kept = 0;
+  // Tests: check every member spared a search by its body's listing against the exact capsule
+  // test, counting the members the bound wrongly spared (none, if the bound is right).
+  bool verify_listings = false;
+  std::uint64_t listing_violations = 0;
 
   // How far member k of body b may stray, between drift time `from` (its body's time) and the end
   // of the drift, from the straight line through its position at the COM's velocity: its arm
   // turns by at most |patch spin| (dt - from) (with half again for nutation and torque-free
   // changes of the spin), and never further than across the arm's sphere.
   double stray(const DriftBody& d, std::size_t member, double from) const {
-    const double turn = 1.5 * d.body.patch_spin(frame_rate).norm() * (dt - from);
-    return d.body.arm(member).norm() * std::min(2.0, turn);
+    return d.body.arm(member).norm() * turn(d, from);
+  }
+  // The stray of a member per metre of arm: the same for every member of the body.
+  double turn(const DriftBody& d, double from) const {
+    return std::min(2.0, 1.5 * d.body.patch_spin(frame_rate).norm() * (dt - from));
   }
 
   // Integrates body b forward to drift time t: COM on its straight drift path, rotation by

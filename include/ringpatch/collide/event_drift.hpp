@@ -186,9 +186,14 @@ class EventDrift {
   Vec3 image_at(int ix, int iy, double t) const {
     return settings_->images.offset(ix, iy) + settings_->images.velocity_shift(ix) * t;
   }
-  // Members' movers from their body's state (positions at the body's time unless only the
-  // velocities changed).
-  void sync_members(std::uint32_t body, bool positions = true);
+  // Members' movers follow their body lazily, so that an event on a large body does not rewrite
+  // all its members: body_changed marks the body's state new, current(k) brings mover k to its
+  // body's state (position, velocity, spin at the body's time) when it is read.
+  void body_changed(std::uint32_t body);
+  const Mover& current(std::uint32_t mover) const;
+  Mover& current(std::uint32_t mover) {
+    return const_cast<Mover&>(static_cast<const EventDrift&>(*this).current(mover));
+  }
   void move_to(std::uint32_t mover, double t);
   double exact_gap(const Pending& e, double t) const;
   void resolve_with_bodies(const Pending& e);
@@ -200,6 +205,37 @@ class EventDrift {
   std::vector<std::uint32_t> liberate(std::uint32_t mover, double t,
                                       std::vector<std::uint32_t>& fresh);
   void finish_bodies();
+  // A body whose members were all listed together, at one drift time and from one state of the
+  // body. After an event on it, one bound (still_listed) shows that every such member's new
+  // capsule lies inside its listed one, so the body needs no search: an event on a large body
+  // costs O(1) searches instead of O(members) holds tests (issue 5 item 8). The pose is kept in
+  // today's body axes across re-assemblies (merge, liberation), so the bound survives them.
+  struct Listing {
+    std::uint64_t epoch = 0;  // 0: none; the members listed with it carry the same number
+    double time = 0;          // drift time of the listing
+    Vec3 centre = Vec3::Zero(), velocity = Vec3::Zero();  // COM and its velocity then
+    Mat3 orientation = Mat3::Identity();                  // Lambda then, for today's offsets
+    Vec3 listed_centre = Vec3::Zero();  // the COM the listed arms were measured from
+    double turn = 0;                    // DriftBodies::turn then
+    double smallest_pad = 0;            // of the members listed
+    bool within_envelopes = false;      // every local member's listed capsule in its envelope
+  };
+  // Lists (renews) every member of `body` at drift time t, its members synced at t; or only
+  // records that they are listed so (start of the drift).
+  void list_body(std::uint32_t body, double t);
+  void start_listing(std::uint32_t body, double t);
+  // Whether every member listed with the body's listing still lies inside its listed capsules
+  // (the body at drift time t). Sufficient, never necessary: false asks for the exact tests.
+  bool still_listed(std::uint32_t body, double t) const;
+  // The listing of a body carried onto `after`, re-assembled at drift time t from a body with
+  // this centre and orientation at t, whose members sit `frame` boxes further in `after`'s frame.
+  Listing carried(const Listing& listing, const Vec3& centre_before, const Mat3& orientation_before,
+                  const aggregate::RigidBody& after, int frame_x, int frame_y, double t) const;
+  Listing& listing_of(std::uint32_t body);
+  // The searches after an event: the free movers of `touched` each, `bodies` by their listing.
+  void search_touched(const std::vector<std::uint32_t>& touched,
+                      const std::vector<std::uint32_t>& bodies,
+                      const std::vector<std::uint32_t>& fresh, double t);
   void adjust_overlaps();
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
 
@@ -224,6 +260,15 @@ class EventDrift {
   static bool meet(const Capsule& a, const Capsule& b);
   static bool holds(const Capsule& outer, const Capsule& inner);
   std::vector<Capsule> listed_;
+  std::vector<Listing> listings_;            // per body slot
+  std::vector<std::uint64_t> listed_epoch_;  // per mover: the listing its capsules belong to
+  std::uint64_t next_epoch_ = 1;
+  mutable std::vector<std::uint64_t> synced_;  // per mover: the body state it shows
+  std::vector<std::uint64_t> body_state_;      // per body slot
+  std::uint64_t next_state_ = 0;
+  std::vector<std::uint32_t> body_stamp_;  // resolve_with_bodies' once-per-event mark of bodies
+  std::vector<double> body_turn_;          // and their DriftBodies::turn at the event
+  std::vector<std::uint32_t> body_kept_;   // stamp: the body's listing holds after the event
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
   std::vector<std::uint32_t> touch_stamp_;  // resolve_with_bodies' once-per-event mark
