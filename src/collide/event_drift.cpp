@@ -483,15 +483,18 @@ const Mover& EventDrift::current(std::uint32_t k) const {
   if (!m.is_member()) return m;
   const auto b = static_cast<std::size_t>(m.body);
   if (synced_[k] == body_state_[b]) return m;
-  const DriftBody& d = bodies_->bodies[b];
+  place(m, bodies_->bodies[b]);
+  synced_[k] = body_state_[b];
+  return m;
+}
+
+void EventDrift::place(Mover& m, const DriftBody& d) const {
   const Vec3 arm = d.body.arm(static_cast<std::size_t>(m.member));
   m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
   m.velocity = d.body.velocity + d.body.patch_spin(bodies_->frame_rate).cross(arm) -
                settings_->images.velocity_shift(m.box_x);
   m.spin = d.body.space_spin();
   m.since = d.since;
-  synced_[k] = body_state_[b];
-  return m;
 }
 
 void EventDrift::move_to(std::uint32_t mover, double t) {
@@ -841,8 +844,7 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
   std::vector<Mover>& movers = *movers_;
   DriftBodies& bodies = *bodies_;
   const auto slot = static_cast<std::uint32_t>(movers[mover].body);
-  // The members' movers at t first: the freed ones leave from there (O(members), as break_up).
-  for (std::uint32_t k : bodies.bodies[slot].movers) current(k);
+  const std::uint64_t state = body_state_[slot];  // the freed leave from the old body's places
   // Moved out (no copy of its members): the slot is reused below, and is dead until then.
   const DriftBody old = std::move(bodies.bodies[slot]);
   bodies.bodies[slot].alive = false;
@@ -864,6 +866,7 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
     const std::uint32_t index = old.movers[parts.freed_from[j]];
     fresh.push_back(index);
     Mover& m = movers[index];
+    if (synced_[index] != state) place(m, old);
     m.body = m.member = -1;
     m.aggregate = -1;
     m.velocity = freed.velocity - settings_->images.velocity_shift(m.box_x);

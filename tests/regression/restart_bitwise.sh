@@ -33,6 +33,34 @@ for np in 1 2; do
     "$(ls "$work"/g_split$np/snapshot_*.h5 | sort | tail -1)" "self-gravity: 48 steps vs 25 + restart + 23 (np=$np)"
 done
 
+# With aggregates (Fig. 2.1's scene: 200 particles that stick, spin and break, here with
+# self-gravity): the bodies travel in the checkpoint's /Aggregates group and the members are placed
+# from them every step, so the restart continues the bodies and their members bit for bit (the
+# C++ test Aggregates.RunFromTheStateOfAnyStepContinuesBitForBit does so for one body across the
+# radial boundary; this is the command-line path, on 1 and 2 ranks). It checks the file round
+# trip of the bodies; the round-off fault of members placed across a boundary that the C++ test
+# found does not show here (this case passes on the code before that fix too).
+bodies=("$here/../../params/fig2_1.toml" --set gravity.enabled=true --set output.snapshot_every=8000.0)
+for np in 1 2; do
+  rp "$np" run "${bodies[@]}" --set run.t_end=8000.0 --output "$work/a_straight$np" > /dev/null 2>&1 ||
+    fail "aggregates run ($np ranks)"
+  rp "$np" run "${bodies[@]}" --set run.t_end=4000.0 --output "$work/a_split$np" > /dev/null 2>&1 ||
+    fail "aggregates first part ($np ranks)"
+  rp "$np" run "${bodies[@]}" --set run.t_end=8000.0 --output "$work/a_split$np" --restart auto \
+    > "$work/a_split$np.restart.log" 2>&1 || fail "aggregates restart ($np ranks)"
+  a=$(ls "$work"/a_straight$np/snapshot_*.h5 | sort | tail -1)
+  b=$(ls "$work"/a_split$np/snapshot_*.h5 | sort | tail -1)
+  same_particles "$a" "$b" "aggregates: 1600 steps vs 800 + restart + 800 (np=$np)"
+  bonded=$(h5dump -d /Aggregates/NumMembers "$a" | sed -n 's/^ *([0-9]*): //p' | tr -d ' ' | tr ',' '\n' |
+    awk '{n += $1} END {print n + 0}')
+  [ "$bonded" -gt 20 ] || fail "aggregates: only $bonded particles bonded at the end (np=$np)"
+  if h5diff -q "$a" "$b" /Aggregates /Aggregates; then
+    pass "aggregates: /Aggregates equal after the restart ($bonded particles bonded, np=$np)"
+  else
+    fail "aggregates: /Aggregates differ after the restart (np=$np)"
+  fi
+done
+
 # An explicit checkpoint path works too.
 dir="$work/explicit"
 rp 1 run "$tiny" --set "$half" --output "$dir" > /dev/null 2>&1

@@ -191,6 +191,7 @@ class EventDrift {
   // body's state (position, velocity, spin at the body's time) when it is read.
   void body_changed(std::uint32_t body);
   const Mover& current(std::uint32_t mover) const;
+  void place(Mover& member, const DriftBody& body) const;  // its state from the body's
   Mover& current(std::uint32_t mover) {
     return const_cast<Mover&>(static_cast<const EventDrift&>(*this).current(mover));
   }
