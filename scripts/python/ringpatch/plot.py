@@ -99,3 +99,15 @@ def plot_face_on(snapshot: SnapshotLike, png_path: PathLike, *, dpi: int = 150,
 def save_png(figure, png_path: PathLike, *, dpi: int = 120) -> Path:
     """Writes `figure` to `png_path` completely or not at all (a temporary name, then a rename)."""
     return write_atomically(png_path, lambda out: figure.savefig(out, format="png", dpi=dpi))
+
+
+def finish_figure(figure, png_path: PathLike, *, title: str = "", dpi: int = 120) -> Path:
+    """Titles and lays out `figure`, writes it (save_png) and closes it, written or not."""
+    import matplotlib.pyplot as plt
+
+    try:
+        figure.suptitle(title)
+        figure.tight_layout()
+        return save_png(figure, png_path, dpi=dpi)
+    finally:
+        plt.close(figure)

@@ -11,7 +11,7 @@ from typing import Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from .plot import save_png
+from .plot import finish_figure
 from .series import snapshot_paths
 from .snapshot import Snapshot, load
 from .tables import with_earlier
@@ -86,9 +86,4 @@ def plot_population_rows(rows: Sequence[Dict[str, float]], png_path: PathLike, *
     twin.plot(s["orbits"], s["largest_radius"], "r--", label="(sum R^3)^(1/3)")
     twin.set_ylabel("largest radius (m)", color="r")
     axes[2].set_xlabel("time (orbits)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    try:
-        save_png(fig, png_path, dpi=dpi)
-    finally:
-        plt.close(fig)
+    finish_figure(fig, png_path, title=title, dpi=dpi)

@@ -22,7 +22,7 @@ from typing import Dict, List, Union
 
 import numpy as np
 
-from .plot import save_png
+from .plot import finish_figure
 from .snapshot import Snapshot
 from .units import GRAVITATIONAL_CONSTANT
 
@@ -106,9 +106,4 @@ def plot_stirring(rows: List[Dict[str, float]], png_path: PathLike, *, title: st
     axes[1].plot(t, [r["sigma_x_over_escape"] for r in rows], "k-")
     axes[1].set_ylabel("sigma_x / v_esc(largest)")
     axes[1].set_xlabel("time (orbits)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    try:
-        save_png(fig, png_path, dpi=dpi)
-    finally:
-        plt.close(fig)
+    finish_figure(fig, png_path, title=title, dpi=dpi)
