@@ -940,8 +940,7 @@ void EventDrift::start_listing(std::uint32_t b, double t) {
       bodies_->turn(d, t), 0.0};
   double smallest = std::numeric_limits<double>::infinity();
   listing.within_envelopes = true;
-  const double round_off = 1e-9 * (d.body.centre.norm() + d.body.enclosing_radius +
-                                   settings_->images.lx + settings_->images.ly);
+  const double round_off = position_round_off(d);
   for (std::uint32_t m : d.movers) {
     listed_epoch_[m] = listing.epoch;
     const Mover& mover = (*movers_)[m];
@@ -959,11 +958,17 @@ void EventDrift::start_listing(std::uint32_t b, double t) {
   listing.smallest_pad = search_pad * smallest;
 }
 
+double EventDrift::position_round_off(const DriftBody& d) const {
+  // Positions are sums of terms up to the patch's size: their round-off, with room to spare.
+  const ImageGeometry& g = settings_->images;
+  return 1e-9 *
+         (d.body.centre.norm() + d.body.enclosing_radius + g.lx + g.ly + std::abs(g.shear_offset));
+}
+
 bool EventDrift::still_listed(std::uint32_t b, double t) const {
   if (b >= listings_.size() || listings_[b].epoch == 0) return false;
   const Listing& listing = listings_[b];
   const DriftBody& d = bodies_->bodies[b];
-  const ImageGeometry& g = settings_->images;
   const double drift =
       (d.body.centre - listing.centre - listing.velocity * (t - listing.time)).norm();
   const double steer = (d.body.velocity - listing.velocity).norm() * (settings_->dt - t);
@@ -971,9 +976,7 @@ bool EventDrift::still_listed(std::uint32_t b, double t) const {
   const double turned = (d.body.orientation - listing.orientation).norm();
   const double excess = std::max(0.0, bodies_->turn(d, t) + turned - listing.turn);
   const double recentred = (listing.centre - listing.listed_centre).norm() * listing.turn;
-  // Positions are sums of terms up to the patch's size: their round-off, with room to spare.
-  const double round_off = 1e-9 * (d.body.centre.norm() + d.body.enclosing_radius + g.lx + g.ly +
-                                   std::abs(g.shear_offset));
+  const double round_off = position_round_off(d);
   return drift + steer + recentred + excess * d.body.enclosing_radius + round_off <=
          listing.smallest_pad;
 }

@@ -228,6 +228,8 @@ class EventDrift {
   // Whether every member listed with the body's listing still lies inside its listed capsules
   // (the body at drift time t). Sufficient, never necessary: false asks for the exact tests.
   bool still_listed(std::uint32_t body, double t) const;
+  // The round-off of member positions and capsules of body d: the slack of both listing tests.
+  double position_round_off(const DriftBody& d) const;
   // The listing of a body carried onto `after`, re-assembled at drift time t from a body with
   // this centre and orientation at t, whose members sit `frame` boxes further in `after`'s frame.
   Listing carried(const Listing& listing, const Vec3& centre_before, const Mat3& orientation_before,
