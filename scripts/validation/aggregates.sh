@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/validation/aggregates.sh — the issue-5 science checks of cohesive aggregates (ctest label
+# scripts/validation/aggregates.sh — the science checks of cohesive aggregates (ctest label
 # `validation`; not part of CI: the A-ring run takes about 3 hours on 2 cores otherwise idle — 1
 # orbit in 11 minutes, 2 in 42, then 0.6-1.2 s per step as the largest bodies grow; resumable):
 #  1. Perrine (2011) Fig. 2.1: 200 particles of 1 m with merging and fragmentation (params/fig2_1);
@@ -36,7 +36,7 @@ echo "== 2. fiducial A ring, ${ORBITS:-3} orbits"
 # Hours late in the run (the largest bodies grow): a checkpoint every 0.05 orbit, and a run
 # interrupted (signal, STOP file, crash) continues from its latest checkpoint when run again.
 # CONTINUE=DIR continues a run stored elsewhere (a checkpoint_NNNNN.h5 with population.csv and
-# stirring.csv, the tables of the snapshots before it, as docs/figures/data/issue5_a_ring held
+# stirring.csv, the tables of the snapshots before it, as docs/figures/data/a_ring_aggregates_3_orbits held
 # them until that run was finished).
 earlier_population=() earlier_stirring=()
 if [ -n "${CONTINUE:-}" ]; then
