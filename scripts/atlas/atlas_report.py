@@ -181,7 +181,7 @@ def main() -> int:
 
     lines = [
         "<!-- atlas:begin -->",
-        "## The atlas: one knob at a time from one state with aggregates (issue 8)",
+        "## The atlas: one knob at a time from one state with aggregates",
         "",
         f"Command: `{args.command}` (wall time {fmt(args.wall / 60, 3)} min on this 2-core machine, two rows",
         "at a time, one core each). State: `params/a_ring_aggregates.toml` on the patch given by SCALE,",
@@ -192,7 +192,7 @@ def main() -> int:
         "(named); dE/E per orbit is the trend of the random kinetic energy (heating > 0). Short",
         "continuations from one state are correlated, so z measures how far a knob moves the state",
         "in that time, not an ensemble difference, and errors that build up over many orbits (the",
-        "first-order Omega dt of contacts resolved with drift velocities, issue 5) need longer runs.",
+        "first-order Omega dt of contacts resolved with drift velocities) need longer runs.",
         "",
     ]
     recommendations = []

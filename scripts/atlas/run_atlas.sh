@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/atlas/run_atlas.sh — the speed-accuracy atlas (issue 8, point 1; ctest label
+# scripts/atlas/run_atlas.sh — the speed-accuracy atlas (ctest label
 # `validation`). From one A-ring state with aggregates (made here and cached in $OUT/equilibrated.h5)
 # it runs short continuations that change one knob at a time:
 #   run.dt                         0.5 1 2 5 10 20 50 s      (reference 0.5 s)

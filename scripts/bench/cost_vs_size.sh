@@ -2,7 +2,7 @@
 # scripts/bench/cost_vs_size.sh [N ...] — cost versus size on the fiducial A-ring patch
 # (params/a_ring.toml: gravity theta 0.5 with one replica ring, Borderies collisions, cohesive
 # aggregates; Sigma = 500 kg/m^2, R = 1 m), the patch's sides scaled by sqrt(N / 74,615) so that
-# the surface density stays the fiducial one (issue 8, point 2). For each N (default 10^4,
+# the surface density stays the fiducial one (docs/scaling.md). For each N (default 10^4,
 # 3*10^4, 10^5, 3*10^5, 10^6) on 1 and 2 ranks, STEPS steps (default 10) from the random initial
 # state, with aggregates (the fiducial scene) and without (MODULES="with without" by default):
 # particle-steps/s and ms/step of the whole step (the done: line), the collision module's ghosts

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/validation/heating.sh — who heats the fiducial A ring with aggregates (issue 5; ctest
+# scripts/validation/heating.sh — who heats the fiducial A ring with aggregates (ctest
 # label `validation`, ~10 minutes on 2 cores). From the atlas's A-ring state with aggregates
 # (scripts/atlas/run_atlas.sh makes and caches it: params/a_ring_aggregates.toml at half its
 # sides, 1 orbit) three continuations of SPAN seconds (default 10,000 s, 0.19 orbit):

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/validation/keeler_gap.sh — the issue-7 check of moonlets in gaps (ctest label
+# scripts/validation/keeler_gap.sh — the check of moonlets in gaps (ctest label
 # `validation`; a few minutes on one core): params/keeler_gap.toml (a Daphnis-like moonlet as an
 # external perturber in a 40 km gap, 150,000 test particles, random wrap) for 8 orbits, and its
 # eccentric variant (e = 3.3e-5); `ringpatch analyze --gap` measures the gap edges, half-width

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/validation/suite_small.sh — the issue-6 end-to-end check of the science workflow
+# scripts/validation/suite_small.sh — the end-to-end check of the science workflow
 # (ctest label `validation`; not part of CI: about an hour on one core):
 #  1. one suite of Perrine (2011) Table 3.1 at --scale small (default A-F-mono: 11 runs of 4,663
 #     particles for one orbit on a 1 x 2.5 lambda_crit patch) by scripts/sweep/run_suite.sh;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Aggregates from the command line (issue 5): a run whose particles stick and break writes
+# Aggregates from the command line: a run whose particles stick and break writes
 # /Aggregates and AggregateIDs; the same run on 1, 2 and 3 ranks ends in the same bits (bodies
 # whose members sit on several ranks included); half a run + restart continues bit for bit
 # (particles and bodies); a snapshot read back as initial conditions reproduces the aggregates

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `ringpatch analyze` from the command line (issue 6): one row per snapshot with the DESIGN.md
-# columns, the same table on 1 and 2 ranks (snapshots shared out; the .h5 twin's bodies, local
+# `ringpatch analyze` from the command line: one row per snapshot with the contract's
+# columns (docs/analysis_tables.md), the same table on 1 and 2 ranks (snapshots shared out; the .h5 twin's bodies, local
 # optical depth histograms and wake maps too), the time averages with --equilibrium-start, and a
 # missing snapshot or a bad option refused without writing anything; one snapshot shared by 2
 # ranks gives the row of one.
@@ -25,7 +25,7 @@ done
   fail "the .h5 twins of 1 and 2 ranks differ"
 header=$(head -1 "$work/one.csv")
 contract="time,orbits,n_particles,free_percent,n_aggregates,r_max,alpha,alpha_err,tau_phys,tau_dyn,scale_height,sigma_x,sigma_y,sigma_z,filling_factor,toomre_q"
-[[ $header == "$contract"* ]] && pass "columns of the DESIGN.md contract" || fail "header: $header"
+[[ $header == "$contract"* ]] && pass "columns of the contract (docs/analysis_tables.md)" || fail "header: $header"
 rows=$(($(wc -l < "$work/one.csv") - 1))
 [ "$rows" = "${#snaps[@]}" ] && pass "$rows rows for ${#snaps[@]} snapshots" || fail "$rows rows for ${#snaps[@]} snapshots"
 cmp -s "$work/one.csv" "$work/two.csv" && pass "the same table on 1 and 2 ranks" ||

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Bad input gets its exit code and a one-line message naming the problem, and leaves no partial
-# output behind (issue 2, "Bad input").
+# output behind (exit codes: docs/command_line.md).
 source "$(dirname "$0")/lib.sh"
 
 # expect CODE PATTERN OUTDIR -- ARGS...: ringpatch exits with CODE, prints one line matching

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The command line contract: validate, params (and the committed docs/parameters.md is current),
 # --dry-run writes nothing, info, orbits = 0 writes only the initial snapshot, the XDMF sidecar
-# lists every snapshot, and the progress line carries the DESIGN.md fields.
+# lists every snapshot, and the progress line carries the fields of
+# docs/command_line.md.
 source "$(dirname "$0")/lib.sh"
 
 if rp 0 params --markdown | diff -q - "$RINGPATCH_SOURCE_DIR/docs/parameters.md" > /dev/null; then

@@ -2,7 +2,7 @@
 # Collisions from the command line: the same final state on 1, 2 and 3 ranks (every pair is
 # computed canonically, so cross-rank and periodic-image collisions round alike), a restart that
 # continues bit for bit, the overlap census in the progress line and in /Collisions of every
-# snapshot, and the collision log tables (issue 4).
+# snapshot, and the collision log tables.
 source "$(dirname "$0")/lib.sh"
 coll=(--set collisions.enabled=true --set run.orbits=0.3 --set output.log_every=50
   --set output.collision_log=true --set output.snapshot_every=2500.0)

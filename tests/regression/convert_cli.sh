@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `ringpatch convert` (issue 6): a snapshot with aggregates written as a pkdgrav ss file and read
+# `ringpatch convert`: a snapshot with aggregates written as a pkdgrav ss file and read
 # back gives the same particles (double precision: to a few ulp of the unit conversion; reduced
 # floats: to float precision, positions, masses and radii only) and the same aggregate membership;
 # the read-back file starts a run with the same aggregates; a damaged ss file is refused by name.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Non-interacting physics gives bitwise identical particle states on 1, 2 and 3 ranks
-# (issue 2, point 7), and the random initial conditions do not depend on the rank count.
+# Non-interacting physics gives bitwise identical particle states on 1, 2 and 3 ranks,
+# and the random initial conditions do not depend on the rank count.
 source "$(dirname "$0")/lib.sh"
 for np in 1 2 3; do
   rp "$np" run "$tiny" --set run.orbits=1.5 --output "$work/np$np" > "$work/np$np.log" 2>&1 ||

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A run of 2n steps equals n steps + checkpoint + restart + n steps, bit for bit, with np=1 and
-# np=2, and a restart may change the rank count (issue 2, point 8).
+# np=2, and a restart may change the rank count.
 source "$(dirname "$0")/lib.sh"
 n=257
 half="run.t_end=$((n * 100)).0"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/sweep/run_suite.sh (issue 6): a suite of params/suites/perrine2011.csv runs every row
+# scripts/sweep/run_suite.sh: a suite of params/suites/perrine2011.csv runs every row
 # with its columns (here the polydisperse merge-limit suite, a few steps each, two at a time);
 # finished runs are skipped when it runs again, a run killed before its end continues from its
 # checkpoint, and an unknown suite is refused. scripts/sweep/slurm_array.sh writes a job array of

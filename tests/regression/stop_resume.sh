@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SIGTERM, SIGUSR1 (through mpirun), a STOP file and run.max_wall_seconds each make every rank
 # write a checkpoint at the same step and exit 75; `--restart auto` then finishes the run with the
-# same final state as an uninterrupted one (issue 2, point 9).
+# same final state as an uninterrupted one.
 source "$(dirname "$0")/lib.sh"
 long=(--set run.dt=1.0 --set run.t_end=80000.0 --set output.log_every=100000)
 rp 0 run "$tiny" "${long[@]}" --output "$work/reference" > "$work/reference.log" 2>&1 || fail "reference run"
