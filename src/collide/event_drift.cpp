@@ -197,7 +197,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
   Outcome kind = Outcome::bounce;
   if (curved && gap >= 0) {
     // Members of rotating bodies: |r + v t + q t^2 / 2| = reach (Perrine (2011) §2.2, §2.3.5),
-    // the quadratic by default, the full quartic on request (equations.md "Collision time").
+    // the quadratic by default, the full quartic on request (docs/physics.md, "Collisions").
     const double a2 = v2 + r.dot(curvature), horizon = settings_->dt - t0;
     if (!closing && a2 >= 0) return;  // receding and not curving back
     double tau = std::numeric_limits<double>::infinity();

@@ -1,5 +1,5 @@
-// src/integrate/leapfrog.cpp — kick/drift loops (../shared/reference/equations.md,
-// "The symplectic leapfrog for Hill's equations"). Header comment of leapfrog.hpp has the split.
+// src/integrate/leapfrog.cpp — kick/drift loops of the symplectic leapfrog for Hill's
+// equations (Quinn et al. 2010); leapfrog.hpp has the splitting.
 #include "ringpatch/integrate/leapfrog.hpp"
 
 namespace ringpatch {

@@ -1,5 +1,5 @@
 // src/scene/sheared_boundary.cpp — wrapping across sheared periodic boundaries
-// (../shared/reference/equations.md, "Sheared periodic boundaries").
+// (docs/physics.md, "Sheared periodic boundaries").
 #include "ringpatch/scene/sheared_boundary.hpp"
 
 #include <cmath>

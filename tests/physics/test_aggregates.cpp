@@ -1,18 +1,5 @@
 // tests/physics/test_aggregates.cpp — cohesive rigid aggregates through the whole step
-// (Simulation + Collisions + Aggregates; Perrine (2011) §2.2, §2.3) against answers written down
-// elsewhere:
-//  1. two slow spheres stick: one aggregate, linear and angular momentum of the pair kept;
-//  2. a sphere bouncing off a dumbbell's end with eps_n = 1 keeps energy, momentum and angular
-//     momentum (the rigid-body impulse);
-//  3. a fast impact liberates the struck member; on a line of five the middle one, and the rest
-//     falls into two dumbbells (no holes) — momentum and angular momentum kept throughout;
-//  4. Fig. 2.2: an aggregate straddling the sheared radial boundary moves exactly like the same
-//     aggregate in the middle of the patch, shifted by the uniform shear flow;
-//  5. a dumbbell in the tidal field librates about the radial direction at Omega sqrt(3(B-A)/C);
-//  6. the searches a body's listing spares after an event are never needed (the exact capsule
-//     test, member by member), through bounces, merges and liberations.
-// Runs on 1, 2 and 3 ranks (ctest): the particles start on rank 0 and are spread by the ORB;
-// every check reads all ranks' particles.
+// (Simulation + Collisions + Aggregates; Perrine (2011) §2.2, §2.3) on 1, 2 and 3 ranks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +19,19 @@
 #include "ringpatch/integrate/simulation.hpp"
 #include "tools/sphere_record.hpp"
 
+// The cases, against answers written down elsewhere:
+//  1. two slow spheres stick: one aggregate, linear and angular momentum of the pair kept;
+//  2. a sphere bouncing off a dumbbell's end with eps_n = 1 keeps energy, momentum and angular
+//     momentum (the rigid-body impulse);
+//  3. a fast impact liberates the struck member; on a line of five the middle one, and the rest
+//     falls into two dumbbells (no holes) — momentum and angular momentum kept throughout;
+//  4. Fig. 2.2: an aggregate straddling the sheared radial boundary moves exactly like the same
+//     aggregate in the middle of the patch, shifted by the uniform shear flow;
+//  5. a dumbbell in the tidal field librates about the radial direction at Omega sqrt(3(B-A)/C);
+//  6. the searches a body's listing spares after an event are never needed (the exact capsule
+//     test, member by member), through bounces, merges and liberations.
+// Runs on 1, 2 and 3 ranks (ctest): the particles start on rank 0 and are spread by the ORB;
+// every check reads all ranks' particles.
 namespace ringpatch::aggregate {
 namespace {
 
@@ -425,7 +425,7 @@ std::vector<Vec3> accelerations_by_id(const Simulation& sim) {
 }
 
 TEST(Aggregates, RunFromTheStateOfAnyStepContinuesBitForBit) {
-  // A restart (issue 2, point 8) with a body across the radial boundary, collisions and
+  // A restart with a body across the radial boundary, collisions and
   // self-gravity. A checkpoint stores the members where their bodies place them; a restart
   // evaluates its first forces there, so the uninterrupted run must have evaluated its forces
   // there too (the collision drift leaves a member across the boundary there only to round-off,
@@ -568,8 +568,8 @@ ParticleStore block_in_rain(double omega, double x) {
 
 TEST(Aggregates, SearchesSparedByABodysListingAreNeverNeeded) {
   // After an event on a body the drift searches none of the members listed with the body when
-  // one bound shows their new capsules inside the listed ones (EventDrift::Listing; issue 5
-  // item 8: the cost of an event not proportional to the members). The exact test, member by
+  // one bound shows their new capsules inside the listed ones (EventDrift::Listing:
+  // the cost of an event not proportional to the members). The exact test, member by
   // member, must agree every time — through bounces, merges (the listing carried onto the merged
   // body, across the boundary too) and liberations (carried onto the part that keeps the id).
   struct Case {

@@ -1,5 +1,5 @@
 // tests/physics/test_epicycles.cpp — the Hill leapfrog against answers written down elsewhere:
-// the analytic free solution of Hill's equations (Perrine (2011) eq. (1.1); equations.md), the
+// the analytic free solution of Hill's equations (Perrine (2011) eq. (1.1)), the
 // exact discrete solution of the Stormer-Verlet map for a harmonic oscillator, conservation of P_y
 // and of the Jacobi-like energy E_J, and the sheared periodic boundary.
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@ struct State6 {
   double x, y, z, vx, vy, vz;
 };
 
-// Analytic free solution of Hill's equations with Omega_z = Omega (equations.md).
+// Analytic free solution of Hill's equations with Omega_z = Omega.
 State6 hill_solution(const State6& s, double omega, double t) {
   const double c = std::cos(omega * t), sn = std::sin(omega * t);
   State6 r;

@@ -1,4 +1,4 @@
-// tests/physics/test_extremes.cpp — stability at the edges of the parameters (issue 8): each case
+// tests/physics/test_extremes.cpp — stability at the edges of the parameters: each case
 // runs correctly or stops with a clear error, never NaN, a hang, a crash or silent nonsense. The
 // behaviour each asserts is in its name; every case takes well under a few seconds.
 #include <gtest/gtest.h>

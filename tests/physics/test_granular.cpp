@@ -1,14 +1,5 @@
-// tests/physics/test_granular.cpp — hard-sphere collisions (collide/) against answers written down
-// elsewhere, through the whole step pipeline (Simulation + Collisions), on 1 and 2 ranks:
-//  1. the homogeneous cooling of a 2-D granular gas (Haff 1983) at the rate of Enskog's kinetic
-//     theory of hard discs, and its collision frequency;
-//  2. Newton's cradle: an elastic chain passes the striker's momentum to the last sphere, an
-//     inelastic one loses exactly the sum of its per-collision losses and ends where a 1-D
-//     reference computation of the same binary collisions ends;
-//  3. a non-gravitating A-ring patch with the Borderies et al. (1984) law settles to a steady
-//     velocity dispersion of order Omega R that satisfies the vertical virial theorem (with the
-//     collisional pressure), with the epicyclic-like anisotropy of a sheared sheet.
-// Every test prints its figures on rank 0 (the test main silences the other ranks' gtest output).
+// tests/physics/test_granular.cpp — hard-sphere collisions through the whole step (Simulation +
+// Collisions) against answers written down elsewhere, on 1 and 2 ranks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,6 +21,16 @@
 #include "ringpatch/scene/random_ring.hpp"
 #include "tools/sphere_record.hpp"
 
+// The cases:
+//  1. the homogeneous cooling of a 2-D granular gas (Haff 1983) at the rate of Enskog's kinetic
+//     theory of hard discs, and its collision frequency;
+//  2. Newton's cradle: an elastic chain passes the striker's momentum to the last sphere, an
+//     inelastic one loses exactly the sum of its per-collision losses and ends where a 1-D
+//     reference computation of the same binary collisions ends;
+//  3. a non-gravitating A-ring patch with the Borderies et al. (1984) law settles to a steady
+//     velocity dispersion of order Omega R that satisfies the vertical virial theorem (with the
+//     collisional pressure), with the epicyclic-like anisotropy of a sheared sheet.
+// Every test prints its figures on rank 0 (the test main silences the other ranks' gtest output).
 namespace ringpatch::collide {
 namespace {
 

@@ -103,7 +103,7 @@ TEST(Gravity, TreeMatchesDirectSummationWithinItsTolerance) {
   struct Case {
     double theta;
     int order;
-    double bound;  // issue 3: 2e-3 at theta 0.5, 1e-2 at theta 0.8
+    double bound;  // the promised accuracy: 2e-3 at theta 0.5, 1e-2 at 0.8
   };
   for (const Case c :
        {Case{0.5, 4, 2e-3}, Case{0.8, 4, 1e-2}, Case{0.5, 2, 2e-3}, Case{0.8, 2, 1e-2}}) {
@@ -118,7 +118,7 @@ TEST(Gravity, TreeMatchesDirectSummationWithinItsTolerance) {
 }
 
 TEST(Gravity, OpeningAngleZeroIsTheDirectSumAndNearlyOneStaysWithinItsScaledBound) {
-  // The extremes of gravity.theta (issue 8) on the same patch as above.
+  // The extremes of gravity.theta on the same patch as above.
   const auto params = config::Params::parse(patch_2000, "test");
   const Scene scene = Scene::from(params);
   const ParticleStore all = generate_random_ring(scene, RandomRingSpec::from(params));

@@ -2,7 +2,7 @@
 // answers written down elsewhere: the perturber's own orbit solves Hill's equations, and test
 // particles passing a circular-orbit perturber leave with the eccentricity of the impulse
 // approximation, e = 2.24 (m / M) (a / Delta a)^2 for |Delta a| well outside the Hill radius
-// (Julian & Toomre 1966; Goldreich & Tremaine 1980; equations.md "Characteristic scales").
+// (Julian & Toomre 1966; Goldreich & Tremaine 1980).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,16 +1,5 @@
 // tests/physics/test_rigid_bodies.cpp — the rigid-body mechanics of aggregate/ against answers
-// written down elsewhere:
-//  1. a torque-free asymmetric top follows the Jacobi-elliptic solution of Euler's equations
-//     (Landau & Lifshitz, Mechanics §37) and conserves its angular momentum and energy;
-//  2. in the rotating patch a torque-free aggregate keeps its inertial orientation: it turns at
-//     -Omega about z (precesses clockwise seen from +z, Perrine (2011) §2.3.3);
-//  3. an elongated aggregate in the tidal field librates about the radial direction at
-//     Omega sqrt(3 (B - A) / C) (small amplitude, from its own moments);
-//  4. impacts: the frictionless impulse against the hand-derived one for a sphere hitting a
-//     dumbbell's end, energy/momentum/angular momentum for eps_n = 1, -eps_n u_n otherwise;
-//  5. merging and liberation conserve linear and angular momentum to round-off;
-//  6. a spinning rod loses its outer members exactly when omega^2 r passes the strength limit;
-//  7. the "no holes" split into connected components (Perrine (2011) §2.2's five-in-a-line).
+// written down elsewhere.
 #include <gsl/gsl_sf_ellint.h>
 #include <gsl/gsl_sf_elljac.h>
 #include <gtest/gtest.h>
@@ -28,6 +17,18 @@
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
 
+// The cases:
+//  1. a torque-free asymmetric top follows the Jacobi-elliptic solution of Euler's equations
+//     (Landau & Lifshitz, Mechanics §37) and conserves its angular momentum and energy;
+//  2. in the rotating patch a torque-free aggregate keeps its inertial orientation: it turns at
+//     -Omega about z (precesses clockwise seen from +z, Perrine (2011) §2.3.3);
+//  3. an elongated aggregate in the tidal field librates about the radial direction at
+//     Omega sqrt(3 (B - A) / C) (small amplitude, from its own moments);
+//  4. impacts: the frictionless impulse against the hand-derived one for a sphere hitting a
+//     dumbbell's end, energy/momentum/angular momentum for eps_n = 1, -eps_n u_n otherwise;
+//  5. merging and liberation conserve linear and angular momentum to round-off;
+//  6. a spinning rod loses its outer members exactly when omega^2 r passes the strength limit;
+//  7. the "no holes" split into connected components (Perrine (2011) §2.2's five-in-a-line).
 namespace ringpatch::aggregate {
 namespace {
 

@@ -1,4 +1,4 @@
-// tests/unit/test_boundary.cpp — wrapping across the sheared periodic boundaries (equations.md).
+// tests/unit/test_boundary.cpp — wrapping across the sheared periodic boundaries (docs/physics.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

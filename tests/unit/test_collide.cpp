@@ -1,4 +1,4 @@
-// tests/unit/test_collide.cpp — the first pieces of the collision module (issue 4): restitution
+// tests/unit/test_collide.cpp — the first pieces of the collision module: restitution
 // laws against hand values, the Richardson (1994) bounce against analytic post-collision states
 // and conservation laws, and the straight-line contact time.
 #include <gtest/gtest.h>

@@ -1,25 +1,6 @@
 // ringpatch/aggregate/aggregates.hpp — the aggregate module of the step (Perrine (2011) §2.2,
-// §2.3): owns the rigid bodies of a run and plugs them into the leapfrog:
-//   opening kick  -> COM kicked like a particle (same leapfrog code, on a store of COMs), angular
-//                    momentum kicked by half the torque; members take their rigid drift velocities
-//   drift         -> with collisions: the event drift moves and changes the bodies (DriftBodies);
-//                    without: COMs drift straight, Euler's equations turn the bodies
-//   boundaries    -> members wrap as particles (position/velocity "#1"), COMs wrap as points
-//   forces        -> COM acceleration and torque from the members' accelerations (loads.hpp)
-//   closing kick  -> COM and angular momentum kicked; bond stress test (liberation and the
-//                    split into connected groups); members take their rigid velocities, P_y, spin.
-// Torque enters as kicks around a torque-free Euler drift: the rotational analogue of the
-// leapfrog (second order and time-symmetric), where the dissertation passes the torque into its
-// Runge-Kutta; the Runge-Kutta integrates eqs. (2.3), (2.4) either way.
-//
-// Work on an aggregate is proportional to its member count; the per-step passes over all
-// particles are one id -> index table.
-//
-// Several ranks: the bodies are replicated — every rank holds all of them and changes them in the
-// same way — while members are particles like any other, owned by the rank of their position.
-// The members' accelerations are summed into a table every rank holds (one all-reduce), so loads,
-// torques and stress decisions are the same bits everywhere; each rank places its own members.
-// With aggregates the collision drift itself is replicated (collide/collisions.cpp).
+// §2.3): owns the rigid bodies of a run and plugs them into the kicks, the drift and the
+// boundaries.
 #pragma once
 
 #include <cstdint>
@@ -40,10 +21,31 @@
 #include "ringpatch/scene/scene.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
 
+// How the bodies enter each part of the step:
+//   opening kick  -> COM kicked like a particle (same leapfrog code, on a store of COMs), angular
+//                    momentum kicked by half the torque; members take their rigid drift velocities
+//   drift         -> with collisions: the event drift moves and changes the bodies (DriftBodies);
+//                    without: COMs drift straight, Euler's equations turn the bodies
+//   boundaries    -> members wrap as particles (position/velocity "#1"), COMs wrap as points
+//   forces        -> COM acceleration and torque from the members' accelerations (loads.hpp)
+//   closing kick  -> COM and angular momentum kicked; bond stress test (liberation and the
+//                    split into connected groups); members take their rigid velocities, P_y, spin.
+// Torque enters as kicks around a torque-free Euler drift: the rotational analogue of the
+// leapfrog (second order and time-symmetric), where the dissertation passes the torque into its
+// Runge-Kutta; the Runge-Kutta integrates eqs. (2.3), (2.4) either way.
+//
+// Work on an aggregate is proportional to its member count; the per-step passes over all
+// particles are one id -> index table.
+//
+// Several ranks: the bodies are replicated — every rank holds all of them and changes them in the
+// same way — while members are particles like any other, owned by the rank of their position.
+// The members' accelerations are summed into a table every rank holds (one all-reduce), so loads,
+// torques and stress decisions are the same bits everywhere; each rank places its own members.
+// With aggregates the collision drift itself is replicated (collide/collisions.cpp).
 namespace ringpatch::aggregate {
 
-// The /Aggregates rows of a file (DESIGN.md), plus what an exact read-back needs: each body's
-// members (ids) and their body-frame offsets, the COM's P_y, and the next free id.
+// The /Aggregates rows of a file (docs/file_formats.md), plus what an exact read-back needs: each
+// body's members (ids) and their body-frame offsets, the COM's P_y, and the next free id.
 struct AggregateTable {
   std::vector<RigidBody> bodies;
   std::int64_t next_id = 0;

@@ -1,5 +1,5 @@
 // ringpatch/aggregate/loads.hpp — what the forces do to a rigid aggregate (Perrine (2011) §2.3.4,
-// after Perrine et al. 2011a App. A; ../shared/reference/equations.md "Forces, torque and stress"):
+// after Perrine et al. 2011a App. A; docs/physics.md "Cohesive rigid aggregates"):
 // the COM acceleration, the torque about the COM (member accelerations without Hill terms plus
 // the planet's gravity-gradient torque), and the load each bond must carry (stress fragmentation).
 #pragma once

@@ -1,16 +1,6 @@
-// ringpatch/aggregate/rigid_body.hpp — a cohesive rigid aggregate (Perrine (2011) §2.2, §2.3.1):
-// its centre-of-mass state, mass, principal moments, orientation Lambda (body -> patch axes) and
-// inertial angular velocity in body axes, with the members' fixed body-frame offsets; and how one
-// is assembled from member states (merging) and taken apart (liberation, connected components).
-//
-// Frames (§2.3.1): body axes are the principal axes; the patch frame rotates at Omega z relative
-// to the space (inertial) frame, with which it is aligned at the start of each rotation interval
-// (the t = 0 simplification of §2.3.3), so Lambda maps body axes to patch and space axes at once.
-// The spin kept here is inertial; seen from the patch a body turns at Lambda spin - Omega z.
-//
-// Members are placed by offsets from the centre of mass, never by wrapped positions: an aggregate
-// straddling a periodic boundary has its true COM and inertia by construction (§2.3.2, Fig. 2.2),
-// and no "smaller than half a patch" guess is needed.
+// ringpatch/aggregate/rigid_body.hpp — one cohesive rigid aggregate (Perrine (2011) §2.2, §2.3.1):
+// its state and members' body-frame offsets, assembled from members (merging) and taken apart
+// (liberation, connected components).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +10,14 @@
 #include "ringpatch/collide/overlaps.hpp"
 #include "ringpatch/core/vector.hpp"
 
+// Frames (§2.3.1): body axes are the principal axes; the patch frame rotates at Omega z relative
+// to the space (inertial) frame, with which it is aligned at the start of each rotation interval
+// (the t = 0 simplification of §2.3.3), so Lambda maps body axes to patch and space axes at once.
+// The spin kept here is inertial; seen from the patch a body turns at Lambda spin - Omega z.
+//
+// Members are placed by offsets from the centre of mass, never by wrapped positions: an aggregate
+// straddling a periodic boundary has its true COM and inertia by construction (§2.3.2, Fig. 2.2),
+// and no "smaller than half a patch" guess is needed.
 namespace ringpatch::aggregate {
 
 // A member as stored in its aggregate.

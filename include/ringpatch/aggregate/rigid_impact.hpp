@@ -1,6 +1,6 @@
 // ringpatch/aggregate/rigid_impact.hpp — the frictionless non-central impact of two rigid bodies
 // (aggregates, or an aggregate and a sphere; Perrine (2011) §2.2 after Richardson et al. 2009;
-// ../shared/reference/equations.md "Two rigid bodies"). A free sphere is a body whose arm is
+// docs/physics.md "Cohesive rigid aggregates"). A free sphere is a body whose arm is
 // parallel to the normal (no torque) and whose spin is untouched (no surface friction).
 #pragma once
 

@@ -1,6 +1,6 @@
 // ringpatch/analysis/snapshot_analysis.hpp — one row of `ringpatch analyze` per snapshot (Perrine
-// (2011) §3.2; the DESIGN.md table contract), the time averages of an equilibrated stretch, and
-// the CSV / HDF5 tables they go to.
+// (2011) §3.2; the table contract of docs/analysis_tables.md), the time averages of an equilibrated
+// stretch, and the CSV / HDF5 tables they go to.
 #pragma once
 
 #include <array>
@@ -14,7 +14,7 @@
 
 namespace ringpatch::analysis {
 
-// The columns, in table order (DESIGN.md's first, then ours).
+// The columns, in table order (the contract's first, then the rest).
 inline constexpr std::array<const char*, 40> column_names = {"time",
                                                              "orbits",
                                                              "n_particles",

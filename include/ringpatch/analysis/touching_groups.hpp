@@ -1,12 +1,5 @@
-// ringpatch/analysis/touching_groups.hpp — gravitational aggregates (Perrine (2011) §3.2, last
-// paragraph, its future work): friends-of-friends groups of particles that touch, bonded or not,
-// through the sheared periodic images, measured like bonded bodies (body_sizes.hpp) so that the
-// two size distributions can be compared on the same footing.
-//
-// Several ranks: each holds the particles of its ORB domain; contacts across domains come from the
-// collision search's known set (ghosts and images, collide/known_set.hpp), groups that span ranks
-// are joined on the root with the periodic shifts between their parts, and each such group is
-// sized on one rank. The result does not depend on the rank count.
+// ringpatch/analysis/touching_groups.hpp — gravitational aggregates (Perrine (2011) §3.2):
+// friends-of-friends groups of touching particles, bonded or not, sized like bonded bodies.
 #pragma once
 
 #include <cstddef>
@@ -17,6 +10,10 @@
 #include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/scene/scene.hpp"
 
+// Several ranks: each holds the particles of its ORB domain; contacts across domains come from the
+// collision search's known set (ghosts and images, collide/known_set.hpp), groups that span ranks
+// are joined on the root with the periodic shifts between their parts, and each such group is
+// sized on one rank. The result does not depend on the rank count.
 namespace ringpatch::analysis {
 
 struct TouchingGroups {

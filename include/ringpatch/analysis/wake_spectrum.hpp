@@ -1,13 +1,5 @@
-// ringpatch/analysis/wake_spectrum.hpp — self-gravity wakes from the surface density of a
-// snapshot (Perrine (2011) §1.4: wakes of about 2 lambda_crit, lambda_crit = 4 pi^2 G Sigma /
-// Omega^2, pitched 20-25 degrees from the orbital direction; Salo et al. 2004 for the measures).
-//
-// The patch is periodic in y and sheared-periodic in x: Sigma(x + lx, y) = Sigma(x, y + s(t)),
-// s(t) = (3/2) Omega lx t mod ly (ShearedBoundary). A plain 2-D FFT of such a field sees a seam;
-// the transform here is the shearing-box one: FFT along y, then for each ky the column phase
-// exp(-i ky s x / lx) makes the field periodic in x, and the FFT along x gives the modes
-// exp(i (kx x + ky y)) with kx = (2 pi / lx) (n + m s / ly), ky = 2 pi m / ly — the patch's own
-// Fourier basis, exact for any s.
+// ringpatch/analysis/wake_spectrum.hpp — self-gravity wakes from a snapshot's surface density
+// (Perrine (2011) §1.4; Salo et al. 2004): the shearing-box power spectrum and autocorrelation.
 #pragma once
 
 #include <cstddef>
@@ -15,6 +7,12 @@
 
 #include "ringpatch/analysis/patch_grid.hpp"
 
+// The patch is periodic in y and sheared-periodic in x: Sigma(x + lx, y) = Sigma(x, y + s(t)),
+// s(t) = (3/2) Omega lx t mod ly (ShearedBoundary). A plain 2-D FFT of such a field sees a seam;
+// the transform here is the shearing-box one: FFT along y, then for each ky the column phase
+// exp(-i ky s x / lx) makes the field periodic in x, and the FFT along x gives the modes
+// exp(i (kx x + ky y)) with kx = (2 pi / lx) (n + m s / ly), ky = 2 pi m / ly — the patch's own
+// Fourier basis, exact for any s.
 namespace ringpatch::analysis {
 
 struct WakeSpectrum {

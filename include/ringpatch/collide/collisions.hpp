@@ -1,18 +1,6 @@
-// ringpatch/collide/collisions.hpp — the collision module of the step: the drift with
-// time-ordered hard-sphere collisions (Perrine (2011) §2.1, §3.1) across the sheared periodic
-// boundaries and across ranks, and the overlap census and repulsion of §2.3.6.
-//
-// Across ranks every rank runs the events of its known set (its particles, ghosts and images,
-// known_set.hpp); pair quantities are computed canonically, so a pair seen by two ranks is
-// resolved identically by both, each applying it to its own particle (counted and logged once,
-// by the owner of the lower id). The drift is then verified: every ghost whose path fed a local
-// particle's events must have the history its owner computed, and no particle may have left its
-// envelope. If either fails anywhere, all ranks redo the drift with wider envelopes (a bounded
-// number of times), so the result is the one sequential time-ordered processing gives.
-//
-// With rigid aggregates attached on several ranks the drift is replicated instead: every rank
-// gathers all particles and runs the whole drift (an event moves a whole body, wherever its
-// members are), then keeps its own particles' results; counts, log and census stay per owner.
+// ringpatch/collide/collisions.hpp — the collision module of the step: the drift with time-ordered
+// hard-sphere collisions (Perrine (2011) §2.1, §3.1) across boundaries and ranks, and the overlap
+// census of §2.3.6.
 #pragma once
 
 #include <memory>
@@ -29,6 +17,17 @@
 #include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/scene/scene.hpp"
 
+// Across ranks every rank runs the events of its known set (its particles, ghosts and images,
+// known_set.hpp); pair quantities are computed canonically, so a pair seen by two ranks is
+// resolved identically by both, each applying it to its own particle (counted and logged once,
+// by the owner of the lower id). The drift is then verified: every ghost whose path fed a local
+// particle's events must have the history its owner computed, and no particle may have left its
+// envelope. If either fails anywhere, all ranks redo the drift with wider envelopes (a bounded
+// number of times), so the result is the one sequential time-ordered processing gives.
+//
+// With rigid aggregates attached on several ranks the drift is replicated instead: every rank
+// gathers all particles and runs the whole drift (an event moves a whole body, wherever its
+// members are), then keeps its own particles' results; counts, log and census stay per owner.
 namespace ringpatch::collide {
 
 // An overlapping partner of a local particle, for the repulsion of overlap = "repel".

@@ -1,12 +1,6 @@
 // ringpatch/collide/drift_bodies.hpp — the rigid aggregates as the collision drift sees them
-// (Perrine (2011) §2.2, §2.3.5): each body's state at the drift time up to which it has been
-// integrated (bodies are only ever integrated forward, never back-drifted), the movers of its
-// members, and the rules that decide what an impact does (merge, bounce, liberate).
-//
-// Members are movers like free particles (so the search, the images and the events are shared),
-// but their positions come from their body: COM + Lambda offset, minus the offset of the periodic
-// box the member sits in relative to the COM (member box, fixed for the drift). An event on one
-// member moves the whole body to the event time and re-predicts every member's pairs.
+// (Perrine (2011) §2.2, §2.3.5): bodies' states at their drift times, members' movers, and the
+// rules that decide what an impact does (merge, bounce, liberate).
 #pragma once
 
 #include <algorithm>
@@ -17,6 +11,10 @@
 #include "ringpatch/aggregate/rotation.hpp"
 #include "ringpatch/config/params.hpp"
 
+// Members are movers like free particles (so the search, the images and the events are shared),
+// but their positions come from their body: COM + Lambda offset, minus the offset of the periodic
+// box the member sits in relative to the COM (member box, fixed for the drift). An event on one
+// member moves the whole body to the event time and re-predicts every member's pairs.
 namespace ringpatch::collide {
 
 // What an impact does (Perrine (2011) §2.2): slower than merge_limit -> the bodies stick; faster

@@ -1,6 +1,19 @@
 // ringpatch/collide/event_drift.hpp — the drift of the leapfrog with collisions (Perrine (2011)
-// §2.1): particles move on straight lines, and every contact during the step is found and resolved
-// in time order. Works on a "known set" — the particles of this rank and copies of others (ghosts)
+// §2.1): every contact during the step found and resolved in time order, on a rank's known set.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "ringpatch/collide/cell_grid.hpp"
+#include "ringpatch/collide/drift_bodies.hpp"
+#include "ringpatch/collide/known_set.hpp"
+#include "ringpatch/collide/overlaps.hpp"
+#include "ringpatch/collide/restitution.hpp"
+#include "ringpatch/core/vector.hpp"
+
+// The drift works on a "known set" — the particles of this rank and copies of others (ghosts)
 // with the periodic images that can reach them — and knows nothing of MPI: collide/collisions.cpp
 // builds the set and checks it against the other ranks.
 //
@@ -15,19 +28,6 @@
 //     of a particle that has moved on are recognised by a version counter and dropped.
 // Pair quantities are computed from the lower id's side with the canonical relative image, so
 // every rank holding a pair computes it to the same bits.
-#pragma once
-
-#include <cstdint>
-#include <utility>
-#include <vector>
-
-#include "ringpatch/collide/cell_grid.hpp"
-#include "ringpatch/collide/drift_bodies.hpp"
-#include "ringpatch/collide/known_set.hpp"
-#include "ringpatch/collide/overlaps.hpp"
-#include "ringpatch/collide/restitution.hpp"
-#include "ringpatch/core/vector.hpp"
-
 namespace ringpatch::collide {
 
 // What an event did. With aggregates: merge (the pair stuck), liberation (members freed, then a
@@ -209,7 +209,7 @@ class EventDrift {
   // A body whose members were all listed together, at one drift time and from one state of the
   // body. After an event on it, one bound (still_listed) shows that every such member's new
   // capsule lies inside its listed one, so the body needs no search: an event on a large body
-  // costs O(1) searches instead of O(members) holds tests (issue 5 item 8). The pose is kept in
+  // costs O(1) searches instead of O(members) holds tests. The pose is kept in
   // today's body axes across re-assemblies (merge, liberation), so the bound survives them.
   struct Listing {
     std::uint64_t epoch = 0;  // 0: none; the members listed with it carry the same number

@@ -1,12 +1,6 @@
-// ringpatch/collide/hard_sphere.hpp — the hard-sphere bounce of two spheres with normal and
-// tangential restitution, in the form of Richardson (1994, MNRAS 269, 493) used by pkdgrav
-// (../shared/reference/equations.md, "Hard-sphere bounce"), and the time of contact of two
-// spheres on straight paths (the drift of the leapfrog, Perrine (2011) §2.1).
-//
-// Spins are stored in the space (inertial) frame. In the rotating patch frame the surface of a
-// body moves at (spin - Omega z) x rho relative to the frame, so the bounce takes the frame's
-// angular velocity and uses spin - frame_spin in the contact-point velocity; the spin changes
-// themselves do not depend on the frame.
+// ringpatch/collide/hard_sphere.hpp — the hard-sphere bounce with normal and tangential
+// restitution (Richardson 1994, MNRAS 269, 493; docs/physics.md "Collisions") and the contact time
+// of two spheres on straight paths (Perrine (2011) §2.1).
 #pragma once
 
 #include <cmath>
@@ -14,6 +8,10 @@
 
 #include "ringpatch/core/vector.hpp"
 
+// Spins are stored in the space (inertial) frame. In the rotating patch frame the surface of a
+// body moves at (spin - Omega z) x rho relative to the frame, so the bounce takes the frame's
+// angular velocity and uses spin - frame_spin in the contact-point velocity; the spin changes
+// themselves do not depend on the frame.
 namespace ringpatch::collide {
 
 struct Sphere {

@@ -1,7 +1,7 @@
 // ringpatch/collide/known_set.hpp — what one rank knows during a collision search: its own
 // particles and copies of other ranks' (ghosts) as Movers, and the Appearances (a mover itself or
 // one of its periodic images) through which they can meet; the image geometry of the sheared
-// periodic boundaries (../shared/reference/equations.md, "Sheared periodic boundaries").
+// periodic boundaries (docs/physics.md, "Sheared periodic boundaries").
 #pragma once
 
 #include <cstdint>

@@ -1,17 +1,17 @@
-// ringpatch/collide/overlap_repulsion.hpp — the "repel" overlap strategy of Perrine (2011)
-// §2.3.6 as a force module: every overlapping pair found by the collision module's census (not
-// only pairs that share a tree bucket) feels a repulsion growing linearly with the overlap depth,
-// which replaces the pair's mutual gravity (the exact pair term is subtracted from whatever the
-// tree gave, so a pair split across cells or ranks is treated the same).
-//
-// Relative acceleration along the line of centres: repel_factor * G (m1 + m2) / (R1 + R2)^3 *
-// depth, i.e. repel_factor times the pair's contact gravity at full overlap; shared in inverse
-// proportion to the masses, so momentum is conserved.
+// ringpatch/collide/overlap_repulsion.hpp — the "repel" overlap strategy of Perrine (2011) §2.3.6
+// as a force module: overlapping pairs feel a repulsion linear in depth instead of their gravity.
 #pragma once
 
 #include "ringpatch/collide/collisions.hpp"
 #include "ringpatch/integrate/force_module.hpp"
 
+// Every overlapping pair of the collision module's census (not only pairs sharing a tree bucket) is
+// repelled; the exact pair term is subtracted from whatever the tree gave, so a pair split across
+// cells or ranks is treated the same.
+//
+// Relative acceleration along the line of centres: repel_factor * G (m1 + m2) / (R1 + R2)^3 *
+// depth, i.e. repel_factor times the pair's contact gravity at full overlap; shared in inverse
+// proportion to the masses, so momentum is conserved.
 namespace ringpatch::collide {
 
 class OverlapRepulsion : public ForceModule {

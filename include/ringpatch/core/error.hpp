@@ -1,5 +1,5 @@
 // ringpatch/core/error.hpp — the one exception type of ringpatch and the exit codes of the
-// command line (DESIGN.md contract). Every error a user can cause is an Error with a code and a
+// command line (docs/command_line.md). Every error a user can cause is an Error with a code and a
 // one-line message that names the file, line and key involved.
 #pragma once
 

@@ -1,9 +1,9 @@
 // ringpatch/core/particle_store.hpp — the particles a rank owns, as structure-of-arrays columns,
 // and ParticleRecord, the trivially copyable form one particle takes in MPI messages.
 //
-// Conventions (DESIGN.md): SI units; positions and velocities in the frame of the scene (patch
-// frame: x radial, y azimuthal, z vertical, origin at the patch centre); spins in the space frame
-// (rad/s); momentum_y is the canonical momentum P_y = v_y + 2 Omega x of Quinn et al. (2010),
+// Conventions (docs/file_formats.md): SI units; positions and velocities in the frame of the scene
+// (patch frame: x radial, y azimuthal, z vertical, origin at the patch centre); spins in the space
+// frame (rad/s); momentum_y is the canonical momentum P_y = v_y + 2 Omega x of Quinn et al. (2010),
 // kept consistent at every step boundary; aggregate_id = -1 for a free particle.
 #pragma once
 

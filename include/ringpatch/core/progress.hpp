@@ -1,4 +1,4 @@
-// ringpatch/core/progress.hpp — the progress line (DESIGN.md contract: step, time in orbits, dt,
+// ringpatch/core/progress.hpp — the progress line (docs/command_line.md: step, time in orbits, dt,
 // collisions in the step, aggregates, wall ms per step, particle-steps per second, ETA) and the
 // final summary. Formatting only; the caller prints on rank 0.
 #pragma once

@@ -1,5 +1,16 @@
-// ringpatch/gravity/interactions.hpp — the two gravity kernels, header-visible so that the walk
-// and the direct sum inline them into plain loops the compiler vectorises:
+// ringpatch/gravity/interactions.hpp — the particle-particle and particle-cell (to hexadecapole)
+// gravity kernels, header-visible so that the walk and the direct sum inline them into vector
+// loops.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "ringpatch/gravity/kd_tree.hpp"
+#include "ringpatch/gravity/multipole_terms.hpp"
+
+// The kernels:
 //   particle-particle with Plummer softening, a = G m d / (|d|^2 + eps^2)^(3/2), d = source -
 //   target,
 //     vectorised over the sources of one target;
@@ -13,15 +24,6 @@
 //       Q_3[r^3] = M_3[r^3] - (3/5) r^2 (t_3 . r),
 //       Q_4[r^4] = M_4[r^4] - (6/7) r^2 T_4[r^2] + (3/35) s_4 r^4.
 // A source at exactly the target's position (the target itself) contributes nothing.
-#pragma once
-
-#include <cmath>
-#include <cstddef>
-#include <vector>
-
-#include "ringpatch/gravity/kd_tree.hpp"
-#include "ringpatch/gravity/multipole_terms.hpp"
-
 namespace ringpatch::gravity {
 
 struct Acceleration {

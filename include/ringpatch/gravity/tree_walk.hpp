@@ -1,7 +1,14 @@
-// ringpatch/gravity/tree_walk.hpp — the tree walk: for each bucket of the target tree, one
-// traversal of a source tree per replica offset builds the bucket's interaction lists (cells it
-// may use, particles it must sum directly), then the kernels of interactions.hpp run over them.
-//
+// ringpatch/gravity/tree_walk.hpp — the tree walk: per bucket of the target tree, interaction
+// lists from each source tree and replica offset, evaluated by the kernels of interactions.hpp.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ringpatch/core/vector.hpp"
+#include "ringpatch/gravity/interactions.hpp"
+#include "ringpatch/gravity/kd_tree.hpp"
+
 // Opening criterion: a cell is used as a multipole for a bucket when the gap d between the
 // bucket's bounding box and the cell's bounding box satisfies d theta > b_max, b_max the largest
 // distance from the cell's centre of mass to a point of its box. Every target is then farther
@@ -12,15 +19,6 @@
 // its centre of mass was measured (docs/tradeoffs.md) to give the same error per interaction with
 // a smoother error-versus-theta curve in the replicated patch. theta = 0 opens every cell: the
 // exact direct sum.
-#pragma once
-
-#include <cstdint>
-#include <vector>
-
-#include "ringpatch/core/vector.hpp"
-#include "ringpatch/gravity/interactions.hpp"
-#include "ringpatch/gravity/kd_tree.hpp"
-
 namespace ringpatch::gravity {
 
 struct WalkSettings {

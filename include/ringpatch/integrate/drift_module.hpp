@@ -13,7 +13,7 @@ namespace ringpatch {
 
 struct StepStats {
   std::uint64_t collisions = 0;  // resolved in the step, each once (all ranks)
-  std::uint64_t aggregates = 0;  // filled by the aggregate module (issue 5)
+  std::uint64_t aggregates = 0;  // filled by the aggregate module
   std::size_t wraps = 0;         // on this rank
   std::size_t random_wraps = 0;  // re-entries by the random wrap, on this rank
   std::size_t migrated = 0;      // sent by this rank

@@ -1,12 +1,6 @@
 // ringpatch/integrate/leapfrog.hpp — the kick and drift kernels of the symplectic leapfrog for
-// Hill's equations (Quinn, Perrine, Richardson & Barnes 2010, AJ 139, 803; Perrine (2011) §2.1,
-// eq. (2.1)) and the plain kick-drift-kick of the inertial and periodic frames.
-//
-// Splitting (derived in docs/physics.md): H = H_kick + H_drift with
-//   H_kick  = Omega^2 x^2 / 2 + Omega_z^2 z^2 / 2 - 2 Omega x P_y + Phi(r),
-//   H_drift = |p|^2 / 2,   p = (v_x, P_y, v_z),  P_y = v_y + 2 Omega x (canonical).
-// The kick's y-motion (dy/dt = -2 Omega x) is folded into the drift as the azimuthal drift speed
-// at mid-drift x, so the drift is a straight line (collisions are predicted on it).
+// Hill's equations (Quinn et al. 2010, AJ 139, 803; Perrine (2011) §2.1, eq. (2.1)), and plain
+// kick-drift-kick for the inertial and periodic frames.
 #pragma once
 
 #include <array>
@@ -15,6 +9,11 @@
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/scene/scene.hpp"
 
+// Splitting (derived in docs/physics.md): H = H_kick + H_drift with
+//   H_kick  = Omega^2 x^2 / 2 + Omega_z^2 z^2 / 2 - 2 Omega x P_y + Phi(r),
+//   H_drift = |p|^2 / 2,   p = (v_x, P_y, v_z),  P_y = v_y + 2 Omega x (canonical).
+// The kick's y-motion (dy/dt = -2 Omega x) is folded into the drift as the azimuthal drift speed
+// at mid-drift x, so the drift is a straight line (collisions are predicted on it).
 namespace ringpatch {
 
 // Accelerations added by force modules (self-gravity, perturber), per particle, SI. Empty when no

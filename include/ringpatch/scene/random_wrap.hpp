@@ -1,9 +1,17 @@
-// ringpatch/scene/random_wrap.hpp — the "random wrap" azimuthal boundary of Perrine (2011)
-// §5.1.1 in its refined form: a free particle that leaves the patch azimuthally re-enters on the
-// other side with its eccentricity erased — placed so that its guiding centre (and so any change
-// of semimajor axis a moonlet's torque gave it) is kept, with a fresh random epicycle drawn from
-// the equilibrium velocity dispersion. A moonlet's wake then never comes round again, so a
-// moderate patch can run for as long as one likes.
+// ringpatch/scene/random_wrap.hpp — the refined "random wrap" azimuthal boundary of Perrine (2011)
+// §5.1.1: a particle leaving downstream re-enters at its guiding centre with a fresh random
+// epicycle.
+#pragma once
+
+#include <cstdint>
+
+#include "ringpatch/config/params.hpp"
+#include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/scene/scene.hpp"
+
+// The guiding centre (and so any change of semimajor axis a moonlet's torque gave it) is kept and
+// the eccentricity erased: a moonlet's wake never comes round again, so a moderate patch can run
+// for as long as one likes.
 //
 // In Hill's equations the guiding centre is x_g = 2 P_y / Omega with P_y the canonical momentum
 // (conserved without forces), at azimuth y_g = y - 2 u_x / Omega, which moves steadily at
@@ -16,14 +24,6 @@
 // y = y_g -+ ly + 2 u_x / Omega; z is
 // drawn from a Gaussian of sigma_z / Omega, the isothermal thickness. The random numbers depend on
 // the seed, the particle's id and the step only: any rank count gives the same particles.
-#pragma once
-
-#include <cstdint>
-
-#include "ringpatch/config/params.hpp"
-#include "ringpatch/core/particle_store.hpp"
-#include "ringpatch/scene/scene.hpp"
-
 namespace ringpatch {
 
 struct RandomWrapSettings {

@@ -1,6 +1,6 @@
 """The snapshots of one run directory, in output order.
 
-Owns the file-naming rule of a run directory (DESIGN.md: `snapshot_NNNNN.h5`,
+Owns the file-naming rule of a run directory (docs/command_line.md: `snapshot_NNNNN.h5`,
 NNNNN = output index, 00000 = initial state) and iteration over it. Checkpoints,
 the XDMF sidecar and half-written temporary files are not snapshots and are skipped.
 """

@@ -1,6 +1,6 @@
 """Shared fixtures: synthetic snapshot files, and the real ringpatch executable.
 
-`write_snapshot` writes a file in the snapshot layout of DESIGN.md with h5py, so
+`write_snapshot` writes a file in the snapshot layout of docs/file_formats.md with h5py, so
 the reader and plots are tested without the C++ code. `ringpatch_exe` and
 `run_ringpatch` reach the real program for the end-to-end tests; when it is
 missing those tests fail (they must not pass silently on a broken build).
@@ -131,7 +131,7 @@ def run_ringpatch(ringpatch_exe):
     """Call `ringpatch ARGS...` in `cwd`; fails the test, showing the output, unless it exits 0."""
     def run(args: Sequence[str], cwd: Path, timeout: float = 600.0) -> subprocess.CompletedProcess:
         env = dict(os.environ)
-        # Only matter when the tests run as root (containers); see DESIGN.md.
+        # Only matter when the tests run as root (containers): Open MPI refuses root otherwise.
         env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
         env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
         command = [str(ringpatch_exe), *map(str, args)]

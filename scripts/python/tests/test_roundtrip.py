@@ -2,7 +2,7 @@
 
 `ringpatch run` with `run.orbits = 0` only writes the initial state, so
 snapshot_00000.h5 must hold the initial conditions bit for bit, in the layout
-the reader expects (DESIGN.md, "Contract: snapshot and initial-condition files").
+the reader expects (docs/file_formats.md).
 """
 import os
 import subprocess
@@ -168,7 +168,7 @@ def test_spins_from_the_file_survive_a_run_and_bonds_without_the_module_go_free(
 def test_snapshot_accelerations_match_a_direct_sum_done_here(tmp_path, run_ringpatch):
     """`output.accelerations` lets anyone check the forces from outside: at t = 0 (no shear
     offset) the sum over the particles and their 8 replica images, done here in numpy, agrees
-    with /PartType1/Accelerations to the tree's accuracy (issue 3: rms 2e-3 at theta = 0.5)."""
+    with /PartType1/Accelerations to the tree's accuracy (the promised rms 2e-3 at theta = 0.5)."""
     (tmp_path / "params.toml").write_text(
         "[patch]\nlx = 40.0\nly = 100.0\nreplicas = 1\n[gravity]\nenabled = true\ntheta = 0.5\n"
         "[run]\norbits = 0\n[output]\naccelerations = true\n")

@@ -1,4 +1,4 @@
-"""Stability at the extremes (issue 8), from the command line: a non-finite value stops the run in
+"""Stability at the extremes, from the command line: a non-finite value stops the run in
 the step it appears, naming the particle, and writes nothing of that state."""
 import h5py
 

@@ -1,8 +1,8 @@
 """params/suites/perrine2011.csv against Perrine (2011) Tables 3.1-3.4.
 
-The dissertation's text (../shared/seeds, present in CI) is parsed independently of how the CSV was
+The dissertation's text (RINGPATCH_DISSERTATION, or the copy CI lays beside the checkout) is parsed independently of how the CSV was
 made: every table row must be in the CSV with the printed M, F, S, Sigma, a (a "-" meaning the
-suite's first row), in the DESIGN.md column layout; duplicates must point at the first row that is
+suite's first row), in the column layout of docs/analysis_tables.md; duplicates must point at the first row that is
 the same simulation.
 """
 import csv
@@ -16,7 +16,7 @@ from conftest import repository_root
 
 ROOT = repository_root()
 CSV = ROOT / "params" / "suites" / "perrine2011.csv"
-# The dissertation's text: RINGPATCH_DISSERTATION, else ../shared/seeds beside the repository.
+# The dissertation's text: RINGPATCH_DISSERTATION, else CI's copy beside the checkout.
 SEED = Path(os.environ.get("RINGPATCH_DISSERTATION",
                            ROOT.parent / "shared" / "seeds" / "000_0cc7ff57af9a269c.txt"))
 CONTRACT = ["index", "merge_limit_vesc", "frag_limit_vesc", "strength_pa", "surface_density",
@@ -63,7 +63,7 @@ def test_layout_and_counts():
     assert {r["population"] for r in table} == {"mono", "poly"}
 
 
-@pytest.mark.skipif(not SEED.is_file(), reason="the dissertation text (../shared/seeds) is not here")
+@pytest.mark.skipif(not SEED.is_file(), reason="the dissertation text is not here (set RINGPATCH_DISSERTATION)")
 def test_every_table_row_with_its_printed_parameters():
     printed = dissertation_tables()
     assert len(printed) == 107
