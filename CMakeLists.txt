@@ -1,5 +1,6 @@
 # ringpatch — top-level build. One library (ringpatch::ringpatch), one executable (ringpatch),
-# tests under ctest labels unit/physics/mpi/regression/validation, kernel benchmarks.
+# tests under ctest labels unit/physics/mpi/regression/validation, kernel benchmarks; the
+# install rules (cmake/install.cmake) give outside projects a CMake package and ringpatch.pc.
 cmake_minimum_required(VERSION 3.25)
 project(ringpatch VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -62,8 +63,10 @@ if(NOT RINGPATCH_GIT_REVISION)
 endif()
 configure_file(src/core/build_info.cpp.in ${CMAKE_BINARY_DIR}/generated/build_info.cpp @ONLY)
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(apps)
+include(cmake/install.cmake)
 if(RINGPATCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -57,10 +57,12 @@ add_library(ringpatch
   run/stop_monitor.cpp
 )
 add_library(ringpatch::ringpatch ALIAS ringpatch)
-target_include_directories(ringpatch PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_include_directories(ringpatch SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_include_directories(ringpatch PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # mpi.h from C++ would pull in the deprecated C++ bindings; we use the C API only.
-target_compile_definitions(ringpatch PUBLIC ${HDF5_DEFINITIONS} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+target_compile_definitions(ringpatch PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+# Installed consumers get every dependency from ringpatchConfig.cmake (cmake/); the warning,
+# -march=native and sanitizer options are this build's own (BUILD_INTERFACE: never exported).
 target_link_libraries(ringpatch
-  PUBLIC Eigen3::Eigen MPI::MPI_C ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
-  PRIVATE ringpatch_options GSL::gsl PkgConfig::FFTW3 OpenMP::OpenMP_CXX)
+  PUBLIC Eigen3::Eigen MPI::MPI_C HDF5::HDF5 tomlplusplus::tomlplusplus
+  PRIVATE $<BUILD_INTERFACE:ringpatch_options> GSL::gsl PkgConfig::FFTW3 OpenMP::OpenMP_CXX)

@@ -49,6 +49,8 @@ ringpatch_script(aggregates_cli "regression")
 ringpatch_script(run_suite "regression")
 ringpatch_script(analyze_cli "regression;mpi")
 ringpatch_script(convert_cli "regression")
+ringpatch_script(install_examples "regression;mpi")
+set_property(TEST install_examples APPEND PROPERTY ENVIRONMENT "RINGPATCH_BUILD_DIR=${PROJECT_BINARY_DIR}")
 
 # Kernel benchmarks (not tests): build/release/bin/bench_leapfrog.
 if(RINGPATCH_BUILD_BENCHMARKS)
