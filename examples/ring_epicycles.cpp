@@ -16,15 +16,21 @@ int main(int argc, char** argv) {
   config::Params params = config::Params::defaults();  // an A-ring patch around Saturn
   params.set("patch.lx", 100.0);
   params.set("patch.ly", 200.0);
-  params.set("initial.seed", std::int64_t{7});
   const int steps = 200;  // per orbit
   params.set("run.dt", Scene::from(params).orbital_period() / steps);
   const Scene scene = Scene::from(params);
   const double omega = scene.omega;
 
-  // Every rank generates the same ring (ids 0..N-1) and keeps it as the reference; rank 0 gives
-  // the simulation all particles and rebalance() shares them out.
-  const ParticleStore start = generate_random_ring(scene, RandomRingSpec::from(params));
+  // 1 m particles of porous ice, 500 kg/m^2 in a 20 m slab (Perrine (2011) §3.1's A ring). Every
+  // rank generates the same ring (ids 0..N-1) and keeps it as the reference; rank 0 gives the
+  // simulation all particles and rebalance() shares them out.
+  RandomRingSpec ring;
+  ring.surface_density = 500;  // kg/m^2
+  ring.radius_min = ring.radius_max = 1;
+  ring.density = 500;  // kg/m^3
+  ring.thickness = 20;
+  ring.seed = 7;
+  const ParticleStore start = generate_random_ring(scene, ring);
   Simulation sim(scene, comm, comm.is_root() ? start : ParticleStore{}, start.size(), 0.0, 0);
   sim.rebalance();
   for (int n = 0; n < steps; ++n) sim.advance();
