@@ -18,7 +18,7 @@ option(RINGPATCH_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 # Turn off for a binary that must run on older processors than the build machine.
 option(RINGPATCH_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
 
-# --- dependencies (DESIGN.md contract: Debian 12 packages installed by scripts/setup.sh) ---
+# --- dependencies (Debian 12 packages, installed by scripts/setup.sh) ---
 set(HDF5_PREFER_PARALLEL TRUE)
 find_package(MPI 3.1 REQUIRED COMPONENTS C)
 find_package(HDF5 1.10 REQUIRED COMPONENTS C)
