@@ -1,7 +1,7 @@
 """Command line for shell scripts: `python -m ringpatch face-on|summary|population|stirring|figures ...`.
 
 Owns argument parsing and exit codes only; the work is done by the library.
-Exit codes follow the ringpatch executable (DESIGN.md, sysexits): 0 done,
+Exit codes follow the ringpatch executable (docs/command_line.md; sysexits): 0 done,
 64 usage, 66 missing or unreadable input, 74 output could not be written.
 """
 from __future__ import annotations

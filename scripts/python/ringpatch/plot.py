@@ -1,10 +1,11 @@
 """Face-on pictures of the patch, as in Perrine (2011) Fig. 1.2.
 
 Owns the face-on view: the patch seen from +z, x (radial) to the right, y
-(azimuthal) up, every particle a disc of its true radius. `draw_face_on`
-draws onto any matplotlib Axes (notebooks), free particles first and bonded
-aggregates over them (Perrine (2011) Figs. 4.1, 4.2); `plot_face_on` renders a PNG
-file off-screen with Agg and never touches pyplot's global state.
+(azimuthal) up, every particle a disc of its true radius in metres. `draw_face_on`
+draws onto any matplotlib Axes (notebooks), free particles first (light grey) and
+bonded aggregates over them, each body in its own colour (ringpatch.colours;
+Perrine (2011) Figs. 4.1, 4.2); `plot_face_on` renders a PNG file off-screen with
+Agg and never touches pyplot's global state.
 """
 from __future__ import annotations
 
@@ -41,11 +42,18 @@ def _extent(snapshot: Snapshot) -> np.ndarray:
 
 
 def title(snapshot: Snapshot) -> str:
-    """"t = ... orbits, N = ..., K aggregates" (seconds when the frame has no orbit)."""
+    """"t = ... orbits, N = ..." over "F% free, K aggregates (largest M members)" (seconds when
+    the frame has no orbit); the population is ringpatch.population.census's."""
+    from .population import census  # population draws with this module's finish_figure
+
     when = (f"t = {snapshot.time:.6g} s" if np.isnan(snapshot.orbits)
             else f"t = {snapshot.orbits:.3f} orbits")
-    n_aggregates = len(np.unique(snapshot.aggregate_ids[~snapshot.is_free]))
-    return f"{when}, N = {snapshot.n}, {n_aggregates} aggregate{'' if n_aggregates == 1 else 's'}"
+    c = census(snapshot)
+    k = c["n_aggregates"]
+    population = f"{c['free_percent']:.1f}% free, {k} aggregate{'' if k == 1 else 's'}"
+    if k:
+        population += f" (largest {c['largest_members']} members)"
+    return f"{when}, N = {snapshot.n}\n{population}"
 
 
 def draw_face_on(snapshot: SnapshotLike, ax: Axes, *, boundary: bool = True) -> EllipseCollection:

@@ -2,7 +2,7 @@
 
 Owns the per-snapshot census of bonded aggregates read from AggregateIDs — fraction of free
 particles, number of aggregates (dumbbells included) and the largest aggregate — and its plot
-against time. The full analysis of issue 6 (size distributions, optical depth, ...) builds on it.
+against time. `ringpatch analyze` gives the full analysis (size distributions, optical depth, ...).
 """
 from __future__ import annotations
 

@@ -49,11 +49,13 @@ def test_failed_plot_leaves_the_old_png_and_no_temporary(snapshot_file, monkeypa
 
 @pytest.fixture
 def rendered(tmp_path, make_snapshot):
-    """A free disc and a two-member aggregate, drawn at a known scale: (snapshot, axes, RGBA pixels)."""
+    """A free disc, a two-member body (id 4) and a one-pair body (id 5), drawn at a known scale:
+    (snapshot, axes, RGBA pixels)."""
     path = tmp_path / "snapshot_00001.h5"
     make_snapshot(path, patch=(100.0, 100.0, 0.0),
-                  coordinates=[[-20.0, 0.0, 0.0], [20.0, 30.0, 0.0], [20.0, 40.0, 0.0]],
-                  radii=[8.0, 5.0, 5.0], aggregate_ids=[-1, 4, 4])
+                  coordinates=[[-20.0, 0.0, 0.0], [20.0, 30.0, 0.0], [20.0, 40.0, 0.0],
+                               [20.0, -30.0, 0.0], [20.0, -40.0, 0.0]],
+                  radii=[8.0, 5.0, 5.0, 5.0, 5.0], aggregate_ids=[-1, 4, 4, 5, 5])
     snap = ringpatch.load(path)
     figure = Figure(figsize=(6, 6), dpi=100)
     canvas = FigureCanvasAgg(figure)
@@ -73,12 +75,17 @@ def matching(pixels, colour):
     return np.all(np.abs(pixels - colour) < 2.5 / 255.0, axis=-1)
 
 
+def centre_colour(ax, pixels, x, y):
+    row, centre = row_through(ax, pixels, x, y)
+    return row[centre]
+
+
 @pytest.mark.parametrize("particle", [0, 1])
 def test_discs_have_the_particles_true_radius_and_colour(rendered, particle):
     snap, ax, pixels = rendered
     x, y, _ = snap.coordinates[particle]
     r = snap.radii[particle]
-    colour = to_rgba(FREE_COLOUR) if particle == 0 else aggregate_colours(np.array([4]))[0]
+    colour = to_rgba("lightgrey") if particle == 0 else to_rgba("tab:purple")  # palette[4 % 9]
     row, centre = row_through(ax, pixels, x, y)
     diameter_pixels = ax.transData.transform((x + r, y))[0] - ax.transData.transform((x - r, y))[0]
     inside = matching(row, colour)
@@ -87,11 +94,32 @@ def test_discs_have_the_particles_true_radius_and_colour(rendered, particle):
     assert abs(inside.sum() - diameter_pixels) <= 3
 
 
-def test_aggregate_members_are_not_drawn_green(rendered):
+def test_members_share_their_body_colour_and_bodies_differ(rendered):
     snap, ax, pixels = rendered
-    for member in (1, 2):
+    seen = [centre_colour(ax, pixels, *snap.coordinates[i, :2]) for i in range(snap.n)]
+    np.testing.assert_allclose(seen[1], seen[2], atol=2.5 / 255.0)
+    np.testing.assert_allclose(seen[3], seen[4], atol=2.5 / 255.0)
+    np.testing.assert_allclose(seen[3], to_rgba("tab:brown"), atol=2.5 / 255.0)  # palette[5]
+    assert np.abs(seen[1] - seen[3]).max() > 0.2
+    for member in (1, 2, 3, 4):
         row, centre = row_through(ax, pixels, *snap.coordinates[member, :2])
         assert not matching(row[centre - 3:centre + 4], to_rgba(FREE_COLOUR)).any()
+
+
+def test_bodies_are_drawn_over_free_particles(tmp_path, make_snapshot):
+    # A member listed before a free particle it overlaps stays visible at its centre.
+    path = tmp_path / "snapshot_00002.h5"
+    make_snapshot(path, patch=(100.0, 100.0, 0.0),
+                  coordinates=[[0.0, 0.0, 0.0], [0.0, 0.0, 1.0]], radii=[5.0, 10.0],
+                  aggregate_ids=[2, -1])
+    figure = Figure(figsize=(4, 4), dpi=100)
+    canvas = FigureCanvasAgg(figure)
+    ax = figure.add_subplot()
+    ringpatch.draw_face_on(ringpatch.load(path), ax)
+    canvas.draw()
+    pixels = np.asarray(canvas.buffer_rgba(), dtype=float) / 255.0
+    np.testing.assert_allclose(centre_colour(ax, pixels, 0.0, 0.0), aggregate_colours([2])[0],
+                               atol=2.5 / 255.0)
 
 
 def test_axes_show_the_patch_with_equal_aspect_and_labels(rendered):
@@ -101,4 +129,11 @@ def test_axes_show_the_patch_with_equal_aspect_and_labels(rendered):
     assert ax.get_ylim()[0] <= -50.0 and ax.get_ylim()[1] >= 50.0
     assert "radial" in ax.get_xlabel() and "[m]" in ax.get_xlabel()
     assert "azimuthal" in ax.get_ylabel() and "[m]" in ax.get_ylabel()
-    assert ax.get_title() == "t = 0.000 orbits, N = 3, 1 aggregate"
+    # 1 free particle of 5; two bodies of two members each.
+    assert ax.get_title() == "t = 0.000 orbits, N = 5\n20.0% free, 2 aggregates (largest 2 members)"
+
+
+def test_title_of_a_snapshot_without_aggregates(snapshot_file):
+    path, _ = snapshot_file
+    snap = ringpatch.load(path)
+    assert ringpatch.plot.title(snap) == f"t = 0.000 orbits, N = {snap.n}\n100.0% free, 0 aggregates"
