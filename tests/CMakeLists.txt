@@ -31,6 +31,7 @@ ringpatch_gtest(test_collide unit SOURCES unit/test_collide.cpp)
 ringpatch_gtest(test_collisions physics SOURCES physics/test_collisions.cpp RANKS 2 3)
 ringpatch_gtest(test_granular physics SOURCES physics/test_granular.cpp RANKS 2)
 ringpatch_gtest(test_parallel unit SOURCES unit/test_parallel.cpp RANKS 2 3)
+ringpatch_gtest(test_checkpoint_files unit SOURCES unit/test_checkpoint_files.cpp RANKS 2 3)
 
 # Command-line regression tests (bash + h5diff from hdf5-tools).
 function(ringpatch_script name labels)
@@ -49,6 +50,7 @@ ringpatch_script(aggregates_cli "regression")
 ringpatch_script(run_suite "regression")
 ringpatch_script(analyze_cli "regression;mpi")
 ringpatch_script(convert_cli "regression")
+ringpatch_script(damaged_checkpoint "regression;mpi")
 
 # Kernel benchmarks (not tests): build/release/bin/bench_leapfrog.
 if(RINGPATCH_BUILD_BENCHMARKS)

@@ -219,6 +219,9 @@ std::vector<ParamSpec> build_schema() {
       real("output", "checkpoint_every", 0.0, "s", 0, inf, open,
            "Interval between checkpoints (0: only at the end and when stopped); shortened at a "
            "restart, it holds from the restart on."),
+      integer("output", "keep_checkpoints", 0, 0, 9.2e18, "",
+              "How many of the newest checkpoints to keep in the output directory (0 keeps all); "
+              "older ones are deleted after a newer one is written whole."),
       integer("output", "log_every", 100, 1, 9.2e18, "steps",
               "Rank 0 prints a progress line every this many steps."),
       boolean("output", "accelerations", false,

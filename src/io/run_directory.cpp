@@ -1,6 +1,7 @@
 // src/io/run_directory.cpp — output directory layout and the XDMF sidecar.
 #include "ringpatch/io/run_directory.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <regex>
@@ -8,6 +9,7 @@
 
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/io/state_file.hpp"
+#include "ringpatch/parallel/communicator.hpp"
 
 namespace ringpatch::io {
 namespace fs = std::filesystem;
@@ -59,6 +61,49 @@ std::optional<fs::path> latest_checkpoint(const fs::path& dir) {
   const auto all = list_indexed(dir, "checkpoint");
   if (all.empty()) return std::nullopt;
   return all.back().second;
+}
+
+std::optional<fs::path> latest_whole_checkpoint(const fs::path& dir, std::ostream& warnings) {
+  const auto all = list_indexed(dir, "checkpoint");
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    try {
+      verify_checkpoint(parallel::Communicator::self(), it->second.string());
+      return it->second;
+    } catch (const Error& e) {
+      warnings << "warning: --restart auto: " << e.what() << "; passing over it" << std::endl;
+    }
+  }
+  if (all.empty()) return std::nullopt;
+  const std::string what = all.size() == 1
+                               ? "the only checkpoint in '" + dir.string() + "' does not read whole"
+                               : "none of the " + std::to_string(all.size()) + " checkpoints in '" +
+                                     dir.string() + "' reads whole";
+  throw io_error("--restart auto: " + what +
+                 " (see the warnings above); not starting afresh over them: restore a good one, "
+                 "or remove them (or give another --output) to start a new run");
+}
+
+std::vector<fs::path> prune_checkpoints(const fs::path& dir, std::int64_t keep,
+                                        const fs::path& written) {
+  std::vector<fs::path> removed;
+  if (keep <= 0) return removed;
+  const auto all = list_indexed(dir, "checkpoint");
+  const auto newest = std::find_if(all.begin(), all.end(), [&](const auto& entry) {
+    return entry.second.filename() == written.filename();
+  });
+  if (newest == all.end()) return removed;
+  // The just written one counts as the first kept; older ones beyond the rest of `keep` go.
+  const auto older = newest - all.begin();
+  for (std::ptrdiff_t k = 0; k < older - (keep - 1); ++k) {
+    const fs::path& path = all[static_cast<std::size_t>(k)].second;
+    std::error_code ec;
+    fs::remove(path, ec);
+    if (ec)
+      throw io_error("output.keep_checkpoints: cannot delete the old checkpoint '" + path.string() +
+                     "': " + ec.message());
+    removed.push_back(path);
+  }
+  return removed;
 }
 
 void write_text_atomically(const fs::path& path, const std::string& text) {

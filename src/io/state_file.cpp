@@ -19,6 +19,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Why our own checksums rather than HDF5's Fletcher32 filter: Fletcher32 works with collective
+// writes here (parallel HDF5 1.10.8, 1 to 3 ranks, ranks without rows included), but it needs
+// chunked datasets and the filtered collective write path, it is lost when a file is repacked
+// with other filters (h5repack -f GZIP=1 drops it; stored checkpoints are gzip-repacked), and a
+// per-chunk 32-bit sum checks bytes, not the values a restart uses. A sum over values of a 64-bit
+// hash (hdf5_handle.hpp) is the same for any rank count and layout and costs one exchange.
+constexpr const char* checksum_attribute = "Checksum";
+// On /Checkpoint: present when every dataset of the file carries its checksum.
+constexpr const char* checksums_attribute = "DatasetChecksums";
+constexpr const char* checksum_algorithm =
+    "sum mod 2^64 over the elements of m(bits ^ m(row-major index + 0x9e3779b97f4a7c15)), "
+    "m = the SplitMix64 finalizer";
+
 template <class T>
 std::vector<T> interleave(const std::array<std::vector<T>, 3>& c) {
   std::vector<T> out(3 * c[0].size());
@@ -34,6 +47,43 @@ void deinterleave(const std::vector<double>& in, std::array<std::vector<double>,
     for (std::size_t i = 0; i < n; ++i) c[k][i] = in[3 * i + k];
   }
 }
+
+// Writes datasets (write_rows) and keeps this rank's part of each one's checksum, in writing
+// order, which every rank shares because the writes are collective.
+class RowWriter {
+ public:
+  explicit RowWriter(hid_t transfer) : transfer_(transfer) {}
+  template <class T>
+  void rows(hid_t group, const std::string& name, std::uint64_t total_rows, int width,
+            std::uint64_t first_row, const std::vector<T>& data) {
+    parts_.push_back(write_rows(group, name, total_rows, width, first_row, data, transfer_));
+    paths_.push_back(object_path(group) + "/" + name);
+  }
+  // Collective: sums every dataset's parts over the ranks in one exchange and stores the sum as
+  // the dataset's "Checksum" attribute.
+  void store_checksums(const parallel::Communicator& comm, hid_t file) const {
+    const std::vector<std::uint64_t> all = comm.all_gather(parts_);
+    for (std::size_t k = 0; k < paths_.size(); ++k) {
+      std::uint64_t sum = 0;  // modulo 2^64, so the order of the ranks does not matter
+      for (std::size_t r = 0; r < static_cast<std::size_t>(comm.size()); ++r)
+        sum += all[r * paths_.size() + k];
+      Hdf5Handle set(H5Dopen2(file, paths_[k].c_str(), H5P_DEFAULT), H5Dclose);
+      if (!set.valid()) throw std::runtime_error("cannot open dataset '" + paths_[k] + "'");
+      write_attribute(set.get(), checksum_attribute, sum);
+    }
+  }
+
+ private:
+  static std::string object_path(hid_t group) {
+    std::string name(static_cast<std::size_t>(std::max<ssize_t>(H5Iget_name(group, nullptr, 0), 0)),
+                     '\0');
+    H5Iget_name(group, name.data(), name.size() + 1);
+    return name;
+  }
+  hid_t transfer_;
+  std::vector<std::uint64_t> parts_;
+  std::vector<std::string> paths_;
+};
 
 Hdf5Handle make_group(hid_t file, const char* name) {
   Hdf5Handle g(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
@@ -92,23 +142,24 @@ void write_units(hid_t file) {
 }
 
 void write_particles(hid_t file, const ParticleStore& b, std::uint64_t n, std::uint64_t first,
-                     hid_t xfer) {
+                     RowWriter& out) {
   auto g = make_group(file, "/PartType1");
-  write_rows(g.get(), "Coordinates", n, 3, first, interleave(b.position), xfer);
-  write_rows(g.get(), "Velocities", n, 3, first, interleave(b.velocity), xfer);
-  write_rows(g.get(), "Masses", n, 1, first, b.mass, xfer);
-  write_rows(g.get(), "Radii", n, 1, first, b.radius, xfer);
-  write_rows(g.get(), "ParticleIDs", n, 1, first, b.id, xfer);
-  write_rows(g.get(), "Spins", n, 3, first, interleave(b.spin), xfer);
-  write_rows(g.get(), "AggregateIDs", n, 1, first, b.aggregate_id, xfer);
-  write_rows(g.get(), "CanonicalMomentumY", n, 1, first, b.momentum_y, xfer);
+  out.rows(g.get(), "Coordinates", n, 3, first, interleave(b.position));
+  out.rows(g.get(), "Velocities", n, 3, first, interleave(b.velocity));
+  out.rows(g.get(), "Masses", n, 1, first, b.mass);
+  out.rows(g.get(), "Radii", n, 1, first, b.radius);
+  out.rows(g.get(), "ParticleIDs", n, 1, first, b.id);
+  out.rows(g.get(), "Spins", n, 3, first, interleave(b.spin));
+  out.rows(g.get(), "AggregateIDs", n, 1, first, b.aggregate_id);
+  out.rows(g.get(), "CanonicalMomentumY", n, 1, first, b.momentum_y);
 }
 
 // The /Aggregates group (DESIGN.md), one row per aggregate, plus the COM's P_y (MomentumY), the
 // next free id (attribute NextID) and each body's members in /Aggregates/Members (ParticleIDs and
 // body-frame Offsets, NumMembers rows per body, in body order), so that a file read back reproduces
 // the bodies bit for bit. Written by rank 0 (the table is the same on every rank).
-void write_aggregates(hid_t file, const aggregate::AggregateTable* table, bool root, hid_t xfer) {
+void write_aggregates(hid_t file, const aggregate::AggregateTable* table, bool root,
+                      RowWriter& out) {
   auto g = make_group(file, "/Aggregates");
   std::vector<std::int64_t> ids, counts;
   std::vector<std::uint64_t> member_ids;
@@ -136,19 +187,19 @@ void write_aggregates(hid_t file, const aggregate::AggregateTable* table, bool r
         for (int k = 0; k < 3; ++k) offsets.push_back(m.offset[k]);
       }
     }
-  write_rows(g.get(), "AggregateIDs", n, 1, 0, ids, xfer);
-  write_rows(g.get(), "Mass", n, 1, 0, mass, xfer);
-  write_rows(g.get(), "CentreOfMass", n, 3, 0, centre, xfer);
-  write_rows(g.get(), "Velocity", n, 3, 0, velocity, xfer);
-  write_rows(g.get(), "Orientation", n, 9, 0, orientation, xfer);
-  write_rows(g.get(), "AngularVelocity", n, 3, 0, spin, xfer);
-  write_rows(g.get(), "PrincipalMoments", n, 3, 0, moments, xfer);
-  write_rows(g.get(), "NumMembers", n, 1, 0, counts, xfer);
-  write_rows(g.get(), "MomentumY", n, 1, 0, momentum_y, xfer);
+  out.rows(g.get(), "AggregateIDs", n, 1, 0, ids);
+  out.rows(g.get(), "Mass", n, 1, 0, mass);
+  out.rows(g.get(), "CentreOfMass", n, 3, 0, centre);
+  out.rows(g.get(), "Velocity", n, 3, 0, velocity);
+  out.rows(g.get(), "Orientation", n, 9, 0, orientation);
+  out.rows(g.get(), "AngularVelocity", n, 3, 0, spin);
+  out.rows(g.get(), "PrincipalMoments", n, 3, 0, moments);
+  out.rows(g.get(), "NumMembers", n, 1, 0, counts);
+  out.rows(g.get(), "MomentumY", n, 1, 0, momentum_y);
   write_attribute(g.get(), "NextID", table ? table->next_id : std::int64_t{0});
   auto m = make_group(file, "/Aggregates/Members");
-  write_rows(m.get(), "ParticleIDs", members, 1, 0, member_ids, xfer);
-  write_rows(m.get(), "Offsets", members, 3, 0, offsets, xfer);
+  out.rows(m.get(), "ParticleIDs", members, 1, 0, member_ids);
+  out.rows(m.get(), "Offsets", members, 3, 0, offsets);
 }
 
 // Every rank reads the whole (small) table. Files without member data give bodies without
@@ -231,13 +282,12 @@ void write_code(hid_t file, int ranks) {
   write_attribute(g.get(), "ranks", std::int64_t{ranks});
 }
 
-void write_progress(hid_t file, const RunProgress& r, bool root, hid_t xfer) {
+void write_progress(hid_t file, const RunProgress& r, bool root, RowWriter& out) {
   auto g = make_group(file, "/Checkpoint");
   // Domain cuts: rank 0 writes the rows, the others take part in the collective write.
   constexpr int width = parallel::OrbDecomposition::row_width;
   const std::uint64_t rows = r.domain_rows.size() / width;
-  write_rows(g.get(), "DomainCuts", rows, width, 0, root ? r.domain_rows : std::vector<double>{},
-             xfer);
+  out.rows(g.get(), "DomainCuts", rows, width, 0, root ? r.domain_rows : std::vector<double>{});
   write_attribute(g.get(), "domain_ranks", r.domain_ranks);
   write_attribute(g.get(), "start_time", r.start_time);
   write_attribute(g.get(), "next_snapshot_index", r.next_snapshot_index);
@@ -278,18 +328,25 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
                     : std::vector<double>{};
   const auto first = parallel::id_block(header.particle_count, comm.rank(), comm.size()).first;
   write_hdf5_atomically(comm, path, [&](hid_t file, hid_t xfer) {
+    RowWriter out(xfer);
     write_header(file, header);
     write_units(file);
-    write_particles(file, block, header.particle_count, first, xfer);
+    write_particles(file, block, header.particle_count, first, out);
     if (accelerations) {
       Hdf5Handle g(H5Gopen2(file, "/PartType1", H5P_DEFAULT), H5Gclose);
-      write_rows(g.get(), "Accelerations", header.particle_count, 3, first, acceleration_rows,
-                 xfer);
+      out.rows(g.get(), "Accelerations", header.particle_count, 3, first, acceleration_rows);
     }
-    write_aggregates(file, aggregates, comm.is_root(), xfer);
+    write_aggregates(file, aggregates, comm.is_root(), out);
     write_parameters(file, params);
     write_code(file, comm.size());
-    if (checkpoint) write_progress(file, *checkpoint, comm.is_root(), xfer);
+    if (checkpoint) {
+      write_progress(file, *checkpoint, comm.is_root(), out);
+      // Checkpoints carry a checksum per dataset, verified when a restart reads them, so that a
+      // damaged one is known as such and `--restart auto` can fall back to an older one.
+      out.store_checksums(comm, file);
+      Hdf5Handle c(H5Gopen2(file, "/Checkpoint", H5P_DEFAULT), H5Gclose);
+      write_attribute(c.get(), checksums_attribute, std::string(checksum_algorithm));
+    }
   });
 }
 
@@ -424,6 +481,105 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
     }
   });
   return out;
+}
+
+namespace {
+
+// Every dataset of the file, by path, sorted (the same list on every rank).
+std::vector<std::string> dataset_paths(hid_t file) {
+  struct Visit {
+    hid_t file;
+    std::vector<std::string> paths;
+  } visit{file, {}};
+  H5Lvisit(
+      file, H5_INDEX_NAME, H5_ITER_INC,
+      [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        auto& v = *static_cast<Visit*>(data);
+        Hdf5Handle object(H5Oopen(v.file, name, H5P_DEFAULT), H5Oclose);
+        if (object.valid() && H5Iget_type(object.get()) == H5I_DATASET)
+          v.paths.push_back(std::string("/") + name);
+        return 0;
+      },
+      &visit);
+  std::sort(visit.paths.begin(), visit.paths.end());
+  return visit.paths;
+}
+
+Error damaged(const std::string& path, const std::string& why) {
+  return io_error("checkpoint '" + path + "' is damaged: " + why);
+}
+
+}  // namespace
+
+bool verify_checkpoint(const parallel::Communicator& comm, const std::string& path) {
+  silence_hdf5_errors();
+  parallel::collective(comm, [&] {
+    if (!comm.is_root()) return;
+    if (!fs::exists(path)) throw input_error("checkpoint '" + path + "' does not exist");
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+      throw damaged(path, "it is not an HDF5 file (no HDF5 signature: truncated or overwritten)");
+  });
+  bool has_checksums = false;
+  std::vector<std::string> paths;
+  std::vector<std::uint64_t> parts, stored;
+  parallel::collective(comm, [&] {
+    try {
+      Hdf5Handle fapl(parallel::collective_file_access(comm), H5Pclose);
+      Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
+      if (!file.valid())
+        throw std::runtime_error("HDF5 cannot open it (" + hdf5_error_detail() + ")");
+      if (!has_link(file.get(), "/Checkpoint") ||
+          !has_link(file.get(), "/PartType1/CanonicalMomentumY"))
+        throw input_error("'" + path +
+                          "' is not a checkpoint (no /Checkpoint group); use it as initial.file "
+                          "instead");
+      Hdf5Handle c(H5Gopen2(file.get(), "/Checkpoint", H5P_DEFAULT), H5Gclose);
+      has_checksums = H5Aexists(c.get(), checksums_attribute) > 0;
+      // Every dataset is read whole (each rank its block of rows), so a truncated one shows even
+      // in a file written before checksums existed.
+      paths = dataset_paths(file.get());
+      for (const std::string& name : paths) {
+        Hdf5Handle set(H5Dopen2(file.get(), name.c_str(), H5P_DEFAULT), H5Dclose);
+        if (!set.valid()) throw std::runtime_error("cannot open dataset '" + name + "'");
+        if (has_checksums) {
+          if (H5Aexists(set.get(), checksum_attribute) <= 0)
+            throw std::runtime_error("dataset '" + name + "' has no checksum");
+          stored.push_back(read_attribute_uint(set.get(), checksum_attribute));
+        }
+        Hdf5Handle space(H5Dget_space(set.get()), H5Sclose);
+        hsize_t dims[2] = {0, 0};
+        if (H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 1)
+          throw std::runtime_error("dataset '" + name + "' has no rows");
+        const auto [first, last] = parallel::id_block(dims[0], comm.rank(), comm.size());
+        parts.push_back(partial_checksum_of_rows(set.get(), name, first, last - first));
+      }
+    } catch (const Error&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw damaged(path, e.what());
+    }
+  });
+  const std::vector<std::uint64_t> all = comm.all_gather(parts);
+  parallel::collective(comm, [&] {
+    if (!has_checksums) return;
+    for (std::size_t k = 0; k < paths.size(); ++k) {
+      std::uint64_t sum = 0;
+      for (std::size_t r = 0; r < static_cast<std::size_t>(comm.size()); ++r)
+        sum += all[r * paths.size() + k];
+      if (sum != stored[k])
+        throw damaged(path, "dataset '" + paths[k] +
+                                "' does not match its checksum (its values changed after it was "
+                                "written)");
+    }
+  });
+  return has_checksums;
+}
+
+StateFile read_checkpoint(const parallel::Communicator& comm, const std::string& path) {
+  const bool verified = verify_checkpoint(comm, path);
+  StateFile f = read_state_file(comm, path);
+  f.checksums_verified = verified;
+  return f;
 }
 
 StateHeader read_header(const std::string& path) {

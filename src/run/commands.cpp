@@ -211,6 +211,10 @@ class OutputWriter {
     const auto table = aggregate_table(sim);
     io::write_state_file(comm_, path, header(sim), sim.particles(), params_, &stored, nullptr,
                          table ? &*table : nullptr);
+    parallel::collective(comm_, [&] {
+      if (comm_.is_root())
+        io::prune_checkpoints(dir_, params_.integer("output.keep_checkpoints"), path);
+    });
     flush_collision_log(sim);
     progress = stored;
     last_checkpoint_step_ = sim.step();
@@ -274,7 +278,7 @@ std::string resolve_restart(const parallel::Communicator& comm, const RunRequest
   parallel::collective(comm, [&] {
     if (!comm.is_root()) return;
     if (path == "auto") {
-      const auto latest = io::latest_checkpoint(dir);
+      const auto latest = io::latest_whole_checkpoint(dir, std::cout);
       path = latest ? latest->string() : "";
     } else if (!fs::exists(path)) {
       throw input_error("--restart: checkpoint '" + path + "' does not exist");

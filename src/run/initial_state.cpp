@@ -71,7 +71,8 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
                                 const Scene& scene, const std::string& checkpoint) {
   InitialState s;
   if (!checkpoint.empty()) {
-    io::StateFile f = io::read_state_file(comm, checkpoint);
+    // Verified first: a damaged checkpoint is an error (exit 74) naming it and the dataset.
+    io::StateFile f = io::read_checkpoint(comm, checkpoint);
     if (!f.progress || !f.has_momentum_y)
       throw input_error("'" + checkpoint +
                         "' is not a checkpoint (no /Checkpoint group); "
@@ -82,7 +83,8 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
     s.step = f.header.step;
     s.progress = f.progress;
     s.aggregates = std::move(f.aggregates);
-    s.origin = "checkpoint " + checkpoint + " (step " + std::to_string(s.step) + ")";
+    s.origin = "checkpoint " + checkpoint + " (step " + std::to_string(s.step) +
+               (f.checksums_verified ? ")" : "; written without checksums, only read back whole)");
     dissolve_without_module(comm, params, s);
     return s;
   }

@@ -63,6 +63,8 @@ struct StateFile {
   // /Aggregates rows (members' masses and radii are filled from the particles by the reader of
   // the bodies); empty when the file has none.
   aggregate::AggregateTable aggregates;
+  // read_checkpoint: every dataset matched its checksum (false: a file written before checksums).
+  bool checksums_verified = false;
 };
 
 // Collective. Throws Error(io) naming the file; never leaves a partial file at `path`.
@@ -84,6 +86,16 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
 // row index; the header's time, step, Omega and patch size are taken when /Header has them.
 // Throws Error(no_input) naming the file and what is missing.
 StateFile read_state_file(const parallel::Communicator& comm, const std::string& path);
+
+// Collective: whether the checkpoint at `path` can serve a restart. Every dataset is read whole
+// and, when the file carries checksums (checkpoints do since they exist; returns true), compared
+// with its checksum. Throws Error(io) "checkpoint '<path>' is damaged: <why>" naming the dataset
+// when one fails or the file is truncated or cannot be opened as HDF5; Error(no_input) when it
+// does not exist or is whole but not a checkpoint (no /Checkpoint group).
+bool verify_checkpoint(const parallel::Communicator& comm, const std::string& path);
+
+// Collective: verify_checkpoint, then read_state_file.
+StateFile read_checkpoint(const parallel::Communicator& comm, const std::string& path);
 
 // Serial (one rank): time, step and particle count from /Header, for listings.
 StateHeader read_header(const std::string& path);
