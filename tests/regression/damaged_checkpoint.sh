@@ -4,7 +4,8 @@
 # truncated file, a file without /Checkpoint), and ends in the same state as a run that was never
 # damaged; `--restart FILE` of a damaged file fails with exit 74 naming it and the dataset; a
 # directory whose checkpoints are all damaged is an error, not a fresh start; the checksums do not
-# depend on the rank count; output.keep_checkpoints = 2 leaves the 2 newest. 1 and 2 ranks.
+# depend on the rank count nor on the file's layout; output.keep_checkpoints = 2 leaves the 2
+# newest. 1 and 2 ranks.
 source "$(dirname "$0")/lib.sh"
 every=(--set output.checkpoint_every=1000.0)
 first=(--set run.t_end=4000.0) # checkpoints 0..3 at 1000..4000 s (steps 10..40)
@@ -85,6 +86,14 @@ cp -r "$work/first" "$work/explicit"
 rp 1 run "$tiny" "${every[@]}" "${full[@]}" --output "$work/explicit" \
   --restart "$work/explicit/checkpoint_00002.h5" > /dev/null 2>&1 || fail "explicit restart from checkpoint_00002"
 same_particles "$(final "$work/flipped")" "$(final "$work/explicit")" "auto after damage = --restart checkpoint_00002.h5"
+
+# The checksums are over values, not bytes: a checkpoint repacked with gzip (chunked, compressed)
+# still verifies and continues the same.
+h5repack -m 1 -f GZIP=1 "$work/first/checkpoint_00002.h5" "$work/repacked.h5" || fail "h5repack"
+h5dump -p -H -d /PartType1/Coordinates "$work/repacked.h5" | grep -q DEFLATE || fail "repack did not compress"
+rp 2 run "$tiny" "${every[@]}" "${full[@]}" --output "$work/repacked" --restart "$work/repacked.h5" \
+  > "$work/repacked.log" 2>&1 || fail "restart from the repacked checkpoint: $(cat "$work/repacked.log")"
+same_particles "$(final "$work/explicit")" "$(final "$work/repacked")" "a gzip-repacked checkpoint verifies and continues the same"
 
 # --restart FILE of a damaged file: exit 74, one line naming the file and the dataset, no output.
 cp "$work/first/checkpoint_00003.h5" "$work/damaged.h5"
