@@ -2,8 +2,10 @@
 #include "ringpatch/io/state_file.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <stdexcept>
 
 #include "ringpatch/core/build_info.hpp"
@@ -28,6 +30,8 @@ namespace fs = std::filesystem;
 constexpr const char* checksum_attribute = "Checksum";
 // On /Checkpoint: present when every dataset of the file carries its checksum.
 constexpr const char* checksums_attribute = "DatasetChecksums";
+// On /Checkpoint: the same sum over the attributes a restart continues from (restart_values).
+constexpr const char* attribute_checksum_attribute = "AttributeChecksum";
 constexpr const char* checksum_algorithm =
     "sum mod 2^64 over the elements of m(bits ^ m(row-major index + 0x9e3779b97f4a7c15)), "
     "m = the SplitMix64 finalizer";
@@ -46,6 +50,27 @@ void deinterleave(const std::vector<double>& in, std::array<std::vector<double>,
     c[k].resize(n);
     for (std::size_t i = 0; i < n; ++i) c[k][i] = in[3 * i + k];
   }
+}
+
+// The attributes a restart continues from, as 64-bit patterns in a fixed order: /Header Time and
+// Step, the /Checkpoint schedule, /Aggregates NextID.
+std::uint64_t restart_attribute_checksum(double time, std::int64_t step, const RunProgress& r,
+                                         std::int64_t next_aggregate_id) {
+  auto bits = [](auto v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  const std::uint64_t values[] = {bits(time),
+                                  bits(step),
+                                  bits(r.start_time),
+                                  bits(r.domain_ranks),
+                                  bits(r.next_snapshot_index),
+                                  bits(r.next_snapshot_time),
+                                  bits(r.next_checkpoint_index),
+                                  bits(r.next_checkpoint_time),
+                                  bits(next_aggregate_id)};
+  return partial_checksum(values, std::size(values), 0);
 }
 
 // Writes datasets (write_rows) and keeps this rank's part of each one's checksum, in writing
@@ -346,6 +371,9 @@ void write_state_file(const parallel::Communicator& comm, const std::string& pat
       out.store_checksums(comm, file);
       Hdf5Handle c(H5Gopen2(file, "/Checkpoint", H5P_DEFAULT), H5Gclose);
       write_attribute(c.get(), checksums_attribute, std::string(checksum_algorithm));
+      write_attribute(c.get(), attribute_checksum_attribute,
+                      restart_attribute_checksum(header.time, header.step, *checkpoint,
+                                                 aggregates ? aggregates->next_id : 0));
     }
   });
 }
@@ -535,6 +563,25 @@ bool verify_checkpoint(const parallel::Communicator& comm, const std::string& pa
                           "instead");
       Hdf5Handle c(H5Gopen2(file.get(), "/Checkpoint", H5P_DEFAULT), H5Gclose);
       has_checksums = H5Aexists(c.get(), checksums_attribute) > 0;
+      if (has_checksums) {
+        Hdf5Handle h(H5Gopen2(file.get(), "/Header", H5P_DEFAULT), H5Gclose);
+        Hdf5Handle a(H5Gopen2(file.get(), "/Aggregates", H5P_DEFAULT), H5Gclose);
+        if (!h.valid() || !a.valid()) throw std::runtime_error("no /Header or /Aggregates group");
+        RunProgress r;
+        r.start_time = read_attribute_double(c.get(), "start_time");
+        r.domain_ranks = read_attribute_int(c.get(), "domain_ranks");
+        r.next_snapshot_index = read_attribute_int(c.get(), "next_snapshot_index");
+        r.next_snapshot_time = read_attribute_double(c.get(), "next_snapshot_time");
+        r.next_checkpoint_index = read_attribute_int(c.get(), "next_checkpoint_index");
+        r.next_checkpoint_time = read_attribute_double(c.get(), "next_checkpoint_time");
+        if (restart_attribute_checksum(read_attribute_double(h.get(), "Time"),
+                                       read_attribute_int(h.get(), "Step"), r,
+                                       read_attribute_int(a.get(), "NextID")) !=
+            read_attribute_uint(c.get(), attribute_checksum_attribute))
+          throw std::runtime_error(
+              "the attributes a restart continues from (/Header Time and Step, /Checkpoint's "
+              "schedule, /Aggregates NextID) do not match their checksum");
+      }
       // Every dataset is read whole (each rank its block of rows), so a truncated one shows even
       // in a file written before checksums existed.
       paths = dataset_paths(file.get());

@@ -1,6 +1,7 @@
 // tests/unit/test_checkpoint_files.cpp — dataset checksums of checkpoints: known answers from an
 // independent (Python) implementation of the hash, detection of changed values, and the same
-// checksum from 1, 2 or 3 ranks writing the same data; verify_checkpoint on a damaged file.
+// checksum from 1, 2 or 3 ranks writing the same data; verify_checkpoint on a changed dataset and
+// on a changed restart attribute.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -128,6 +129,32 @@ TEST(CheckpointChecksum, TheSameOnAnyRankCountAndVerifiedOnRead) {
     EXPECT_NE(message.find("'/PartType1/Velocities' does not match its checksum"),
               std::string::npos)
         << message;
+  }
+  comm.barrier();
+  if (comm.is_root()) std::filesystem::remove(path);
+}
+
+TEST(CheckpointChecksum, AChangedRestartAttributeIsDetected) {
+  const Communicator comm = Communicator::world();
+  const std::string path = shared_path(comm, "ringpatch_attribute_checksum_test");
+  io::StateHeader header{1.0, 10, 5, 1e-4, 60.0, 150.0, std::nullopt};
+  io::RunProgress progress;
+  progress.domain_ranks = comm.size();
+  io::write_state_file(comm, path, header, particles_of_rank(comm, 5),
+                       config::Params::parse("", "test"), &progress);
+  EXPECT_TRUE(io::verify_checkpoint(comm, path));
+  if (comm.is_root()) {
+    io::Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    io::Hdf5Handle h(H5Gopen2(file.get(), "/Header", H5P_DEFAULT), H5Gclose);
+    io::write_attribute(h.get(), "Time", 1.0000000000000002);
+  }
+  comm.barrier();
+  try {
+    io::verify_checkpoint(comm, path);
+    ADD_FAILURE() << "a changed /Header Time was not detected";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::io);
+    EXPECT_NE(std::string(e.what()).find("/Header Time and Step"), std::string::npos) << e.what();
   }
   comm.barrier();
   if (comm.is_root()) std::filesystem::remove(path);
