@@ -1,4 +1,5 @@
-// src/io/run_directory.cpp — output directory layout and the XDMF sidecar.
+// src/io/run_directory.cpp — output directory layout, the XDMF sidecar, which checkpoint
+// `--restart auto` takes and which ones output.keep_checkpoints deletes.
 #include "ringpatch/io/run_directory.hpp"
 
 #include <algorithm>

@@ -24,9 +24,10 @@ namespace fs = std::filesystem;
 // Why our own checksums rather than HDF5's Fletcher32 filter: Fletcher32 works with collective
 // writes here (parallel HDF5 1.10.8, 1 to 3 ranks, ranks without rows included), but it needs
 // chunked datasets and the filtered collective write path, it is lost when a file is repacked
-// with other filters (h5repack -f GZIP=1 drops it; stored checkpoints are gzip-repacked), and a
-// per-chunk 32-bit sum checks bytes, not the values a restart uses. A sum over values of a 64-bit
-// hash (hdf5_handle.hpp) is the same for any rank count and layout and costs one exchange.
+// with other filters (h5repack -f GZIP=1 drops it, and long runs' checkpoints are kept
+// gzip-repacked), and a per-chunk 32-bit sum checks bytes, not the values a restart uses. A sum
+// over values of a 64-bit hash (hdf5_handle.hpp) is the same for any rank count and layout and
+// costs one exchange.
 constexpr const char* checksum_attribute = "Checksum";
 // On /Checkpoint: present when every dataset of the file carries its checksum.
 constexpr const char* checksums_attribute = "DatasetChecksums";

@@ -2,7 +2,7 @@
 // contract: GADGET-compatible HDF5 with ring extensions, SI units). All ranks write one file
 // collectively with parallel HDF5, rows ordered by particle id, to a temporary name that is
 // renamed only when complete. A checkpoint is a snapshot plus /Checkpoint (what a restart needs to
-// continue bit for bit).
+// continue bit for bit) and a checksum on every dataset, verified when a restart reads it.
 #pragma once
 
 #include <cstdint>
