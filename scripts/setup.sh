@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # scripts/setup.sh — installs what ringpatch needs, idempotently, and says what it did:
 #   Debian 12 packages (DESIGN.md dependency contract) and a Python virtual environment in .venv
-#   (numpy, h5py, matplotlib, nbclient, ipykernel, pytest + the ringpatch package, editable).
+#   (numpy, h5py, matplotlib, nbclient, ipykernel, pytest, yt, pynbody + the ringpatch package, editable).
 # A second run with everything present only checks, in a few seconds.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,7 +13,7 @@ debian_packages=(
   libgsl-dev libfftw3-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
 )
-python_packages=(numpy h5py matplotlib nbclient nbformat ipykernel pytest)
+python_packages=(numpy h5py matplotlib nbclient nbformat ipykernel pytest yt pynbody)
 
 missing=()
 for p in "${debian_packages[@]}"; do
@@ -35,7 +35,7 @@ if [ ! -x .venv/bin/python ]; then
   echo "setup: creating the Python virtual environment .venv with $($python --version 2>&1)"
   "$python" -m venv .venv
 fi
-if .venv/bin/python -c "import numpy, h5py, matplotlib, nbclient, nbformat, ipykernel, pytest" 2> /dev/null; then
+if .venv/bin/python -c "import numpy, h5py, matplotlib, nbclient, nbformat, ipykernel, pytest, yt, pynbody" 2> /dev/null; then
   echo "setup: Python packages present in .venv"
 else
   echo "setup: installing Python packages into .venv: ${python_packages[*]}"
