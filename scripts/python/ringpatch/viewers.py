@@ -9,7 +9,8 @@ keyword alone (it reads /Units only for OWLS/EAGLE files, which it then treats a
 defaulting to kpc, 1e10 Msun and km/s. A ringpatch patch is centred on the origin, so no header
 attribute can move yt's domain there, and yt silently drops particles outside an explicit
 bounding box (x on its right edge included). `to_yt` therefore passes `bounding_box=` (x, y from
-/Header/PatchSize, z from the particles) and `unit_base=` (from the file's /Units).
+/Header/PatchSize, z from the particles; upper edges a hair above particles that lie within
+rounding of them, which yt's index mishandles) and `unit_base=` (from the file's /Units).
 pynbody's GADGET HDF5 reader does read /Units, so `pynbody.load(path)` gives positions that
 convert exactly to metres and masses to kilograms; but because /Header carries HubbleParam it
 treats the file as cosmological (units with factors a and h**-1, both 1 here, and
@@ -30,6 +31,8 @@ from .snapshot import PARTICLE_GROUP, PathLike, _attributes, _group, _header, _o
 UNIT_KEYS = ("UnitLength_in_cm", "UnitMass_in_g", "UnitVelocity_in_cm_per_s")
 # Default half-height of yt's domain, as a multiple of the highest particle's top, max(|z| + R).
 Z_MARGIN = 1.5
+# Least gap, in domain widths, between a particle and yt's upper domain edge (see bounding_box).
+EDGE_GUARD = 1e-9
 # /PartType1 datasets pynbody reads without units (no VarDescription attribute) -> their SI unit
 # and that unit's powers of the file's length, velocity and time units.
 PYNBODY_UNITS = {"Radii": ("m", 1, 0, 0), "Spins": ("s**-1", 0, 0, -1),
@@ -55,7 +58,8 @@ def bounding_box(path: PathLike, z_half_height: Optional[float] = None,
     """yt's domain for a snapshot, (3, 2) in the file's length unit (m): x, y the patch [-L/2, L/2) from /Header/PatchSize,
     z symmetric, +-`z_half_height`, by default `z_margin` times the highest particle's top
     max(|z| + R). Widened in x or y only where particles lie on or beyond the patch's upper
-    edge or below its lower one (a scene without boundaries), since yt would drop them.
+    edge or below its lower one (a scene without boundaries), since yt would drop them, and by
+    EDGE_GUARD widths where a particle lies that close below an upper edge (a yt index bug).
 
     Raises ValueError if a given `z_half_height` leaves particles outside (yt would drop them)."""
     with _open(path) as f:
@@ -82,6 +86,13 @@ def bounding_box(path: PathLike, z_half_height: Optional[float] = None,
         raise ValueError(f"{path}: z_half_height = {z_half_height} m, but particles reach "
                          f"|z| = {np.abs(xyz[:, 2]).max():g} m; yt drops particles outside its domain")
     box[2] = -z_half_height, z_half_height
+    for k in range(3):
+        # yt 4's particle index takes a particle's cell as int((x - left) / dds) without a
+        # clamp: one within rounding of the upper edge gets the cell past the last and
+        # corrupts memory (a segfault later). Keep every particle EDGE_GUARD widths below it.
+        width = box[k, 1] - box[k, 0]
+        if len(xyz) and xyz[:, k].max() > box[k, 1] - EDGE_GUARD * width:
+            box[k, 1] = float(xyz[:, k].max()) + EDGE_GUARD * width
     return box
 
 

@@ -98,7 +98,9 @@ def test_yt_sees_every_particle_of_a_real_snapshot_in_metres_and_kg(real_snapsho
 
 
 def test_yt_keeps_particles_on_the_patch_edges_and_in_a_flat_layer(tmp_path, make_snapshot):
-    """lx > ly (BoxSize = lx); particles on the lower edges and one ulp below the upper ones."""
+    """lx > ly (BoxSize = lx); particles on the lower edges and one ulp below the upper ones.
+    Without the upper edges moved 1e-9 widths above those, yt 4.4 writes past its index and
+    this process segfaults."""
     lx, ly = 300.0, 50.0
     below = np.nextafter
     coordinates = [[-lx / 2, -ly / 2, 0.0], [below(lx / 2, 0), below(ly / 2, 0), 0.0],
@@ -107,7 +109,9 @@ def test_yt_keeps_particles_on_the_patch_edges_and_in_a_flat_layer(tmp_path, mak
     path = tmp_path / "edges.h5"
     hand_made(make_snapshot, path, coordinates, (lx, ly, 0.0), radii)
     # A flat layer: the half-height is 1.5 times the largest radius.
-    assert_yt_matches_file(path, expected_box=[[-150, 150], [-25, 25], [-3.0, 3.0]])
+    upper = lambda edge, width: below(edge, 0) + 1e-9 * width  # noqa: E731
+    assert_yt_matches_file(path, expected_box=[[-150, upper(150, 300)], [-25, upper(25, 50)],
+                                               [-3.0, 3.0]])
 
 
 def test_yt_widens_the_domain_for_particles_beyond_the_patch(tmp_path, make_snapshot):
