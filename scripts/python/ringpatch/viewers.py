@@ -55,11 +55,12 @@ def _file_units(f) -> dict:
 
 def bounding_box(path: PathLike, z_half_height: Optional[float] = None,
                  z_margin: float = Z_MARGIN) -> np.ndarray:
-    """yt's domain for a snapshot, (3, 2) in the file's length unit (m): x, y the patch [-L/2, L/2) from /Header/PatchSize,
-    z symmetric, +-`z_half_height`, by default `z_margin` times the highest particle's top
-    max(|z| + R). Widened in x or y only where particles lie on or beyond the patch's upper
-    edge or below its lower one (a scene without boundaries), since yt would drop them, and by
-    EDGE_GUARD widths where a particle lies that close below an upper edge (a yt index bug).
+    """yt's domain for a snapshot, (3, 2) in the file's length unit (m): x, y the patch
+    [-L/2, L/2) from /Header/PatchSize, z symmetric, +-`z_half_height`, by default `z_margin`
+    times the highest particle's top max(|z| + R). Widened in x or y only where particles lie
+    on or beyond the patch's upper edge or below its lower one (a scene without boundaries),
+    since yt would drop them, and by EDGE_GUARD widths where a particle lies that close below
+    an upper edge (a yt index bug).
 
     Raises ValueError if a given `z_half_height` leaves particles outside (yt would drop them)."""
     with _open(path) as f:
@@ -81,10 +82,12 @@ def bounding_box(path: PathLike, z_half_height: Optional[float] = None,
         box[k] = low, high
     top = float(np.max(np.abs(xyz[:, 2]) + radii)) if len(xyz) else 0.0
     if z_half_height is None:
-        z_half_height = z_margin * top if top > 0 else 0.5 * max(float(header.get("BoxSize", 0.0)), 2 * pad)
+        fallback = 0.5 * max(float(header.get("BoxSize", 0.0)), 2 * pad)  # no particles, no radii
+        z_half_height = z_margin * top if top > 0 else fallback
     elif len(xyz) and not np.abs(xyz[:, 2]).max() < z_half_height:
         raise ValueError(f"{path}: z_half_height = {z_half_height} m, but particles reach "
-                         f"|z| = {np.abs(xyz[:, 2]).max():g} m; yt drops particles outside its domain")
+                         f"|z| = {np.abs(xyz[:, 2]).max():g} m; yt drops particles outside "
+                         "its domain")
     box[2] = -z_half_height, z_half_height
     for k in range(3):
         # yt 4's particle index takes a particle's cell as int((x - left) / dds) without a
