@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/setup.sh — installs what ringpatch needs, idempotently, and says what it did:
-#   Debian 12 packages (DESIGN.md dependency contract) and a Python virtual environment in .venv
+#   Debian 12 packages (the dependency contract of docs/library.md) and a Python virtual environment in .venv
 #   (numpy, h5py, matplotlib, nbclient, ipykernel, pytest, yt, pynbody + the ringpatch package, editable).
 # A second run with everything present only checks, in a few seconds.
 set -euo pipefail

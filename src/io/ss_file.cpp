@@ -1,4 +1,4 @@
-// src/io/ss_file.cpp — pkdgrav ss files, standard and reduced (equations.md).
+// src/io/ss_file.cpp — pkdgrav ss files, standard and reduced (docs/file_formats.md).
 #include "ringpatch/io/ss_file.hpp"
 
 #include <bit>

@@ -180,10 +180,11 @@ void write_particles(hid_t file, const ParticleStore& b, std::uint64_t n, std::u
   out.rows(g.get(), "CanonicalMomentumY", n, 1, first, b.momentum_y);
 }
 
-// The /Aggregates group (DESIGN.md), one row per aggregate, plus the COM's P_y (MomentumY), the
-// next free id (attribute NextID) and each body's members in /Aggregates/Members (ParticleIDs and
-// body-frame Offsets, NumMembers rows per body, in body order), so that a file read back reproduces
-// the bodies bit for bit. Written by rank 0 (the table is the same on every rank).
+// The /Aggregates group (docs/file_formats.md), one row per aggregate, plus the COM's P_y
+// (MomentumY), the next free id (attribute NextID) and each body's members in /Aggregates/Members
+// (ParticleIDs and body-frame Offsets, NumMembers rows per body, in body order), so that a file
+// read back reproduces the bodies bit for bit. Written by rank 0 (the table is the same on every
+// rank).
 void write_aggregates(hid_t file, const aggregate::AggregateTable* table, bool root,
                       RowWriter& out) {
   auto g = make_group(file, "/Aggregates");

@@ -1,4 +1,4 @@
-// ringpatch/io/run_directory.hpp — the files of an output directory (DESIGN.md contract):
+// ringpatch/io/run_directory.hpp — the files of an output directory (docs/command_line.md):
 // snapshot_NNNNN.h5, checkpoint_NNNNN.h5, snapshots.xmf (XDMF sidecar for ParaView) and the
 // user's STOP file. Serial helpers: call them on rank 0.
 #pragma once

@@ -1,7 +1,7 @@
-// ringpatch/io/ss_file.hpp — pkdgrav's "ss" particle files (equations.md "pkdgrav ss files"):
-// big-endian XDR, a 16-byte header (double time, int32 count, int32 magic: -1 standard, -10101
-// reduced) and one record per particle — standard: double mass, radius, pos[3], vel[3], spin[3],
-// int32 color, int32 org_idx (96 bytes); reduced: float mass, radius, pos[3], int32 color,
+// ringpatch/io/ss_file.hpp — pkdgrav's "ss" particle files (docs/file_formats.md, "pkdgrav ss
+// files"): big-endian XDR, a 16-byte header (double time, int32 count, int32 magic: -1 standard,
+// -10101 reduced) and one record per particle — standard: double mass, radius, pos[3], vel[3],
+// spin[3], int32 color, int32 org_idx (96 bytes); reduced: float mass, radius, pos[3], int32 color,
 // org_idx (28 bytes). org_idx < 0 marks aggregate membership (aggregate = -1 - org_idx). Units:
 // G = 1 with length 1 AU and time 1 yr / 2 pi (Julian year), mass derived from G.
 #pragma once

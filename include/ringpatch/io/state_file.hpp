@@ -1,8 +1,8 @@
-// ringpatch/io/state_file.hpp — snapshot, checkpoint and initial-condition files (DESIGN.md
-// contract: GADGET-compatible HDF5 with ring extensions, SI units). All ranks write one file
-// collectively with parallel HDF5, rows ordered by particle id, to a temporary name that is
-// renamed only when complete. A checkpoint is a snapshot plus /Checkpoint (what a restart needs to
-// continue bit for bit) and a checksum on every dataset, verified when a restart reads it.
+// ringpatch/io/state_file.hpp — snapshot, checkpoint and initial-condition files
+// (docs/file_formats.md: GADGET-compatible HDF5 with ring extensions, SI units). All ranks write
+// one file collectively with parallel HDF5, rows ordered by particle id, to a temporary name that
+// is renamed only when complete. A checkpoint is a snapshot plus /Checkpoint (what a restart needs
+// to continue bit for bit) and a checksum on every dataset, verified when a restart reads it.
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 """One ringpatch HDF5 snapshot as numpy arrays.
 
-Owns the Python side of the "snapshot and initial-condition files" contract in
-DESIGN.md: the `Snapshot` dataclass, `load()` (whole file) and `read_header()`
+Owns the Python side of the "snapshot and initial-condition files" contract of
+docs/file_formats.md: the `Snapshot` dataclass, `load()` (whole file) and `read_header()`
 (attributes only, cheap). GADGET-style groups /Header, /Units, /PartType1,
 /Aggregates, /RunParameters, /Code; everything in SI units. Nothing here walks
 directories or plots.
