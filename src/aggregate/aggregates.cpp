@@ -128,6 +128,10 @@ void Aggregates::adopt(ParticleStore& local, double time, const AggregateTable* 
           }
     }
     RigidBody b = assemble(states, frame_rate_, id);
+    // A stored row without members gives the spin (inertial, in the row's body axes); otherwise
+    // the members' velocities give it.
+    if (found != known.end() && found->second->members.empty() && stored->spins_given)
+      b.spin = b.orientation.transpose() * found->second->space_spin();
     b.momentum_y = b.velocity[1] + 2 * frame_rate_ * b.centre[0];
     bodies_.push_back(std::move(b));
   }

@@ -13,6 +13,15 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::runtime_error(what);
 }
 
+// The full path of `name` inside `group` ("/Aggregates/Mass"), so a message says which one.
+std::string path_in(hid_t group, const std::string& name) {
+  char buffer[256] = {};
+  const ssize_t length = H5Iget_name(group, buffer, sizeof buffer);
+  std::string base = length > 0 ? std::string(buffer) : std::string();
+  if (base == "/") base.clear();
+  return base + "/" + name;
+}
+
 Hdf5Handle open_attribute(hid_t location, const std::string& name) {
   require(H5Aexists(location, name.c_str()) > 0, "missing attribute '" + name + "'");
   Hdf5Handle a(H5Aopen(location, name.c_str(), H5P_DEFAULT), H5Aclose);
@@ -227,7 +236,7 @@ std::uint64_t write_rows(hid_t group, const std::string& name, std::uint64_t tot
 }
 
 std::uint64_t dataset_rows(hid_t group, const std::string& name) {
-  require(has_link(group, name), "missing dataset '" + name + "'");
+  require(has_link(group, name), "missing dataset '" + path_in(group, name) + "'");
   Hdf5Handle set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
   require(set.valid(), "cannot open dataset '" + name + "'");
   Hdf5Handle space(H5Dget_space(set.get()), H5Sclose);
@@ -240,7 +249,7 @@ std::uint64_t dataset_rows(hid_t group, const std::string& name) {
 template <class T>
 std::vector<T> read_rows(hid_t group, const std::string& name, int width, std::uint64_t first_row,
                          std::uint64_t rows, hid_t transfer) {
-  require(has_link(group, name), "missing dataset '" + name + "'");
+  require(has_link(group, name), "missing dataset '" + path_in(group, name) + "'");
   Hdf5Handle set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
   require(set.valid(), "cannot open dataset '" + name + "'");
   Hdf5Handle file_space(H5Dget_space(set.get()), H5Sclose);

@@ -238,13 +238,25 @@ aggregate::AggregateTable read_aggregates(hid_t file, hid_t xfer) {
   if (H5Aexists(g.get(), "NextID") > 0) t.next_id = read_attribute_int(g.get(), "NextID");
   if (n == 0) return t;
   const auto ids = read_rows<std::int64_t>(g.get(), "AggregateIDs", 1, 0, n, xfer);
-  const auto mass = read_rows<double>(g.get(), "Mass", 1, 0, n, xfer);
-  const auto centre = read_rows<double>(g.get(), "CentreOfMass", 3, 0, n, xfer);
-  const auto velocity = read_rows<double>(g.get(), "Velocity", 3, 0, n, xfer);
-  const auto orientation = read_rows<double>(g.get(), "Orientation", 9, 0, n, xfer);
-  const auto spin = read_rows<double>(g.get(), "AngularVelocity", 3, 0, n, xfer);
-  const auto moments = read_rows<double>(g.get(), "PrincipalMoments", 3, 0, n, xfer);
   const bool full = has_link(g.get(), "Members") && has_link(g.get(), "NumMembers");
+  // Without members (an initial-conditions file) the bodies are assembled from their particles:
+  // only AngularVelocity (the inertial spin in the body axes of Orientation, identity when absent)
+  // is taken from the row, when given. A file with members must hold every dataset.
+  auto column = [&](const char* name, int width, double fill) {
+    if (full || has_link(g.get(), name)) return read_rows<double>(g.get(), name, width, 0, n, xfer);
+    std::vector<double> values(n * static_cast<std::uint64_t>(width), fill);
+    if (width == 9)
+      for (std::uint64_t k = 0; k < n; ++k)
+        values[9 * k] = values[9 * k + 4] = values[9 * k + 8] = 1;
+    return values;
+  };
+  t.spins_given = full || has_link(g.get(), "AngularVelocity");
+  const auto mass = column("Mass", 1, 0);
+  const auto centre = column("CentreOfMass", 3, 0);
+  const auto velocity = column("Velocity", 3, 0);
+  const auto orientation = column("Orientation", 9, 0);
+  const auto spin = column("AngularVelocity", 3, 0);
+  const auto moments = column("PrincipalMoments", 3, 0);
   std::vector<std::int64_t> counts;
   std::vector<std::uint64_t> member_ids;
   std::vector<double> offsets, momentum_y;

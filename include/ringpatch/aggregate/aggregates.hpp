@@ -49,6 +49,8 @@ namespace ringpatch::aggregate {
 struct AggregateTable {
   std::vector<RigidBody> bodies;
   std::int64_t next_id = 0;
+  // Rows without members (an initial-conditions file) carry a spin to start the body with.
+  bool spins_given = true;
 };
 
 struct AggregateTotals {

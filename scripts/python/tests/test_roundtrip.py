@@ -189,3 +189,59 @@ def test_snapshot_accelerations_match_a_direct_sum_done_here(tmp_path, run_ringp
     relative = np.linalg.norm(snap.accelerations - direct, axis=1) / np.linalg.norm(direct, axis=1)
     assert len(m) > 900
     assert np.sqrt((relative ** 2).mean()) < 2e-3
+
+
+def test_an_initial_file_gives_a_body_its_spin_from_the_aggregates_rows(tmp_path, run_ringpatch):
+    """Particles sharing an AggregateIDs value start as one rigid body; a row of /Aggregates with
+    only AggregateIDs, Orientation and AngularVelocity (the inertial spin in those body axes) gives
+    its spin, whatever the members' velocities say. Rotation by 90 degrees about x maps the body's
+    y axis to the patch's z: a spin (0, w, 0) in the row's axes is w about the patch's z."""
+    w = 0.01
+    quarter_turn_x = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+    with h5py.File(tmp_path / "ic.h5", "w") as f:
+        f.create_dataset("PartType1/Coordinates", data=[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+        f.create_dataset("PartType1/Velocities", data=np.zeros((2, 3)))
+        f.create_dataset("PartType1/Masses", data=[MASS, MASS])
+        f.create_dataset("PartType1/Radii", data=[RADIUS, RADIUS])
+        f.create_dataset("PartType1/AggregateIDs", data=np.array([0, 0], dtype=np.int64))
+        f.create_dataset("Aggregates/AggregateIDs", data=np.array([0], dtype=np.int64))
+        f.create_dataset("Aggregates/Orientation", data=quarter_turn_x.reshape(1, 9))
+        f.create_dataset("Aggregates/AngularVelocity", data=[[0.0, w, 0.0]])
+    params = PARAMS.format(ic=tmp_path / "ic.h5") + (
+        "[collisions]\nenabled = true\n[aggregates]\nenabled = true\n")
+    (tmp_path / "params.toml").write_text(params)
+    run_ringpatch(["run", tmp_path / "params.toml", "--output", tmp_path / "out"], cwd=tmp_path)
+    with h5py.File(tmp_path / "out" / "snapshot_00000.h5", "r") as f:
+        orientation = f["Aggregates/Orientation"][0].reshape(3, 3)
+        spin_body = f["Aggregates/AngularVelocity"][0]
+        velocities = f["PartType1/Velocities"][:]
+        ids = f["PartType1/ParticleIDs"][:]
+        omega = f["Header"].attrs["OrbitalFrequency"]
+    np.testing.assert_allclose(orientation @ spin_body, [0.0, 0.0, w], rtol=0, atol=1e-15)
+    # The members move rigidly with it: seen from the rotating patch, at (w - Omega) z x arm.
+    np.testing.assert_allclose(velocities[ids == 1][0], [0.0, w - omega, 0.0], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(velocities[ids == 0][0], [0.0, omega - w, 0.0], rtol=0, atol=1e-15)
+
+
+def test_a_file_with_members_must_hold_every_aggregate_dataset(tmp_path, ringpatch_exe):
+    """/Aggregates with Members (an exact read-back) and a dataset missing: exit 66 naming the
+    dataset by its full path."""
+    with h5py.File(tmp_path / "ic.h5", "w") as f:
+        f.create_dataset("PartType1/Coordinates", data=[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+        f.create_dataset("PartType1/Velocities", data=np.zeros((2, 3)))
+        f.create_dataset("PartType1/Masses", data=[MASS, MASS])
+        f.create_dataset("PartType1/Radii", data=[RADIUS, RADIUS])
+        f.create_dataset("PartType1/AggregateIDs", data=np.array([0, 0], dtype=np.int64))
+        f.create_dataset("Aggregates/AggregateIDs", data=np.array([0], dtype=np.int64))
+        f.create_dataset("Aggregates/NumMembers", data=np.array([2], dtype=np.int64))
+        f.create_dataset("Aggregates/Members/ParticleIDs", data=np.array([0, 1], dtype=np.uint64))
+        f.create_dataset("Aggregates/Members/Offsets", data=[[-1.0, 0, 0], [1.0, 0, 0]])
+    params = PARAMS.format(ic=tmp_path / "ic.h5") + (
+        "[collisions]\nenabled = true\n[aggregates]\nenabled = true\n")
+    (tmp_path / "params.toml").write_text(params)
+    env = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+    done = subprocess.run([str(ringpatch_exe), "run", str(tmp_path / "params.toml"), "--output",
+                           str(tmp_path / "out")], capture_output=True, text=True, env=env,
+                          timeout=120)
+    assert done.returncode == 66, done.stdout + done.stderr
+    assert "/Aggregates/Mass" in done.stdout + done.stderr
