@@ -1,4 +1,4 @@
-// apps/ringpatch.cpp — the `ringpatch` command line (DESIGN.md contract). Parses arguments with
+// apps/ringpatch.cpp — the `ringpatch` command line. Parses arguments with
 // CLI11 and hands over to ringpatch::run; maps errors to the documented exit codes.
 #include <CLI/CLI.hpp>
 

@@ -1,4 +1,4 @@
-# The ringpatch library: one folder per concept of DESIGN.md's architecture.
+# The ringpatch library: one folder per concept (docs/ARCHITECTURE.md).
 add_library(ringpatch
   aggregate/aggregates.cpp
   aggregate/loads.cpp
@@ -52,9 +52,18 @@ add_library(ringpatch
   io/run_directory.cpp
   io/ss_file.cpp
   io/state_file.cpp
-  run/commands.cpp
+  run/analyze_command.cpp
+  run/assemble_modules.cpp
+  run/convert_command.cpp
+  run/info_command.cpp
   run/initial_state.cpp
+  run/load_params.cpp
+  run/output_writer.cpp
+  run/params_command.cpp
+  run/run_command.cpp
+  run/run_report.cpp
   run/stop_monitor.cpp
+  run/validate_command.cpp
 )
 add_library(ringpatch::ringpatch ALIAS ringpatch)
 target_include_directories(ringpatch PUBLIC ${PROJECT_SOURCE_DIR}/include)

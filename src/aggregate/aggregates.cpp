@@ -18,21 +18,29 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+AggregateSettings AggregateSettings::from(const config::Settings& settings) {
+  const config::Settings::aggregates_keys& c = settings.aggregates;
+  AggregateSettings s;
+  s.strength = {c.strength_tensile, c.strength_shear, c.strength_exponent};
+  s.rules = collide::StickingRules::from(settings);
+  s.refine_contacts = c.refine_contacts;
+  s.quartic = c.prediction == config::Prediction::quartic;
+  s.rotation_tolerance = c.rotation_tolerance;
+  return s;
+}
+
 Aggregates::Aggregates(const Scene& scene, const parallel::Communicator& comm,
-                       const config::Params& params)
+                       const AggregateSettings& settings)
     : scene_(scene),
       comm_(comm),
       boundary_(scene),
       frame_rate_(scene.has_hill_terms() ? scene.omega : 0.0),
       tides_(scene.has_hill_terms() ? TidalField{scene.omega, scene.omega_z} : TidalField{}),
-      strength_{params.real("aggregates.strength_tensile"),
-                params.real("aggregates.strength_shear"),
-                params.real("aggregates.strength_exponent")},
-      rules_(collide::StickingRules::from(params)),
-      refine_(params.boolean("aggregates.refine_contacts")),
-      quartic_(params.text("aggregates.prediction") == "quartic"),
-      rotation_(
-          std::make_unique<RotationIntegrator>(params.real("aggregates.rotation_tolerance"))) {}
+      strength_(settings.strength),
+      rules_(settings.rules),
+      refine_(settings.refine_contacts),
+      quartic_(settings.quartic),
+      rotation_(std::make_unique<RotationIntegrator>(settings.rotation_tolerance)) {}
 
 void Aggregates::index_particles(const ParticleStore& p) {
   std::uint64_t largest = 0;

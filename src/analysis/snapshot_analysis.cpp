@@ -64,7 +64,7 @@ SnapshotAnalysis analyze_snapshot(const parallel::Communicator& comm, const io::
       std::any_of(p.aggregate_id.begin(), p.aggregate_id.end(), [](auto a) { return a >= 0; });
   if (comm.any(has_members)) {
     // The module's own assembly: exact from /Aggregates, else unwrapped along contacts.
-    aggregate::Aggregates assembly(scene, comm, config::Params::defaults());
+    aggregate::Aggregates assembly(scene, comm, aggregate::AggregateSettings::from({}));
     ParticleStore copy = p;
     assembly.adopt(copy, h.time, state.aggregates.bodies.empty() ? nullptr : &state.aggregates);
     bodies = assembly.bodies();

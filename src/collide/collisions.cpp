@@ -31,28 +31,35 @@ constexpr int max_attempts = 16;
 
 }  // namespace
 
-DriftSettings Collisions::settings_from(const Scene& scene, const config::Params& params) {
+CollisionSettings CollisionSettings::from(const config::Settings& c) {
+  CollisionSettings s;
+  s.restitution = Restitution::from(c);
+  s.eps_t = c.collisions.eps_t;
+  s.overlap = c.collisions.overlap;
+  s.search_margin = c.collisions.search_margin;
+  s.keep_log = c.output.collision_log;
+  return s;
+}
+
+DriftSettings Collisions::settings_from(const Scene& scene, const CollisionSettings& settings) {
   DriftSettings s;
   s.dt = scene.dt;
-  s.restitution = Restitution::from(params);
-  s.eps_t = params.real("collisions.eps_t");
-  s.overlap =
-      params.choice<OverlapStrategy>("collisions.overlap", {{"repel", OverlapStrategy::repel},
-                                                            {"backstep", OverlapStrategy::backstep},
-                                                            {"adjust", OverlapStrategy::adjust}});
+  s.restitution = settings.restitution;
+  s.eps_t = settings.eps_t;
+  s.overlap = settings.overlap;
   s.hill = scene.has_hill_terms();
   s.omega = scene.omega;
   return s;
 }
 
 Collisions::Collisions(const Scene& scene, const parallel::Communicator& comm,
-                       const config::Params& params)
+                       const CollisionSettings& settings)
     : scene_(scene),
       comm_(comm),
       self_(parallel::Communicator::self()),
-      settings_(settings_from(scene, params)),
-      search_margin_(params.real("collisions.search_margin")),
-      keep_log_(params.boolean("output.collision_log")) {}
+      settings_(settings_from(scene, settings)),
+      search_margin_(settings.search_margin),
+      keep_log_(settings.keep_log) {}
 
 bool Collisions::histories_agree(const KnownSet& known) const {
   const std::vector<double> influence = engine_.influence_times(known.movers);

@@ -13,13 +13,14 @@ double StickingRules::scale(double m1, double r1, double m2, double r2) const {
   return units::mutual_escape_speed(m1, r1, m2, r2);
 }
 
-StickingRules StickingRules::from(const config::Params& params) {
+StickingRules StickingRules::from(const config::Settings& settings) {
+  const config::Settings::aggregates_keys& c = settings.aggregates;
   StickingRules r;
-  r.enabled = params.boolean("aggregates.enabled");
-  r.merge_limit = params.real("aggregates.merge_limit");
-  r.frag_limit = params.real("aggregates.frag_limit");
-  r.in_escape_speeds = params.text("aggregates.limit_units") == "v_esc";
-  r.total_speed = params.text("aggregates.impact_speed") == "total";
+  r.enabled = c.enabled;
+  r.merge_limit = c.merge_limit;
+  r.frag_limit = c.frag_limit;
+  r.in_escape_speeds = c.limit_units == config::LimitUnits::v_esc;
+  r.total_speed = c.impact_speed == config::ImpactSpeed::total;
   return r;
 }
 

@@ -7,12 +7,15 @@
 
 namespace ringpatch::collide {
 
-OverlapRepulsion::OverlapRepulsion(const Collisions& census, double repel_factor,
-                                   bool replaces_gravity, double softening)
+RepulsionSettings RepulsionSettings::from(const config::Settings& c) {
+  return {c.collisions.repel_factor, c.gravity.enabled, c.gravity.softening};
+}
+
+OverlapRepulsion::OverlapRepulsion(const Collisions& census, const RepulsionSettings& settings)
     : census_(census),
-      repel_factor_(repel_factor),
-      replaces_gravity_(replaces_gravity),
-      softening2_(softening * softening) {}
+      repel_factor_(settings.repel_factor),
+      replaces_gravity_(settings.replaces_gravity),
+      softening2_(settings.softening * settings.softening) {}
 
 void OverlapRepulsion::add_accelerations(const ParticleStore& p, double /*time*/,
                                          AccelerationField& field) {

@@ -24,15 +24,12 @@ double Restitution::operator()(double v) const {
   return std::max(eps, floor);
 }
 
-Restitution Restitution::from(const config::Params& p) {
+Restitution Restitution::from(const config::Settings& c) {
   Restitution r;
-  r.law =
-      p.choice<RestitutionLaw>("collisions.restitution", {{"constant", RestitutionLaw::constant},
-                                                          {"borderies", RestitutionLaw::borderies},
-                                                          {"bridges", RestitutionLaw::bridges}});
-  r.eps_n = p.real("collisions.eps_n");
-  r.v_star = p.real("collisions.v_star");
-  r.floor = p.real("collisions.restitution_floor");
+  r.law = c.collisions.restitution;
+  r.eps_n = c.collisions.eps_n;
+  r.v_star = c.collisions.v_star;
+  r.floor = c.collisions.restitution_floor;
   return r;
 }
 

@@ -93,6 +93,30 @@ void check_range(const ParamSpec& spec, const Value& value, const std::string& w
   }
 }
 
+// A value of the key's type (set() takes a Value of any alternative).
+bool value_matches(const ParamSpec& spec, const Value& value) {
+  switch (spec.type) {
+    case ValueType::boolean:
+      return std::holds_alternative<bool>(value);
+    case ValueType::integer:
+      return std::holds_alternative<std::int64_t>(value);
+    case ValueType::real:
+      return std::holds_alternative<double>(value);
+    case ValueType::text:
+    case ValueType::choice:
+      return std::holds_alternative<std::string>(value);
+  }
+  return false;
+}
+
+// The enumerator a choice key's word names (the word was checked against the schema).
+template <class Enum>
+Enum enumerator_of(const std::string& word) {
+  for (const auto& w : Choices<Enum>::words)
+    if (w.word == word) return w.value;
+  throw internal_error("\"" + word + "\" has no enumerator");
+}
+
 }  // namespace
 
 Params Params::parse(const std::string& text, const std::string& source_name,
@@ -100,12 +124,7 @@ Params Params::parse(const std::string& text, const std::string& source_name,
   Params p;
   p.source_text_ = text;
   p.source_name_ = source_name;
-  for (const auto& spec : schema()) {
-    Entry e;
-    e.spec = &spec;
-    e.value = spec.default_value;
-    p.entries_.emplace(spec.name(), std::move(e));
-  }
+  for (const auto& spec : schema()) p.entries_.push_back(Entry{spec.default_value, "default"});
 
   toml::table root;
   try {
@@ -156,12 +175,13 @@ Params Params::parse(const std::string& text, const std::string& source_name,
     }
     p.assign(*spec, std::move(value), where);
   }
+  p.fill_settings();
   return p;
 }
 
 void Params::assign(const ParamSpec& spec, Value value, const std::string& origin) {
   check_range(spec, value, origin);
-  auto& e = entries_.at(spec.name());
+  Entry& e = entries_.at(index_of(spec));
   e.value = std::move(value);
   e.origin = origin;
 }
@@ -171,53 +191,62 @@ void Params::set(std::string_view name, Value value) {
   if (!spec) throw config_error(unknown_key_message("set", std::string(name)));
   if (spec->type == ValueType::real && std::holds_alternative<std::int64_t>(value))
     value = static_cast<double>(std::get<std::int64_t>(value));
+  if (!value_matches(*spec, value))
+    throw config_error("set " + spec->name() + ": expected " + describe_expected(*spec));
   assign(*spec, std::move(value), "--set " + std::string(name));
+  fill_settings();
 }
 
-const Params::Entry& Params::entry(std::string_view name) const {
-  auto it = entries_.find(name);
-  if (it == entries_.end())
-    throw internal_error("parameter '" + std::string(name) + "' is not in the schema");
-  return it->second;
+Key Params::key_of(std::string_view name) {
+  const ParamSpec* spec = find_spec(name);
+  if (!spec) throw internal_error("parameter '" + std::string(name) + "' is not in the schema");
+  return static_cast<Key>(index_of(*spec));
 }
 
-bool Params::has(std::string_view name) const {
-  return entry(name).value.has_value();
+bool Params::is_set(Key key) const {
+  return entries_.at(static_cast<std::size_t>(key)).origin != "default";
 }
-bool Params::is_set(std::string_view name) const {
-  return entry(name).origin != "default";
-}
-std::string Params::origin(std::string_view name) const {
-  return entry(name).origin;
+std::string Params::origin(Key key) const {
+  return entries_.at(static_cast<std::size_t>(key)).origin;
 }
 
-const Value& Params::value_of(std::string_view name, ValueType expected) const {
-  const Entry& e = entry(name);
-  const bool compatible = e.spec->type == expected ||
-                          (expected == ValueType::text && e.spec->type == ValueType::choice);
-  if (!compatible)
-    throw internal_error("parameter '" + std::string(name) + "' read as " + type_name(expected));
-  if (!e.value) throw config_error("key '" + std::string(name) + "' is required here but not set");
-  return *e.value;
-}
-
-bool Params::boolean(std::string_view n) const {
-  return std::get<bool>(value_of(n, ValueType::boolean));
-}
-std::int64_t Params::integer(std::string_view n) const {
-  return std::get<std::int64_t>(value_of(n, ValueType::integer));
-}
-double Params::real(std::string_view n) const {
-  return std::get<double>(value_of(n, ValueType::real));
-}
-const std::string& Params::text(std::string_view n) const {
-  return std::get<std::string>(value_of(n, ValueType::text));
+// Every typed field from its entry (the values were checked against the schema on the way in).
+void Params::fill_settings() {
+  Settings s;
+  auto value = [&](Key key) -> const std::optional<Value>& {
+    return entries_[static_cast<std::size_t>(key)].value;
+  };
+#define RINGPATCH_FILL_(section, key, type) \
+  s.section.key = std::get<type>(*value(Key::section##_##key));
+#define RINGPATCH_REAL_(section, key, ...) RINGPATCH_FILL_(section, key, double)
+#define RINGPATCH_INTEGER_(section, key, ...) RINGPATCH_FILL_(section, key, std::int64_t)
+#define RINGPATCH_BOOLEAN_(section, key, ...) RINGPATCH_FILL_(section, key, bool)
+#define RINGPATCH_TEXT_(section, key, ...) RINGPATCH_FILL_(section, key, std::string)
+#define RINGPATCH_OPTIONAL_(section, key, type) \
+  if (const auto& v = value(Key::section##_##key)) s.section.key = std::get<type>(*v);
+#define RINGPATCH_OPTIONAL_REAL_(section, key, ...) RINGPATCH_OPTIONAL_(section, key, double)
+#define RINGPATCH_OPTIONAL_TEXT_(section, key, ...) RINGPATCH_OPTIONAL_(section, key, std::string)
+#define RINGPATCH_CHOICE_(section, key, Enum, ...) \
+  s.section.key = enumerator_of<Enum>(std::get<std::string>(*value(Key::section##_##key)));
+  RINGPATCH_PARAMETERS(RINGPATCH_REAL_, RINGPATCH_OPTIONAL_REAL_, RINGPATCH_INTEGER_,
+                       RINGPATCH_BOOLEAN_, RINGPATCH_TEXT_, RINGPATCH_OPTIONAL_TEXT_,
+                       RINGPATCH_CHOICE_)
+#undef RINGPATCH_FILL_
+#undef RINGPATCH_REAL_
+#undef RINGPATCH_INTEGER_
+#undef RINGPATCH_BOOLEAN_
+#undef RINGPATCH_TEXT_
+#undef RINGPATCH_OPTIONAL_
+#undef RINGPATCH_OPTIONAL_REAL_
+#undef RINGPATCH_OPTIONAL_TEXT_
+#undef RINGPATCH_CHOICE_
+  settings_ = std::move(s);
 }
 
 std::vector<std::pair<std::string, Value>> Params::values() const {
   std::vector<std::pair<std::string, Value>> out;
   for (const auto& spec : schema()) {
-    const Entry& e = entries_.at(spec.name());
+    const Entry& e = entries_.at(index_of(spec));
     if (e.value) out.emplace_back(spec.name(), *e.value);
   }
   return out;
@@ -232,7 +261,7 @@ std::string Params::resolved_toml() const {
       section = spec.section;
       out << "\n[" << section << "]\n";
     }
-    const Entry& e = entries_.at(spec.name());
+    const Entry& e = entries_.at(index_of(spec));
     std::string line =
         e.value ? spec.key + " = " + to_toml(*e.value) : "# " + spec.key + " (unset)";
     if (line.size() < 36) line.resize(36, ' ');

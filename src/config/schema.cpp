@@ -1,6 +1,5 @@
-// src/config/schema.cpp — every parameter key of ringpatch (DESIGN.md contract), with its type,
-// default, unit, range and help. Add a key here and it exists everywhere (TOML, --set, validate,
-// docs/parameters.md, /RunParameters).
+// src/config/schema.cpp — the parameter table (parameter_table.hpp) as ParamSpecs, and what is
+// derived from them: name look-up with suggestions, TOML spelling, docs/parameters.md.
 #include "ringpatch/config/schema.hpp"
 
 #include <algorithm>
@@ -9,12 +8,11 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "ringpatch/core/constants.hpp"
+#include "ringpatch/config/settings.hpp"
+#include "ringpatch/core/error.hpp"
 
 namespace ringpatch::config {
 namespace {
-
-constexpr double inf = std::numeric_limits<double>::infinity();
 
 ParamSpec spec(std::string section, std::string key, ValueType type, std::optional<Value> def,
                std::string unit, std::string help) {
@@ -64,168 +62,40 @@ ParamSpec choice(std::string s, std::string k, std::string def, std::vector<std:
   return p;
 }
 
+template <class Enum>
+ParamSpec choice(std::string s, std::string k, Enum def, std::string help) {
+  std::vector<std::string> words;
+  for (const auto& w : Choices<Enum>::words) words.emplace_back(w.word);
+  return choice(std::move(s), std::move(k), std::string(word_of(def)), std::move(words),
+                std::move(help));
+}
+
+// The table's entries as specs, in its order (which Key follows).
 std::vector<ParamSpec> build_schema() {
-  const bool open = false, exclusive = true;
-  return {
-      // [scene]
-      choice("scene", "frame", "patch", {"patch", "inertial", "periodic"},
-             "Reference frame: the rotating sliding patch with Hill's equations (Perrine (2011) "
-             "eq. (1.1)), an inertial frame with no boundaries, or a periodic box without Hill "
-             "terms."),
-      real("scene", "central_gm", constants::saturn_gm, "m^3/s^2", 0, inf, exclusive,
-           "G times the mass of the central planet (default Saturn)."),
-      real("scene", "orbit_radius", 1.3653e8, "m", 0, inf, exclusive,
-           "Orbital radius a of the patch centre; Omega = sqrt(central_gm / a^3) (default: A ring, "
-           "Perrine (2011) §3.1)."),
-      // [patch]
-      real("patch", "lx", 350.0, "m", 0, inf, exclusive,
-           "Radial width of the patch (Perrine (2011) §3.1: about 4 lambda_crit in the A ring)."),
-      real("patch", "ly", 880.0, "m", 0, inf, exclusive,
-           "Azimuthal length of the patch (about 10 lambda_crit in the A ring)."),
-      integer(
-          "patch", "replicas", 3, 0, 3, "",
-          "Rings of sheared ghost patches around the patch for gravity (Perrine (2011) Fig. 1.1)."),
-      choice(
-          "patch", "azimuthal_wrap", "periodic", {"periodic", "random"},
-          "What a free particle leaving azimuthally becomes: its periodic image, or (\"random\", "
-          "Perrine (2011) §5.1.1) a fresh one at its guiding centre with a random epicycle of "
-          "the equilibrium dispersion, erasing a moonlet's perturbation."),
-      real("patch", "wrap_sigma_x", 0.0, "m/s", 0, inf, open,
-           "Random wrap: radial velocity dispersion of re-entering particles."),
-      real("patch", "wrap_sigma_y", 0.0, "m/s", 0, inf, open,
-           "Random wrap: azimuthal velocity dispersion (relative to the shear)."),
-      real("patch", "wrap_sigma_z", 0.0, "m/s", 0, inf, open,
-           "Random wrap: vertical velocity dispersion (heights then scatter by sigma_z / Omega)."),
-      text("patch", "wrap_dispersion_from", "",
-           "Random wrap: a snapshot of an equilibrated unperturbed run whose measured dispersion "
-           "replaces wrap_sigma_x/y/z (as Perrine (2011) §5.1.1 did)."),
-      real("patch", "wrap_strip_min", 0.0, "m", 0, inf, open,
-           "Random wrap only for guiding centres with |x| at least this (strips: e.g. a gap's "
-           "edges)."),
-      real("patch", "wrap_strip_max", inf, "m", 0, inf, open,
-           "Random wrap only for guiding centres with |x| below this."),
-      // [initial]
-      choice("initial", "source", "random", {"random", "file"},
-             "Where the initial particles come from: generated as in Perrine (2011) §3.1, or read "
-             "from an HDF5 file in the snapshot layout."),
-      text("initial", "file", std::nullopt,
-           "Initial-condition file (HDF5 snapshot layout) when initial.source = \"file\"."),
-      real("initial", "gap_half_width", 0.0, "m", 0, inf, open,
-           "Random rings: leave |x| below this empty, a moonlet's gap (Perrine (2011) §5.1); "
-           "surface_density is then the ring's outside it."),
-      real("initial", "surface_density", 500.0, "kg/m^2", 0, inf, exclusive,
-           "Surface mass density Sigma; the particle count is Sigma * lx * ly / <m>."),
-      real("initial", "radius", 1.0, "m", 0, inf, exclusive,
-           "Radius of a monodisperse population. Do not combine with radius_min/radius_max."),
-      real("initial", "radius_min", std::nullopt, "m", 0, inf, exclusive,
-           "Smallest radius of a polydisperse population (with radius_max and size_slope)."),
-      real("initial", "radius_max", std::nullopt, "m", 0, inf, exclusive,
-           "Largest radius of a polydisperse population."),
-      real("initial", "size_slope", -3.0, "", -inf, inf, open,
-           "Exponent of the differential size distribution n(R) ~ R^size_slope."),
-      real("initial", "density", 500.0, "kg/m^3", 0, inf, exclusive,
-           "Internal density of the particles (Perrine (2011): 0.5 g/cm^3, porous ice)."),
-      real("initial", "thickness", 20.0, "m", 0, inf, exclusive,
-           "Thickness of the uniform vertical slab the particles start in."),
-      integer("initial", "seed", 1, 0, 9.2e18, "",
-              "Seed of the initial-condition generator; the same seed gives the same particles on "
-              "any rank count."),
-      // [run]
-      real("run", "dt", 5.0, "s", 0, inf, exclusive, "Time step (Perrine (2011) §3.1: about 5 s)."),
-      real("run", "orbits", 1.0, "orbits", 0, inf, open,
-           "Length of the run in orbital periods 2 pi / Omega (0 writes only the initial "
-           "snapshot). Do not combine with run.t_end."),
-      real("run", "t_end", std::nullopt, "s", 0, inf, open,
-           "End time of the run in seconds, instead of run.orbits."),
-      real("run", "max_wall_seconds", inf, "s", 0, inf, exclusive,
-           "Wall-clock budget: when it is used up, every rank writes a checkpoint and the run "
-           "exits with code 75 so a job script can resubmit."),
-      // [gravity]
-      boolean("gravity", "enabled", false,
-              "Self-gravity by the parallel k-d tree with sheared replicas (Perrine (2011) §2.1)."),
-      real("gravity", "theta", 0.5, "rad", 0, 1, open,
-           "Tree opening angle (Perrine (2011) §3.1: 0.5)."),
-      real("gravity", "softening", 0.0, "m", 0, inf, open, "Plummer softening length."),
-      integer("gravity", "multipole_order", 4, 2, 4, "",
-              "Highest multipole of tree cells: 2 quadrupole, 3 octupole, 4 hexadecapole."),
-      integer("gravity", "bucket_size", 16, 1, 4096, "",
-              "Most particles in a leaf of the tree (they share one interaction list)."),
-      // [collisions]
-      boolean("collisions", "enabled", false,
-              "Hard-sphere collisions predicted during the drift (Perrine (2011) §2.1)."),
-      choice("collisions", "restitution", "borderies", {"constant", "borderies", "bridges"},
-             "Normal coefficient of restitution law (Perrine (2011) eq. (3.1) is \"borderies\")."),
-      real("collisions", "eps_n", 0.5, "", 0, 1, open, "Normal restitution for the constant law."),
-      real("collisions", "v_star", 1.0e-5, "m/s", 0, inf, exclusive,
-           "Velocity scale v* of the Borderies et al. (1984) law (Perrine (2011): 0.001 cm/s)."),
-      real("collisions", "restitution_floor", 0.0, "", 0, 1, open,
-           "No restitution law returns less than this."),
-      real("collisions", "eps_t", 1.0, "", -1, 1, open,
-           "Tangential restitution (1 = smooth, no surface friction; -1 = perfectly rough)."),
-      choice("collisions", "overlap", "repel", {"repel", "backstep", "adjust"},
-             "How overlapping pairs are handled (Perrine (2011) §2.3.6)."),
-      real("collisions", "repel_factor", 1.0, "", 0, inf, open,
-           "Repulsion of overlap = \"repel\": relative acceleration at full overlap in units of "
-           "the pair's contact gravity G (m1 + m2) / (R1 + R2)^2; linear in the depth."),
-      real("collisions", "search_margin", 0.5, "radii", 0, inf, open,
-           "Envelope of a particle's drift beyond its swept sphere, in radii: wider envelopes "
-           "bring more ghosts, narrower ones more re-done drifts (never a missed collision)."),
-      // [aggregates]
-      boolean("aggregates", "enabled", false,
-              "Cohesive rigid aggregates: impacts stick, bounce or break (Perrine (2011) §2.2)."),
-      real("aggregates", "merge_limit", 0.5, "limit_units", 0, inf, open,
-           "Impacts slower than this stick (Perrine (2011) §2.2; fiducial 0.5 v_esc)."),
-      real("aggregates", "frag_limit", 1.0, "limit_units", 0, inf, open,
-           "Impacts faster than this liberate the impacted particle (fiducial 1 or 2 v_esc)."),
-      choice("aggregates", "limit_units", "v_esc", {"v_esc", "m/s"},
-             "Units of merge_limit and frag_limit."),
-      choice("aggregates", "impact_speed", "total", {"total", "normal"},
-             "Speed compared with merge_limit and frag_limit: the full relative speed of the two "
-             "particles' centres (grazing shear encounters do not stick, Perrine (2011) §4.5) or "
-             "only its component along the line of centres."),
-      real("aggregates", "strength_tensile", 100.0, "Pa", 0, inf, open,
-           "Tensile bond strength (parameter strength, beta = 2; inf = unbreakable)."),
-      real("aggregates", "strength_shear", 100.0, "Pa", 0, inf, open,
-           "Shear bond strength (inf = unbreakable)."),
-      real("aggregates", "strength_exponent", 0.0, "", -inf, inf, open,
-           "Exponent of a size scaling of the strength (0 = none)."),
-      choice("aggregates", "prediction", "quadratic", {"quadratic", "quartic"},
-             "Order of the collision-time polynomial for members of rotating aggregates."),
-      boolean("aggregates", "refine_contacts", true,
-              "Revise predicted contact times of aggregates on their exact paths (Perrine (2011) "
-              "§2.3.6 footnote 5): fewer overlaps."),
-      real("aggregates", "rotation_tolerance", 1e-10, "rad", 0, inf, exclusive,
-           "Error per step of the adaptive Runge-Kutta for Euler's equations (rotation angle and "
-           "attitude entries)."),
-      // [perturber]
-      boolean(
-          "perturber", "enabled", false,
-          "External perturber (Perrine (2011) §5.1.1): a mass on its own epicycle through the "
-          "patch, gravity only (not replicated, no collisions, no back-reaction; patch frame)."),
-      real("perturber", "mass", 0.0, "kg", 0, inf, open, "Mass of the perturber."),
-      real("perturber", "x", 0.0, "m", -inf, inf, open, "Radial guiding centre at t = 0."),
-      real("perturber", "y", 0.0, "m", -inf, inf, open, "Azimuthal guiding centre at t = 0."),
-      real("perturber", "eccentricity", 0.0, "", 0, 1, open, "Orbital eccentricity."),
-      real("perturber", "inclination", 0.0, "rad", 0, constants::pi, open, "Orbital inclination."),
-      real("perturber", "phase", 0.0, "rad", -inf, inf, open,
-           "Epicyclic phase at t = 0 (0: at pericentre, x = x0 - a e; also the vertical phase)."),
-      real("perturber", "radius", 0.0, "m", 0, inf, open,
-           "Inside this distance the perturber pulls as a uniform sphere (0: a point mass)."),
-      // [output]
-      text("output", "dir", "out", "Output directory (the command line's --output overrides it)."),
-      real("output", "snapshot_every", 0.0, "s", 0, inf, open,
-           "Interval between snapshots (0: only the initial and the final state); shortened at a "
-           "restart, it holds from the restart on."),
-      real("output", "checkpoint_every", 0.0, "s", 0, inf, open,
-           "Interval between checkpoints (0: only at the end and when stopped); shortened at a "
-           "restart, it holds from the restart on."),
-      integer("output", "log_every", 100, 1, 9.2e18, "steps",
-              "Rank 0 prints a progress line every this many steps."),
-      boolean("output", "accelerations", false,
-              "Add self-gravity accelerations to snapshots (with gravity)."),
-      boolean("output", "collision_log", false,
-              "Write a log of every collision (with collisions)."),
-  };
+#define RINGPATCH_REAL_(section, key, def, unit, lo, hi, bound, help) \
+  real(#section, #key, def, unit, lo, hi, bound, help),
+#define RINGPATCH_OPTIONAL_REAL_(section, key, unit, lo, hi, bound, help) \
+  real(#section, #key, std::nullopt, unit, lo, hi, bound, help),
+#define RINGPATCH_INTEGER_(section, key, def, unit, lo, hi, help) \
+  integer(#section, #key, def, lo, hi, unit, help),
+#define RINGPATCH_BOOLEAN_(section, key, def, help) boolean(#section, #key, def, help),
+#define RINGPATCH_TEXT_(section, key, def, help) text(#section, #key, def, help),
+#define RINGPATCH_OPTIONAL_TEXT_(section, key, help) text(#section, #key, std::nullopt, help),
+#define RINGPATCH_CHOICE_(section, key, Enum, def, help) choice(#section, #key, Enum::def, help),
+  std::vector<ParamSpec> specs{RINGPATCH_PARAMETERS(
+      RINGPATCH_REAL_, RINGPATCH_OPTIONAL_REAL_, RINGPATCH_INTEGER_, RINGPATCH_BOOLEAN_,
+      RINGPATCH_TEXT_, RINGPATCH_OPTIONAL_TEXT_, RINGPATCH_CHOICE_)};
+#undef RINGPATCH_REAL_
+#undef RINGPATCH_OPTIONAL_REAL_
+#undef RINGPATCH_INTEGER_
+#undef RINGPATCH_BOOLEAN_
+#undef RINGPATCH_TEXT_
+#undef RINGPATCH_OPTIONAL_TEXT_
+#undef RINGPATCH_CHOICE_
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    if (specs[i].name() != key_names[i])
+      throw internal_error("parameter table: " + specs[i].name() + " out of Key order");
+  return specs;
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
@@ -272,6 +142,14 @@ std::string format_real(double v) {
 const std::vector<ParamSpec>& schema() {
   static const std::vector<ParamSpec> specs = build_schema();
   return specs;
+}
+
+const ParamSpec& spec_of(Key key) {
+  return schema()[static_cast<std::size_t>(key)];
+}
+
+std::size_t index_of(const ParamSpec& spec) {
+  return static_cast<std::size_t>(&spec - schema().data());
 }
 
 const ParamSpec* find_spec(std::string_view name) {

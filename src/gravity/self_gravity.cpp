@@ -11,13 +11,13 @@
 
 namespace ringpatch::gravity {
 
-GravitySettings GravitySettings::from(const config::Params& p) {
+GravitySettings GravitySettings::from(const config::Settings& c) {
   GravitySettings s;
-  s.theta = p.real("gravity.theta");
-  s.softening = p.real("gravity.softening");
-  s.bucket_size = static_cast<int>(p.integer("gravity.bucket_size"));
-  s.multipole_order = static_cast<int>(p.integer("gravity.multipole_order"));
-  s.replicas = static_cast<int>(p.integer("patch.replicas"));
+  s.theta = c.gravity.theta;
+  s.softening = c.gravity.softening;
+  s.bucket_size = static_cast<int>(c.gravity.bucket_size);
+  s.multipole_order = static_cast<int>(c.gravity.multipole_order);
+  s.replicas = static_cast<int>(c.patch.replicas);
   return s;
 }
 

@@ -52,7 +52,7 @@ void refuse_coincident_particles(const parallel::Communicator& comm, const Parti
 // snapshots say so (no AggregateIDs pointing at bodies that are not there).
 void dissolve_without_module(const parallel::Communicator& comm, const config::Params& params,
                              InitialState& s) {
-  if (params.boolean("aggregates.enabled")) return;
+  if (params.settings().aggregates.enabled) return;
   std::uint64_t bonded = 0;
   for (std::int64_t& id : s.particles.aggregate_id) {
     bonded += id >= 0 ? 1 : 0;
@@ -86,16 +86,18 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
     dissolve_without_module(comm, params, s);
     return s;
   }
-  if (params.text("initial.source") == "file") {
-    if (!params.has("initial.file"))
-      throw config_error(params.origin("initial.source") +
+  using config::Key;
+  const config::Settings::initial_keys& initial = params.settings().initial;
+  if (initial.source == config::InitialSource::file) {
+    if (!initial.file)
+      throw config_error(params.origin(Key::initial_source) +
                          ": initial.source = \"file\" needs initial.file");
-    const std::string& path = params.text("initial.file");
+    const std::string& path = *initial.file;
     io::StateFile f;
     try {
       f = io::read_state_file(comm, path);
     } catch (const Error& e) {
-      throw Error(e.code(), params.origin("initial.file") + ": initial.file " + e.what());
+      throw Error(e.code(), params.origin(Key::initial_file) + ": initial.file " + e.what());
     }
     s.particles = std::move(f.particles);
     s.particle_count = f.header.particle_count;
@@ -108,7 +110,7 @@ InitialState make_initial_state(const parallel::Communicator& comm, const config
         p.momentum_y[i] = p.velocity[1][i] + two_omega * p.position[0][i];
     }
     refuse_coincident_particles(comm, s.particles, scene, s.time,
-                                params.origin("initial.file") + ": initial.file " + path);
+                                params.origin(Key::initial_file) + ": initial.file " + path);
     s.origin = "file " + path;
     dissolve_without_module(comm, params, s);
     return s;

@@ -9,15 +9,16 @@
 
 namespace ringpatch {
 
-PerturberOrbit PerturberOrbit::from(const config::Params& p) {
+PerturberOrbit PerturberOrbit::from(const config::Settings& settings) {
+  const config::Settings::perturber_keys& c = settings.perturber;
   PerturberOrbit o;
-  o.mass = p.real("perturber.mass");
-  o.x = p.real("perturber.x");
-  o.y = p.real("perturber.y");
-  o.eccentricity = p.real("perturber.eccentricity");
-  o.inclination = p.real("perturber.inclination");
-  o.phase = p.real("perturber.phase");
-  o.radius = p.real("perturber.radius");
+  o.mass = c.mass;
+  o.x = c.x;
+  o.y = c.y;
+  o.eccentricity = c.eccentricity;
+  o.inclination = c.inclination;
+  o.phase = c.phase;
+  o.radius = c.radius;
   return o;
 }
 

@@ -98,40 +98,41 @@ double RandomRingSpec::radius_for(double u) const {
 }
 
 RandomRingSpec RandomRingSpec::from(const config::Params& p) {
+  using config::Key;
+  const config::Settings::initial_keys& c = p.settings().initial;
   RandomRingSpec s;
-  bool poly = p.is_set("initial.radius_min") || p.is_set("initial.radius_max");
-  if (poly && p.is_set("initial.radius")) {
+  bool poly = c.radius_min || c.radius_max;
+  if (poly && p.is_set(Key::initial_radius)) {
     // One form on the command line over the file's other (a suite's polydisperse runs).
     const bool poly_on_line =
-        p.on_command_line("initial.radius_min") || p.on_command_line("initial.radius_max");
-    if (poly_on_line == p.on_command_line("initial.radius"))
-      throw config_error(p.origin("initial.radius") +
+        p.on_command_line(Key::initial_radius_min) || p.on_command_line(Key::initial_radius_max);
+    if (poly_on_line == p.on_command_line(Key::initial_radius))
+      throw config_error(p.origin(Key::initial_radius) +
                          ": initial.radius (monodisperse) and "
                          "initial.radius_min/radius_max (polydisperse) contradict; keep one");
     poly = poly_on_line;
   }
   if (poly) {
-    if (!p.is_set("initial.radius_min") || !p.is_set("initial.radius_max"))
-      throw config_error(std::string(p.is_set("initial.radius_min")
-                                         ? p.origin("initial.radius_min")
-                                         : p.origin("initial.radius_max")) +
+    if (!c.radius_min || !c.radius_max)
+      throw config_error(std::string(c.radius_min ? p.origin(Key::initial_radius_min)
+                                                  : p.origin(Key::initial_radius_max)) +
                          ": a polydisperse population needs both initial.radius_min and "
                          "initial.radius_max");
-    s.radius_min = p.real("initial.radius_min");
-    s.radius_max = p.real("initial.radius_max");
+    s.radius_min = *c.radius_min;
+    s.radius_max = *c.radius_max;
     if (!(s.radius_min < s.radius_max))
-      throw config_error(p.origin("initial.radius_max") +
+      throw config_error(p.origin(Key::initial_radius_max) +
                          ": initial.radius_max must exceed "
                          "initial.radius_min");
   } else {
-    s.radius_min = s.radius_max = p.real("initial.radius");
+    s.radius_min = s.radius_max = c.radius;
   }
-  s.surface_density = p.real("initial.surface_density");
-  s.size_slope = p.real("initial.size_slope");
-  s.density = p.real("initial.density");
-  s.thickness = p.real("initial.thickness");
-  s.gap_half_width = p.real("initial.gap_half_width");
-  s.seed = static_cast<std::uint64_t>(p.integer("initial.seed"));
+  s.surface_density = c.surface_density;
+  s.size_slope = c.size_slope;
+  s.density = c.density;
+  s.thickness = c.thickness;
+  s.gap_half_width = c.gap_half_width;
+  s.seed = static_cast<std::uint64_t>(c.seed);
   return s;
 }
 

@@ -19,14 +19,14 @@ double gaussian(Random& r) {
 
 }  // namespace
 
-RandomWrapSettings RandomWrapSettings::from(const config::Params& p) {
+RandomWrapSettings RandomWrapSettings::from(const config::Settings& c) {
   RandomWrapSettings s;
-  s.sigma_x = p.real("patch.wrap_sigma_x");
-  s.sigma_y = p.real("patch.wrap_sigma_y");
-  s.sigma_z = p.real("patch.wrap_sigma_z");
-  s.strip_min = p.real("patch.wrap_strip_min");
-  s.strip_max = p.real("patch.wrap_strip_max");
-  s.seed = static_cast<std::uint64_t>(p.integer("initial.seed"));
+  s.sigma_x = c.patch.wrap_sigma_x;
+  s.sigma_y = c.patch.wrap_sigma_y;
+  s.sigma_z = c.patch.wrap_sigma_z;
+  s.strip_min = c.patch.wrap_strip_min;
+  s.strip_max = c.patch.wrap_strip_max;
+  s.seed = static_cast<std::uint64_t>(c.initial.seed);
   return s;
 }
 

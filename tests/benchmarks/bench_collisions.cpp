@@ -57,7 +57,8 @@ Row measure(const parallel::Communicator& comm, double scale, double dt, double 
   }
   const std::uint64_t n = comm.sum(std::uint64_t{all.size()});
   Simulation sim(scene, comm, std::move(all), n, 0.0, 0);
-  auto module = std::make_unique<collide::Collisions>(scene, comm, params);
+  auto module = std::make_unique<collide::Collisions>(
+      scene, comm, collide::CollisionSettings::from(params.settings()));
   const collide::Collisions* collisions = module.get();
   sim.set_drift(std::move(module));
   sim.rebalance();

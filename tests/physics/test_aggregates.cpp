@@ -69,14 +69,16 @@ BodyRun start(const std::string& toml, const ParticleStore& all,
   if (run.scene.has_boundaries()) ShearedBoundary(run.scene).wrap(run.sim->particles(), time);
   if (run.scene.enabled.gravity)
     run.sim->add_force(std::make_unique<gravity::SelfGravity>(
-        run.scene, gravity::GravitySettings::from(params), world()));
+        run.scene, gravity::GravitySettings::from(params.settings()), world()));
   collide::Collisions* collisions = nullptr;
   if (run.scene.enabled.collisions) {
-    auto module = std::make_unique<collide::Collisions>(run.scene, world(), params);
+    auto module = std::make_unique<collide::Collisions>(
+        run.scene, world(), collide::CollisionSettings::from(params.settings()));
     collisions = module.get();
     run.sim->set_drift(std::move(module));
   }
-  run.aggregates = std::make_shared<Aggregates>(run.scene, world(), params);
+  run.aggregates =
+      std::make_shared<Aggregates>(run.scene, world(), AggregateSettings::from(params.settings()));
   run.aggregates->adopt(run.sim->particles(), time, stored);
   run.sim->set_aggregates(run.aggregates);
   if (collisions) collisions->attach(run.aggregates);
@@ -740,10 +742,12 @@ double first_contact(const char* prediction, bool refine, double omega) {
   run.scene = Scene::from(params);
   run.sim = std::make_unique<Simulation>(
       run.scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  auto module = std::make_unique<collide::Collisions>(run.scene, world(), params);
+  auto module = std::make_unique<collide::Collisions>(
+      run.scene, world(), collide::CollisionSettings::from(params.settings()));
   collide::Collisions* collisions = module.get();
   run.sim->set_drift(std::move(module));
-  run.aggregates = std::make_shared<Aggregates>(run.scene, world(), params);
+  run.aggregates =
+      std::make_shared<Aggregates>(run.scene, world(), AggregateSettings::from(params.settings()));
   run.aggregates->adopt(run.sim->particles(), 0.0, nullptr);
   run.sim->set_aggregates(run.aggregates);
   collisions->attach(run.aggregates);

@@ -115,7 +115,7 @@ struct Drifted {
 };
 Drifted drift_on_slabs(const config::Params& params, const ParticleStore& all, double start) {
   const Scene scene = Scene::from(params);
-  Collisions module(scene, world(), params);
+  Collisions module(scene, world(), CollisionSettings::from(params.settings()));
   ParticleStore mine = slab(all, scene);
   Drifted out;
   out.local = mine.size();
@@ -138,8 +138,9 @@ void expect_drift_matches_reference(const config::Params& params, const Particle
   EXPECT_EQ(world().sum(std::uint64_t{drifted.local}), all.size());
   if (!world().is_root()) return;  // the reference runs once, on rank 0
   ParticleStore reference = all;
-  const std::vector<CollisionEvent> expected =
-      brute_force_drift(reference, scene, start, Collisions::settings_from(scene, params));
+  const std::vector<CollisionEvent> expected = brute_force_drift(
+      reference, scene, start,
+      Collisions::settings_from(scene, CollisionSettings::from(params.settings())));
   std::vector<CollisionEvent> sorted = expected;
   std::sort(sorted.begin(), sorted.end(), [](const CollisionEvent& a, const CollisionEvent& b) {
     return std::tie(a.time, a.first, a.second) < std::tie(b.time, b.first, b.second);
@@ -312,7 +313,8 @@ TEST(Collisions, NothingPassesThroughAnythingInALongPatchRun) {
                                         : ParticleStore{};
   const std::uint64_t n = world().sum(std::uint64_t{all.size()});
   Simulation sim(scene, world(), std::move(all), n, 0.0, 0);
-  sim.set_drift(std::make_unique<Collisions>(scene, world(), params));
+  sim.set_drift(
+      std::make_unique<Collisions>(scene, world(), CollisionSettings::from(params.settings())));
   sim.rebalance();
   std::uint64_t collisions = 0, overlaps = 0;
   for (int step = 0; step < 300; ++step) {
@@ -413,12 +415,13 @@ TEST(Overlaps, CensusAndRepulsionThroughTheWholeStep) {
       "test");
   const Scene scene = Scene::from(params);
   Simulation sim(scene, world(), slab(c.all, scene), 2, 0.0, 0);
-  auto module = std::make_unique<Collisions>(scene, world(), params);
+  auto module =
+      std::make_unique<Collisions>(scene, world(), CollisionSettings::from(params.settings()));
   Collisions* census = module.get();
   sim.set_drift(std::move(module));
   sim.add_force(std::make_unique<gravity::SelfGravity>(
-      scene, gravity::GravitySettings::from(params), world()));
-  sim.add_force(std::make_unique<OverlapRepulsion>(*census, 2.0, true, 0.0));
+      scene, gravity::GravitySettings::from(params.settings()), world()));
+  sim.add_force(std::make_unique<OverlapRepulsion>(*census, RepulsionSettings{2.0, true, 0.0}));
   sim.rebalance();
   sim.ensure_forces();
   const StepStats& s = sim.current_stats();

@@ -46,14 +46,16 @@ SceneRun start(const config::Params& params, const ParticleStore& all) {
       run.scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
   if (run.scene.enabled.gravity)
     run.sim->add_force(std::make_unique<gravity::SelfGravity>(
-        run.scene, gravity::GravitySettings::from(params), world()));
+        run.scene, gravity::GravitySettings::from(params.settings()), world()));
   if (run.scene.enabled.collisions) {
-    auto module = std::make_unique<collide::Collisions>(run.scene, world(), params);
+    auto module = std::make_unique<collide::Collisions>(
+        run.scene, world(), collide::CollisionSettings::from(params.settings()));
     run.collisions = module.get();
     run.sim->set_drift(std::move(module));
   }
   if (run.scene.enabled.aggregates) {
-    run.aggregates = std::make_shared<aggregate::Aggregates>(run.scene, world(), params);
+    run.aggregates = std::make_shared<aggregate::Aggregates>(
+        run.scene, world(), aggregate::AggregateSettings::from(params.settings()));
     run.aggregates->adopt(run.sim->particles(), 0.0, nullptr);
     run.sim->set_aggregates(run.aggregates);
     if (run.collisions) run.collisions->attach(run.aggregates);

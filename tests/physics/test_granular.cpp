@@ -63,7 +63,8 @@ CollisionalRun start(const Scene& scene, const config::Params& params, const Par
   CollisionalRun run;
   run.sim = std::make_unique<Simulation>(scene, world(), world().is_root() ? all : ParticleStore{},
                                          all.size(), 0.0, 0);
-  auto module = std::make_unique<Collisions>(scene, world(), params);
+  auto module =
+      std::make_unique<Collisions>(scene, world(), CollisionSettings::from(params.settings()));
   run.collisions = module.get();
   run.sim->set_drift(std::move(module));
   run.sim->rebalance();

@@ -285,10 +285,12 @@ TEST(RandomWrap, AggregatesReEnterWholeAtTheirGuidingCentres) {
     }
   }
   Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  auto aggregates = std::make_shared<aggregate::Aggregates>(scene, world(), params);
+  auto aggregates = std::make_shared<aggregate::Aggregates>(
+      scene, world(), aggregate::AggregateSettings::from(params.settings()));
   aggregates->adopt(sim.particles(), 0.0, nullptr);
   sim.set_aggregates(aggregates);
-  sim.set_random_wrap(std::make_unique<RandomWrap>(scene, RandomWrapSettings::from(params)));
+  sim.set_random_wrap(
+      std::make_unique<RandomWrap>(scene, RandomWrapSettings::from(params.settings())));
   sim.rebalance();
   std::vector<double> guide_before;
   for (const aggregate::RigidBody& b : aggregates->bodies())
@@ -374,7 +376,8 @@ TEST(EmbeddedMoonlet, RingParticlesBounceOffAThousandTimesLargerBodyAndNeverEnte
   const Scene scene = Scene::from(params);
   const ParticleStore all = moonlet_and_falling_ring(2000, 21);
   Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  auto module = std::make_unique<collide::Collisions>(scene, world(), params);
+  auto module = std::make_unique<collide::Collisions>(
+      scene, world(), collide::CollisionSettings::from(params.settings()));
   collide::Collisions* collisions = module.get();
   sim.set_drift(std::move(module));
   sim.rebalance();
@@ -422,10 +425,12 @@ TEST(EmbeddedMoonlet, RingParticlesAccreteOntoItAsTheMergeRulesSay) {
   Vec3 momentum = Vec3::Zero();
   for (std::size_t i = 0; i < all.size(); ++i) momentum += all.mass[i] * all.velocity_of(i);
   Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  auto module = std::make_unique<collide::Collisions>(scene, world(), params);
+  auto module = std::make_unique<collide::Collisions>(
+      scene, world(), collide::CollisionSettings::from(params.settings()));
   collide::Collisions* collisions = module.get();
   sim.set_drift(std::move(module));
-  auto aggregates = std::make_shared<aggregate::Aggregates>(scene, world(), params);
+  auto aggregates = std::make_shared<aggregate::Aggregates>(
+      scene, world(), aggregate::AggregateSettings::from(params.settings()));
   aggregates->adopt(sim.particles(), 0.0, nullptr);
   sim.set_aggregates(aggregates);
   collisions->attach(aggregates);

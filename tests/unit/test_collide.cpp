@@ -47,8 +47,8 @@ TEST(Restitution, BridgesLawAndFloor) {
   EXPECT_EQ(law(123.0), 0.8);
   const auto p = config::Params::parse(
       "[collisions]\nrestitution = \"bridges\"\nrestitution_floor = 0.1\n", "t");
-  EXPECT_EQ(Restitution::from(p).law, RestitutionLaw::bridges);
-  EXPECT_EQ(Restitution::from(p).floor, 0.1);
+  EXPECT_EQ(Restitution::from(p.settings()).law, RestitutionLaw::bridges);
+  EXPECT_EQ(Restitution::from(p.settings()).floor, 0.1);
 }
 
 Sphere sphere(double m, double r, Vec3 v, Vec3 w) {

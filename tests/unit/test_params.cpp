@@ -25,16 +25,37 @@ std::string config_message(F&& f) {
 
 TEST(Params, DefaultsExistForEveryKeyWithADefault) {
   const Params p = Params::defaults();
-  for (const auto& spec : schema())
-    EXPECT_EQ(p.has(spec.name()), spec.default_value.has_value()) << spec.name();
-  EXPECT_DOUBLE_EQ(p.real("run.dt"), 5.0);
-  EXPECT_EQ(p.text("scene.frame"), "patch");
+  std::size_t with_default = 0;
+  for (const auto& spec : schema()) with_default += spec.default_value ? 1 : 0;
+  EXPECT_EQ(p.values().size(), with_default);
+  const config::Settings& s = p.settings();
+  EXPECT_DOUBLE_EQ(s.run.dt, 5.0);
+  EXPECT_EQ(s.scene.frame, config::Frame::patch);
+  EXPECT_FALSE(s.run.t_end.has_value());
+  EXPECT_FALSE(s.initial.file.has_value());
+  EXPECT_EQ(s.output.keep_checkpoints, 0);
+  EXPECT_EQ(s.output.dir, "out");
+  // A default-constructed Settings holds the same defaults.
+  EXPECT_EQ(config::Settings{}.gravity.bucket_size, 16);
+  EXPECT_EQ(config::Settings{}.aggregates.limit_units, config::LimitUnits::v_esc);
+}
+
+TEST(Params, KeysNameTheirSchemaEntries) {
+  EXPECT_EQ(config::name_of(config::Key::gravity_theta), "gravity.theta");
+  EXPECT_EQ(spec_of(config::Key::aggregates_limit_units).choices,
+            (std::vector<std::string>{"v_esc", "m/s"}));
+  ASSERT_EQ(schema().size(), config::key_count);
+  for (std::size_t i = 0; i < schema().size(); ++i)
+    EXPECT_EQ(schema()[i].name(), config::key_names[i]);
+  const Params p = Params::parse("[aggregates]\nlimit_units = \"m/s\"\n", "u.toml");
+  EXPECT_EQ(p.settings().aggregates.limit_units, config::LimitUnits::meters_per_second);
+  EXPECT_EQ(p.origin(config::Key::aggregates_limit_units), "u.toml:2");
 }
 
 TEST(Params, ReadsTomlWithOrigins) {
   const Params p = Params::parse("[patch]\nlx = 200\nly = 500.5\n[run]\ndt = 2\n", "a.toml");
-  EXPECT_DOUBLE_EQ(p.real("patch.lx"), 200.0);  // TOML integer accepted for a real key
-  EXPECT_DOUBLE_EQ(p.real("patch.ly"), 500.5);
+  EXPECT_DOUBLE_EQ(p.settings().patch.lx, 200.0);  // TOML integer accepted for a real key
+  EXPECT_DOUBLE_EQ(p.settings().patch.ly, 500.5);
   EXPECT_EQ(p.origin("patch.ly"), "a.toml:3");
   EXPECT_TRUE(p.is_set("run.dt"));
   EXPECT_FALSE(p.is_set("run.orbits"));
@@ -70,10 +91,11 @@ TEST(Params, SetOverridesTheFile) {
   const Params p = Params::parse(
       "[run]\ndt = 2.0\n", "h.toml",
       {"run.dt=4.5", "initial.source=file", "initial.file=\"x.h5\"", "gravity.theta=0.7"});
-  EXPECT_DOUBLE_EQ(p.real("run.dt"), 4.5);
+  EXPECT_DOUBLE_EQ(p.settings().run.dt, 4.5);
   EXPECT_EQ(p.origin("run.dt"), "--set run.dt");
-  EXPECT_EQ(p.text("initial.file"), "x.h5");
-  EXPECT_EQ(p.text("initial.source"), "file");
+  EXPECT_EQ(p.settings().initial.file, "x.h5");
+  EXPECT_EQ(p.settings().initial.source, config::InitialSource::file);
+  EXPECT_DOUBLE_EQ(p.settings().gravity.theta, 0.7);
   EXPECT_NE(
       config_message([] { Params::parse("", "i", {"run.dtt=1"}); }).find("did you mean 'run.dt'?"),
       std::string::npos);
@@ -85,7 +107,7 @@ TEST(Params, SetOverridesTheFile) {
 
 TEST(Params, InfinityIsAValidStrength) {
   const Params p = Params::parse("[aggregates]\nstrength_tensile = inf\n", "j.toml");
-  EXPECT_TRUE(std::isinf(p.real("aggregates.strength_tensile")));
+  EXPECT_TRUE(std::isinf(p.settings().aggregates.strength_tensile));
 }
 
 TEST(Params, ALengthOnTheCommandLineOverridesTheFilesOther) {
@@ -164,8 +186,8 @@ TEST(Params, ResolvedSetReadsBackToTheSameValues) {
     EXPECT_EQ(original[i].first, reread[i].first);
     EXPECT_EQ(to_toml(original[i].second), to_toml(reread[i].second)) << original[i].first;
   }
-  EXPECT_DOUBLE_EQ(q.real("patch.lx"), 123.25);
-  EXPECT_DOUBLE_EQ(q.real("initial.radius_max"), 1.2);
+  EXPECT_DOUBLE_EQ(q.settings().patch.lx, 123.25);
+  EXPECT_EQ(q.settings().initial.radius_max, 1.2);
 }
 
 TEST(Schema, MarkdownListsEveryKey) {

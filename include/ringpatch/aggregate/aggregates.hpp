@@ -31,7 +31,7 @@
 #include "ringpatch/aggregate/rotation.hpp"
 #include "ringpatch/collide/drift_bodies.hpp"
 #include "ringpatch/collide/known_set.hpp"
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
@@ -42,7 +42,7 @@
 
 namespace ringpatch::aggregate {
 
-// The /Aggregates rows of a file (DESIGN.md), plus what an exact read-back needs: each body's
+// The /Aggregates rows of a file, plus what an exact read-back needs: each body's
 // members (ids) and their body-frame offsets, the COM's P_y, and the next free id.
 struct AggregateTable {
   std::vector<RigidBody> bodies;
@@ -58,9 +58,20 @@ struct AggregateTotals {
   double seconds = 0;
 };
 
+// The module's parameters ([aggregates]).
+struct AggregateSettings {
+  Strength strength;
+  collide::StickingRules rules;
+  bool refine_contacts = true;
+  bool quartic = false;  // aggregates.prediction = "quartic"
+  double rotation_tolerance = 1e-10;
+  static AggregateSettings from(const config::Settings& settings);
+};
+
 class Aggregates {
  public:
-  Aggregates(const Scene& scene, const parallel::Communicator& comm, const config::Params& params);
+  Aggregates(const Scene& scene, const parallel::Communicator& comm,
+             const AggregateSettings& settings);
 
   // Bodies from the particles' AggregateIDs: from `stored` when it describes them (exact), else
   // assembled from the members' positions, velocities and spins. Members are then placed on their

@@ -24,7 +24,7 @@
 #include "ringpatch/collide/cell_grid.hpp"
 #include "ringpatch/collide/event_drift.hpp"
 #include "ringpatch/collide/overlaps.hpp"
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/parallel/communicator.hpp"
 #include "ringpatch/scene/scene.hpp"
@@ -54,9 +54,20 @@ struct CollisionTotals {
   double known_set_seconds = 0, events_seconds = 0, census_seconds = 0;  // parts of it
 };
 
+// The module's parameters: [collisions] and output.collision_log.
+struct CollisionSettings {
+  Restitution restitution;
+  double eps_t = 1;
+  OverlapStrategy overlap = OverlapStrategy::repel;
+  double search_margin = 0.5;  // radii
+  bool keep_log = false;
+  static CollisionSettings from(const config::Settings& settings);
+};
+
 class Collisions : public DriftModule {
  public:
-  Collisions(const Scene& scene, const parallel::Communicator& comm, const config::Params& params);
+  Collisions(const Scene& scene, const parallel::Communicator& comm,
+             const CollisionSettings& settings);
 
   std::string name() const override { return "collisions"; }
   void drift(ParticleStore& particles, double time, double dt, StepStats& stats) override;
@@ -74,8 +85,8 @@ class Collisions : public DriftModule {
   std::vector<LoggedCollision> take_log();
   const CollisionTotals& totals() const { return totals_; }
 
-  // Settings from the parameters (also used by tests that drive EventDrift directly).
-  static DriftSettings settings_from(const Scene& scene, const config::Params& params);
+  // The event drift's settings (also used by tests that drive EventDrift directly).
+  static DriftSettings settings_from(const Scene& scene, const CollisionSettings& settings);
 
  private:
   bool histories_agree(const KnownSet& known) const;

@@ -15,7 +15,7 @@
 
 #include "ringpatch/aggregate/rigid_body.hpp"
 #include "ringpatch/aggregate/rotation.hpp"
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 
 namespace ringpatch::collide {
 
@@ -35,7 +35,7 @@ struct StickingRules {
   double impact_speed(const Vec3& relative_velocity, double normal_speed) const {
     return total_speed ? relative_velocity.norm() : normal_speed;
   }
-  static StickingRules from(const config::Params& params);
+  static StickingRules from(const config::Settings& settings);
 };
 
 struct DriftBody {

@@ -26,6 +26,7 @@
 #include "ringpatch/collide/known_set.hpp"
 #include "ringpatch/collide/overlaps.hpp"
 #include "ringpatch/collide/restitution.hpp"
+#include "ringpatch/config/choices.hpp"
 #include "ringpatch/core/vector.hpp"
 
 namespace ringpatch::collide {
@@ -51,7 +52,7 @@ struct CollisionEvent {
   std::int32_t image_x, image_y;  // box of the second relative to the first
 };
 
-enum class OverlapStrategy { repel, backstep, adjust };
+using OverlapStrategy = config::OverlapStrategy;  // collisions.overlap
 
 struct DriftSettings {
   double dt = 0;

@@ -14,11 +14,19 @@
 
 namespace ringpatch::collide {
 
+// The repulsion's parameters: collisions.repel_factor, and whether (and with which softening)
+// self-gravity's pair term is to be replaced.
+struct RepulsionSettings {
+  double repel_factor = 1;
+  bool replaces_gravity = false;
+  double softening = 0;  // m
+  static RepulsionSettings from(const config::Settings& settings);
+};
+
 class OverlapRepulsion : public ForceModule {
  public:
   // `census` is the collision module whose inspection runs before the forces each step.
-  OverlapRepulsion(const Collisions& census, double repel_factor, bool replaces_gravity,
-                   double softening);
+  OverlapRepulsion(const Collisions& census, const RepulsionSettings& settings);
   std::string name() const override { return "overlap repulsion"; }
   void add_accelerations(const ParticleStore& particles, double time,
                          AccelerationField& field) override;

@@ -3,7 +3,7 @@
 // the law a scene selects (`collisions.restitution`, `eps_n`, `v_star`, `restitution_floor`).
 #pragma once
 
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 
 namespace ringpatch::collide {
 
@@ -17,7 +17,7 @@ double borderies_restitution(double normal_speed, double v_star);
 double bridges_restitution(double normal_speed);
 inline constexpr double bridges_speed_scale = 7.7e-5;  // m/s
 
-enum class RestitutionLaw { constant, borderies, bridges };
+using RestitutionLaw = config::RestitutionLaw;  // collisions.restitution
 
 struct Restitution {
   RestitutionLaw law = RestitutionLaw::borderies;
@@ -28,7 +28,7 @@ struct Restitution {
   // eps for a normal impact speed |u . n| (m/s).
   double operator()(double normal_speed) const;
 
-  static Restitution from(const config::Params& params);
+  static Restitution from(const config::Settings& settings);
 };
 
 }  // namespace ringpatch::collide

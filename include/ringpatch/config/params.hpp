@@ -1,15 +1,16 @@
-// ringpatch/config/params.hpp — a resolved parameter set: every key of the schema with its value
-// and where the value came from (default, file:line, or --set). Built from TOML text plus
-// `--set section.key=value` overrides; every error names the file, line and key.
+// ringpatch/config/params.hpp — a resolved parameter set: every key of the schema with its value,
+// where the value came from (default, file:line, or --set) and the same values typed (Settings).
+// Built from TOML text plus `--set section.key=value` overrides; errors name file, line and key.
 #pragma once
 
-#include <initializer_list>
-#include <map>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ringpatch/config/schema.hpp"
+#include "ringpatch/config/settings.hpp"
 #include "ringpatch/core/error.hpp"
 
 namespace ringpatch::config {
@@ -23,28 +24,17 @@ class Params {
   // The defaults only (for tests and tools).
   static Params defaults() { return parse("", "<defaults>"); }
 
-  bool has(std::string_view name) const;            // a value exists (set or defaulted)
-  bool is_set(std::string_view name) const;         // given by the user
-  std::string origin(std::string_view name) const;  // "demo.toml:12", "--set", "default"
+  // The typed values (settings().gravity.theta), filled whenever the set changes.
+  const Settings& settings() const { return settings_; }
+
+  bool is_set(Key key) const;         // given by the user
+  std::string origin(Key key) const;  // "demo.toml:12", "--set section.key", "default"
   // Given with --set: a key that says on the command line what the file says with another (run
   // length, population) replaces the file's one.
-  bool on_command_line(std::string_view name) const { return origin(name).starts_with("--set"); }
-
-  bool boolean(std::string_view name) const;
-  std::int64_t integer(std::string_view name) const;
-  double real(std::string_view name) const;
-  const std::string& text(std::string_view name) const;  // text and choice keys
-  // The enumerator that a choice key's value names, e.g.
-  // p.choice<Frame>("scene.frame", {{"patch", Frame::patch}, {"inertial", Frame::inertial}}).
-  template <class Enum>
-  Enum choice(std::string_view name,
-              std::initializer_list<std::pair<std::string_view, Enum>> options) const {
-    const std::string& value = text(name);
-    for (const auto& [word, e] : options)
-      if (word == value) return e;
-    throw internal_error("parameter '" + std::string(name) + "' = \"" + value +
-                         "\" has no enumerator");
-  }
+  bool on_command_line(Key key) const { return origin(key).starts_with("--set"); }
+  // The same by name, for tools and tests that hold a "section.key" string.
+  bool is_set(std::string_view name) const { return is_set(key_of(name)); }
+  std::string origin(std::string_view name) const { return origin(key_of(name)); }
 
   // "section.key" -> value, for /RunParameters; unset keys are left out.
   std::vector<std::pair<std::string, Value>> values() const;
@@ -56,18 +46,19 @@ class Params {
 
   // Sets a value as if given with --set (for tests and programmatic scenes).
   void set(std::string_view name, Value value);  // origin "--set section.key"
+  void set(Key key, Value value) { set(name_of(key), std::move(value)); }
 
  private:
   struct Entry {
-    const ParamSpec* spec = nullptr;
     std::optional<Value> value;
     std::string origin = "default";
   };
-  const Entry& entry(std::string_view name) const;
-  const Value& value_of(std::string_view name, ValueType expected) const;
+  static Key key_of(std::string_view name);
   void assign(const ParamSpec& spec, Value value, const std::string& origin);
+  void fill_settings();
 
-  std::map<std::string, Entry, std::less<>> entries_;
+  std::vector<Entry> entries_;  // one per key, in Key order
+  Settings settings_;
   std::string source_text_;
   std::string source_name_;
 };

@@ -1,6 +1,6 @@
-// ringpatch/config/schema.hpp — the parameter schema: the single source of truth for every key
-// (type, default, unit, allowed range or values, help). The TOML reader, `--set`, `validate`,
-// `params --markdown` (docs/parameters.md) and /RunParameters in every file are generated from it.
+// ringpatch/config/schema.hpp — the parameter schema, generated from parameter_table.hpp: every
+// key's type, default, unit, allowed range or values and help. The TOML reader, `--set`,
+// `validate`, `params --markdown` (docs/parameters.md) and /RunParameters all read it.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +34,10 @@ struct ParamSpec {
 
 // All keys, grouped by section in the order they are documented.
 const std::vector<ParamSpec>& schema();
+enum class Key : std::size_t;
+// The spec of a key, and the position of a spec in schema() (its Key).
+const ParamSpec& spec_of(Key key);
+std::size_t index_of(const ParamSpec& spec);
 // The spec of "section.key", or nullptr.
 const ParamSpec* find_spec(std::string_view name);
 // The known name closest to `name` (edit distance), or "" when nothing is close.

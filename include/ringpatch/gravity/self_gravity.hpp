@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 #include "ringpatch/gravity/tree_walk.hpp"
 #include "ringpatch/integrate/force_module.hpp"
 #include "ringpatch/parallel/communicator.hpp"
@@ -22,7 +22,7 @@ struct GravitySettings {
   int bucket_size = 16;
   int multipole_order = 4;
   int replicas = 1;
-  static GravitySettings from(const config::Params& params);
+  static GravitySettings from(const config::Settings& settings);
 };
 
 class SelfGravity : public ForceModule {

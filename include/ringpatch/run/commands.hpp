@@ -1,5 +1,5 @@
-// ringpatch/run/commands.hpp — the subcommands of the `ringpatch` program (DESIGN.md contract:
-// run, validate, params, info; analyze arrives with issue 6). Each returns the process exit code;
+// ringpatch/run/commands.hpp — the subcommands of the `ringpatch` program (run, validate, params,
+// info, analyze, convert; one file each in src/run/). Each returns the process exit code;
 // apps/ringpatch.cpp only parses the command line.
 #pragma once
 

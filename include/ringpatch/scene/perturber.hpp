@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 #include "ringpatch/core/vector.hpp"
 #include "ringpatch/integrate/force_module.hpp"
 #include "ringpatch/scene/scene.hpp"
@@ -22,7 +22,7 @@ struct PerturberOrbit {
   double phase = 0;         // epicyclic phase at t = 0 (rad)
   double radius = 0;        // m: inside, the field of a uniform sphere (0: a point mass)
 
-  static PerturberOrbit from(const config::Params& params);
+  static PerturberOrbit from(const config::Settings& settings);
 };
 
 class Perturber final : public ForceModule {

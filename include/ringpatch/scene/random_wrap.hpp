@@ -20,7 +20,7 @@
 
 #include <cstdint>
 
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/scene/scene.hpp"
 
@@ -32,7 +32,7 @@ struct RandomWrapSettings {
   std::uint64_t seed = 0;
   // From the [patch] wrap keys (the dispersion as given; the run replaces it by the one measured
   // in patch.wrap_dispersion_from when that is set).
-  static RandomWrapSettings from(const config::Params& params);
+  static RandomWrapSettings from(const config::Settings& settings);
 };
 
 // What the wraps did so far (this rank's): re-entries and their drawn peculiar velocities (of

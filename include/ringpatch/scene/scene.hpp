@@ -10,7 +10,7 @@
 
 namespace ringpatch {
 
-enum class Frame { patch, inertial, periodic };
+using Frame = config::Frame;  // scene.frame
 
 struct EnabledPhysics {
   bool gravity = false;
