@@ -192,18 +192,27 @@ inline constexpr bool inclusive = false, exclusive = true;
           "Add self-gravity accelerations to snapshots (with gravity).")                          \
   BOOLEAN(output, collision_log, false, "Write a log of every collision (with collisions).")
 
-#define RINGPATCH_SECTIONS(SECTION)                                                      \
-  SECTION(scene)                                                                         \
-  SECTION(patch)                                                                         \
-  SECTION(initial) SECTION(run) SECTION(gravity) SECTION(collisions) SECTION(aggregates) \
-      SECTION(perturber) SECTION(output)
+// clang-format off
+#define RINGPATCH_SECTIONS(SECTION) \
+  SECTION(scene) \
+  SECTION(patch) \
+  SECTION(initial) \
+  SECTION(run) \
+  SECTION(gravity) \
+  SECTION(collisions) \
+  SECTION(aggregates) \
+  SECTION(perturber) \
+  SECTION(output)
 
 // Every key of every section, in order.
-#define RINGPATCH_PARAMETERS(R, OR, I, B, T, OT, C)                                           \
-  RINGPATCH_KEYS_scene(R, OR, I, B, T, OT, C) RINGPATCH_KEYS_patch(R, OR, I, B, T, OT, C)     \
-      RINGPATCH_KEYS_initial(R, OR, I, B, T, OT, C) RINGPATCH_KEYS_run(R, OR, I, B, T, OT, C) \
-          RINGPATCH_KEYS_gravity(R, OR, I, B, T, OT, C)                                       \
-              RINGPATCH_KEYS_collisions(R, OR, I, B, T, OT, C)                                \
-                  RINGPATCH_KEYS_aggregates(R, OR, I, B, T, OT, C)                            \
-                      RINGPATCH_KEYS_perturber(R, OR, I, B, T, OT, C)                         \
-                          RINGPATCH_KEYS_output(R, OR, I, B, T, OT, C)
+#define RINGPATCH_PARAMETERS(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_scene(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_patch(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_initial(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_run(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_gravity(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_collisions(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_aggregates(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_perturber(R, OR, I, B, T, OT, C) \
+  RINGPATCH_KEYS_output(R, OR, I, B, T, OT, C)
+// clang-format on
