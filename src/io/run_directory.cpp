@@ -58,12 +58,6 @@ std::vector<std::pair<std::int64_t, fs::path>> list_indexed(const fs::path& dir,
   return out;
 }
 
-std::optional<fs::path> latest_checkpoint(const fs::path& dir) {
-  const auto all = list_indexed(dir, "checkpoint");
-  if (all.empty()) return std::nullopt;
-  return all.back().second;
-}
-
 std::optional<fs::path> latest_whole_checkpoint(const fs::path& dir, std::ostream& warnings) {
   const auto all = list_indexed(dir, "checkpoint");
   for (auto it = all.rbegin(); it != all.rend(); ++it) {

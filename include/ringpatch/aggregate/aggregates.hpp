@@ -12,7 +12,7 @@
 #include "ringpatch/aggregate/rotation.hpp"
 #include "ringpatch/collide/drift_bodies.hpp"
 #include "ringpatch/collide/known_set.hpp"
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
@@ -62,9 +62,20 @@ struct AggregateTotals {
   double seconds = 0;
 };
 
+// The module's parameters ([aggregates]).
+struct AggregateSettings {
+  Strength strength;
+  collide::StickingRules rules;
+  bool refine_contacts = true;
+  bool quartic = false;  // aggregates.prediction = "quartic"
+  double rotation_tolerance = 1e-10;
+  static AggregateSettings from(const config::Settings& settings);
+};
+
 class Aggregates {
  public:
-  Aggregates(const Scene& scene, const parallel::Communicator& comm, const config::Params& params);
+  Aggregates(const Scene& scene, const parallel::Communicator& comm,
+             const AggregateSettings& settings);
 
   // Bodies from the particles' AggregateIDs: from `stored` when it describes them (exact), else
   // assembled from the members' positions, velocities and spins. Members are then placed on their

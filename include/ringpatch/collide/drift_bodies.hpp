@@ -9,7 +9,7 @@
 
 #include "ringpatch/aggregate/rigid_body.hpp"
 #include "ringpatch/aggregate/rotation.hpp"
-#include "ringpatch/config/params.hpp"
+#include "ringpatch/config/settings.hpp"
 
 // Members are movers like free particles (so the search, the images and the events are shared),
 // but their positions come from their body: COM + Lambda offset, minus the offset of the periodic
@@ -33,7 +33,7 @@ struct StickingRules {
   double impact_speed(const Vec3& relative_velocity, double normal_speed) const {
     return total_speed ? relative_velocity.norm() : normal_speed;
   }
-  static StickingRules from(const config::Params& params);
+  static StickingRules from(const config::Settings& settings);
 };
 
 struct DriftBody {

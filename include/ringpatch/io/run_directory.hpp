@@ -22,8 +22,6 @@ void prepare_output_directory(const std::filesystem::path& dir);
 std::vector<std::pair<std::int64_t, std::filesystem::path>> list_indexed(
     const std::filesystem::path& dir, const std::string& prefix);
 
-std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& dir);
-
 // `--restart auto`: the newest checkpoint of `dir` that reads whole (verify_checkpoint on this
 // rank alone), after a warning line on `warnings` for every newer one that does not, naming it
 // and why; nullopt when `dir` holds no checkpoint (a fresh start). Throws Error(io) when it holds
