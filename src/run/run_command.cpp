@@ -230,6 +230,15 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
                 std::to_string(comm.size()) + " rank(s), steps " + std::to_string(sim.step()) +
                 " -> " + std::to_string(last_step) + ", output " + dir.string());
 
+  // A checkpoint at or past the end (a finished run restarted, or a shorter run.orbits given):
+  // nothing to compute, and nothing is written again (it would repeat the last state under new
+  // output indices).
+  if (!fresh && sim.step() >= last_step) {
+    say(comm, "nothing to do: the checkpoint is at step " + std::to_string(sim.step()) +
+                  ", the run ends at step " + std::to_string(last_step) +
+                  "; extend it with --set run.orbits=... (or run.t_end)");
+    return 0;
+  }
   OutputWriter out(comm, dir, params, scene, modules.collisions);
   out.start_collision_log(sim);
   start_schedule(out, sim, settings, scene, initial);
