@@ -191,6 +191,22 @@ def test_snapshot_accelerations_match_a_direct_sum_done_here(tmp_path, run_ringp
     assert np.sqrt((relative ** 2).mean()) < 2e-3
 
 
+def write_bonded_pair(directory, aggregates: dict) -> None:
+    """ic.h5 and params.toml in `directory`: two touching spheres at rest bonded as aggregate 0,
+    with `aggregates` (name -> data) in /Aggregates beside its AggregateIDs."""
+    with h5py.File(directory / "ic.h5", "w") as f:
+        f.create_dataset("PartType1/Coordinates", data=[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+        f.create_dataset("PartType1/Velocities", data=np.zeros((2, 3)))
+        f.create_dataset("PartType1/Masses", data=[MASS, MASS])
+        f.create_dataset("PartType1/Radii", data=[RADIUS, RADIUS])
+        f.create_dataset("PartType1/AggregateIDs", data=np.array([0, 0], dtype=np.int64))
+        f.create_dataset("Aggregates/AggregateIDs", data=np.array([0], dtype=np.int64))
+        for name, data in aggregates.items():
+            f.create_dataset(f"Aggregates/{name}", data=data)
+    (directory / "params.toml").write_text(PARAMS.format(ic=directory / "ic.h5") + (
+        "[collisions]\nenabled = true\n[aggregates]\nenabled = true\n"))
+
+
 def test_an_initial_file_gives_a_body_its_spin_from_the_aggregates_rows(tmp_path, run_ringpatch):
     """Particles sharing an AggregateIDs value start as one rigid body; a row of /Aggregates with
     only AggregateIDs, Orientation and AngularVelocity (the inertial spin in those body axes) gives
@@ -198,18 +214,8 @@ def test_an_initial_file_gives_a_body_its_spin_from_the_aggregates_rows(tmp_path
     y axis to the patch's z: a spin (0, w, 0) in the row's axes is w about the patch's z."""
     w = 0.01
     quarter_turn_x = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
-    with h5py.File(tmp_path / "ic.h5", "w") as f:
-        f.create_dataset("PartType1/Coordinates", data=[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
-        f.create_dataset("PartType1/Velocities", data=np.zeros((2, 3)))
-        f.create_dataset("PartType1/Masses", data=[MASS, MASS])
-        f.create_dataset("PartType1/Radii", data=[RADIUS, RADIUS])
-        f.create_dataset("PartType1/AggregateIDs", data=np.array([0, 0], dtype=np.int64))
-        f.create_dataset("Aggregates/AggregateIDs", data=np.array([0], dtype=np.int64))
-        f.create_dataset("Aggregates/Orientation", data=quarter_turn_x.reshape(1, 9))
-        f.create_dataset("Aggregates/AngularVelocity", data=[[0.0, w, 0.0]])
-    params = PARAMS.format(ic=tmp_path / "ic.h5") + (
-        "[collisions]\nenabled = true\n[aggregates]\nenabled = true\n")
-    (tmp_path / "params.toml").write_text(params)
+    write_bonded_pair(tmp_path, {"Orientation": quarter_turn_x.reshape(1, 9),
+                                 "AngularVelocity": [[0.0, w, 0.0]]})
     run_ringpatch(["run", tmp_path / "params.toml", "--output", tmp_path / "out"], cwd=tmp_path)
     with h5py.File(tmp_path / "out" / "snapshot_00000.h5", "r") as f:
         orientation = f["Aggregates/Orientation"][0].reshape(3, 3)
@@ -226,22 +232,32 @@ def test_an_initial_file_gives_a_body_its_spin_from_the_aggregates_rows(tmp_path
 def test_a_file_with_members_must_hold_every_aggregate_dataset(tmp_path, ringpatch_exe):
     """/Aggregates with Members (an exact read-back) and a dataset missing: exit 66 naming the
     dataset by its full path."""
-    with h5py.File(tmp_path / "ic.h5", "w") as f:
-        f.create_dataset("PartType1/Coordinates", data=[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
-        f.create_dataset("PartType1/Velocities", data=np.zeros((2, 3)))
-        f.create_dataset("PartType1/Masses", data=[MASS, MASS])
-        f.create_dataset("PartType1/Radii", data=[RADIUS, RADIUS])
-        f.create_dataset("PartType1/AggregateIDs", data=np.array([0, 0], dtype=np.int64))
-        f.create_dataset("Aggregates/AggregateIDs", data=np.array([0], dtype=np.int64))
-        f.create_dataset("Aggregates/NumMembers", data=np.array([2], dtype=np.int64))
-        f.create_dataset("Aggregates/Members/ParticleIDs", data=np.array([0, 1], dtype=np.uint64))
-        f.create_dataset("Aggregates/Members/Offsets", data=[[-1.0, 0, 0], [1.0, 0, 0]])
-    params = PARAMS.format(ic=tmp_path / "ic.h5") + (
-        "[collisions]\nenabled = true\n[aggregates]\nenabled = true\n")
-    (tmp_path / "params.toml").write_text(params)
+    write_bonded_pair(tmp_path, {"NumMembers": np.array([2], dtype=np.int64),
+                                 "Members/ParticleIDs": np.array([0, 1], dtype=np.uint64),
+                                 "Members/Offsets": [[-1.0, 0, 0], [1.0, 0, 0]]})
     env = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
     done = subprocess.run([str(ringpatch_exe), "run", str(tmp_path / "params.toml"), "--output",
                            str(tmp_path / "out")], capture_output=True, text=True, env=env,
                           timeout=120)
     assert done.returncode == 66, done.stdout + done.stderr
     assert "/Aggregates/Mass" in done.stdout + done.stderr
+
+
+def test_a_restart_at_the_end_of_the_run_writes_nothing(tmp_path, run_ringpatch):
+    """A finished run restarted with the same (or a shorter) length has nothing to compute: it says
+    so, exits 0 and leaves the directory as it was (no repeated snapshot or checkpoint)."""
+    ic = initial_conditions(seed=3)
+    with h5py.File(tmp_path / "ic.h5", "w") as f:
+        for name, data in ic.items():
+            f.create_dataset(f"PartType1/{name}", data=data)
+    params = PARAMS.format(ic=tmp_path / "ic.h5").replace("orbits = 0", "orbits = 0.01")
+    (tmp_path / "params.toml").write_text(params)
+    out = tmp_path / "out"
+    run_ringpatch(["run", tmp_path / "params.toml", "--output", out], cwd=tmp_path)
+    before = sorted(p.name for p in out.iterdir())
+    assert "checkpoint_00000.h5" in before
+    for length in ("0.01", "0.005"):
+        done = run_ringpatch(["run", tmp_path / "params.toml", "--output", out, "--restart", "auto",
+                              "--set", f"run.orbits={length}"], cwd=tmp_path)
+        assert "nothing to do" in done.stdout
+        assert sorted(p.name for p in out.iterdir()) == before
