@@ -335,6 +335,20 @@ void write_progress(hid_t file, const RunProgress& r, bool root, RowWriter& out)
   write_attribute(g.get(), "next_checkpoint_time", r.next_checkpoint_time);
 }
 
+// The output schedule and rank count of a /Checkpoint group, as write_progress stores them (the
+// domain cuts are a dataset, read where they are needed).
+RunProgress read_schedule(hid_t checkpoint) {
+  RunProgress r;
+  r.start_time = read_attribute_double(checkpoint, "start_time");
+  r.next_snapshot_index = read_attribute_int(checkpoint, "next_snapshot_index");
+  r.next_snapshot_time = read_attribute_double(checkpoint, "next_snapshot_time");
+  r.next_checkpoint_index = read_attribute_int(checkpoint, "next_checkpoint_index");
+  r.next_checkpoint_time = read_attribute_double(checkpoint, "next_checkpoint_time");
+  if (H5Aexists(checkpoint, "domain_ranks") > 0)
+    r.domain_ranks = read_attribute_int(checkpoint, "domain_ranks");
+  return r;
+}
+
 struct AccelerationRecord {
   std::uint64_t id;
   double a[3];
@@ -499,14 +513,8 @@ StateFile read_state_file(const parallel::Communicator& comm, const std::string&
       }
       if (has_link(file.get(), "/Checkpoint")) {
         Hdf5Handle c(H5Gopen2(file.get(), "/Checkpoint", H5P_DEFAULT), H5Gclose);
-        RunProgress r;
-        r.start_time = read_attribute_double(c.get(), "start_time");
-        r.next_snapshot_index = read_attribute_int(c.get(), "next_snapshot_index");
-        r.next_snapshot_time = read_attribute_double(c.get(), "next_snapshot_time");
-        r.next_checkpoint_index = read_attribute_int(c.get(), "next_checkpoint_index");
-        r.next_checkpoint_time = read_attribute_double(c.get(), "next_checkpoint_time");
+        RunProgress r = read_schedule(c.get());
         if (H5Aexists(c.get(), "domain_ranks") > 0) {
-          r.domain_ranks = read_attribute_int(c.get(), "domain_ranks");
           const std::uint64_t cuts = dataset_rows(c.get(), "DomainCuts");
           r.domain_rows = read_rows<double>(
               c.get(), "DomainCuts", parallel::OrbDecomposition::row_width, 0, cuts, xfer.get());
@@ -581,13 +589,7 @@ bool verify_checkpoint(const parallel::Communicator& comm, const std::string& pa
         Hdf5Handle h(H5Gopen2(file.get(), "/Header", H5P_DEFAULT), H5Gclose);
         Hdf5Handle a(H5Gopen2(file.get(), "/Aggregates", H5P_DEFAULT), H5Gclose);
         if (!h.valid() || !a.valid()) throw std::runtime_error("no /Header or /Aggregates group");
-        RunProgress r;
-        r.start_time = read_attribute_double(c.get(), "start_time");
-        r.domain_ranks = read_attribute_int(c.get(), "domain_ranks");
-        r.next_snapshot_index = read_attribute_int(c.get(), "next_snapshot_index");
-        r.next_snapshot_time = read_attribute_double(c.get(), "next_snapshot_time");
-        r.next_checkpoint_index = read_attribute_int(c.get(), "next_checkpoint_index");
-        r.next_checkpoint_time = read_attribute_double(c.get(), "next_checkpoint_time");
+        const RunProgress r = read_schedule(c.get());
         if (restart_attribute_checksum(read_attribute_double(h.get(), "Time"),
                                        read_attribute_int(h.get(), "Step"), r,
                                        read_attribute_int(a.get(), "NextID")) !=
