@@ -163,6 +163,8 @@ void write_results(const AnalyzeRequest& request, const std::vector<Row>& rows,
     std::cout << table;
   } else {
     const fs::path out(request.out);
+    // Like `run --output`, a table path in a folder not yet made makes the folder.
+    if (out.has_parent_path()) fs::create_directories(out.parent_path());
     io::write_text_atomically(out, table);
     fs::path h5 = out;
     h5.replace_extension(".h5");

@@ -96,3 +96,12 @@ def test_time_series_and_wakes_are_written(analysed, tmp_path):
     with pytest.raises(ValueError, match="row 99"):
         plots.plot_wakes(analysed / "t.h5", tmp_path / "x.png", row=99)
     assert not (tmp_path / "x.png").exists()
+
+
+def test_analyze_out_into_a_folder_not_yet_made_makes_it(analysed, run_ringpatch):
+    snapshot = sorted((analysed / "out").glob("snapshot_*.h5"))[-1]
+    table = analysed / "new" / "deeper" / "t.csv"
+    run_ringpatch(["analyze", snapshot, "--out", table, "--rays", "200"], cwd=analysed)
+    rows = table.read_text().splitlines()
+    assert len(rows) == 2 and rows[0].startswith("time")
+    assert table.with_suffix(".h5").is_file()
