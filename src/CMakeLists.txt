@@ -28,6 +28,7 @@ add_library(ringpatch
   collide/overlap_repulsion.cpp
   collide/overlaps.cpp
   collide/restitution.cpp
+  config/aggregate_model.cpp
   config/params.cpp
   config/schema.cpp
   scene/perturber.cpp

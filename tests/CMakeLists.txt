@@ -71,6 +71,7 @@ ringpatch_gtest(test_gravity physics SOURCES physics/test_gravity.cpp RANKS 2 3)
 ringpatch_gtest(test_rigid_bodies physics SOURCES physics/test_rigid_bodies.cpp)
 target_link_libraries(test_rigid_bodies PRIVATE GSL::gsl)
 ringpatch_gtest(test_aggregates physics SOURCES physics/test_aggregates.cpp RANKS 2 3)
+ringpatch_gtest(test_aggregate_model physics SOURCES physics/test_aggregate_model.cpp RANKS 2 3)
 ringpatch_gtest(test_moonlets physics SOURCES physics/test_moonlets.cpp RANKS 2)
 ringpatch_gtest(test_extremes physics SOURCES physics/test_extremes.cpp RANKS 2)
 # Long physics validations (ctest -L validation; not in CI): a script each, with its time limit.

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# scripts/sweep/run_suite.sh SUITE [--scale small|paper] [--jobs N] [--out DIR] [-- RINGPATCH-ARGS]
+# scripts/sweep/run_suite.sh SUITE [--scale small|paper] [--jobs N] [--out DIR]
+#                            [--model perrine2011|ringpatch] [-- RINGPATCH-ARGS]
 #
 # Runs every row of params/suites/perrine2011.csv (Perrine (2011) Tables 3.1-3.4) whose suite or
 # index is SUITE ("A-M1-mono", "B-F-mono-3", or "all"): the ring's fiducial scene
@@ -12,28 +13,33 @@
 #                  particles) for 1 orbit, so that a whole suite finishes on a laptop; it prints
 #                  what it changed. Populations there are not equilibrated: a preview, not a result.
 #   --jobs N       runs N at once (each one process; RINGPATCH_LAUNCH="mpirun -np 2" to go wider).
+#   --model M      aggregates.model of every run: perrine2011 (default: the dissertation's choices,
+#                  limits M and F fixed speeds in units of the 1 m particle's 0.53 mm/s escape
+#                  speed) or ringpatch (this code's: each pair's own escape speed, docs/physics.md).
 # Resumable: a finished run (OUT/INDEX/done) is skipped; a killed or stopped one continues from
 # its last checkpoint (--restart auto). Arguments after "--" go to every `ringpatch run`.
 # Exit status: 0 when every run finished, 75 when some stopped (run again to continue), 1 else.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
-usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 [ $# -ge 1 ] || usage 64
 case $1 in -h|--help) usage 0 ;; esac
 suite=$1
 shift
-scale=small jobs=1 out="" extra=()
+scale=small jobs=1 out="" model=perrine2011 extra=()
 while [ $# -gt 0 ]; do
   case $1 in
     --scale) scale=${2:?--scale needs small or paper}; shift 2 ;;
     --jobs) jobs=${2:?--jobs needs a number}; shift 2 ;;
     --out) out=${2:?--out needs a folder}; shift 2 ;;
+    --model) model=${2:?--model needs perrine2011 or ringpatch}; shift 2 ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) usage 0 ;;
-    *) echo "run_suite.sh: unknown argument '$1' (expected --scale, --jobs, --out or --)" >&2; exit 64 ;;
+    *) echo "run_suite.sh: unknown argument '$1' (expected --scale, --jobs, --out, --model or --)" >&2; exit 64 ;;
   esac
 done
 case $scale in small|paper) ;; *) echo "run_suite.sh: --scale '$scale': expected small or paper" >&2; exit 64 ;; esac
+case $model in perrine2011|ringpatch) ;; *) echo "run_suite.sh: --model '$model': expected perrine2011 or ringpatch" >&2; exit 64 ;; esac
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "run_suite.sh: --jobs '$jobs': expected a positive number" >&2; exit 64; }
 csv=${RINGPATCH_SUITES:-$root/params/suites/perrine2011.csv}
 exe=${RINGPATCH_EXE:-$root/build/release/bin/ringpatch}
@@ -44,7 +50,7 @@ mkdir -p "$out"
 # The runs of the suite, one line each: "run|base|--set ...|note|aliases". A row that is the same
 # simulation as an earlier one (column same_as) is run once, under the first row's index; the
 # others become links to it.
-rows=$(awk -F, -v want="$suite" -v scale="$scale" -v root="$root" '
+rows=$(awk -F, -v want="$suite" -v scale="$scale" -v root="$root" -v model="$model" '
   /^#/ { next }
   !header { for (k = 1; k <= NF; k++) col[$k] = k; header = 1; next }
   want != "all" && $col["index"] != want && $col["suite"] != want { next }
@@ -64,7 +70,8 @@ rows=$(awk -F, -v want="$suite" -v scale="$scale" -v root="$root" '
            " --set initial.surface_density=" $col["surface_density"] " --set run.orbits=" orbits \
            " --set initial.seed=" $col["seed"]
     if ($col["aggregates"] == "true")
-      sets = sets " --set aggregates.enabled=true --set aggregates.merge_limit=" $col["merge_limit_vesc"] \
+      sets = sets " --set aggregates.enabled=true --set aggregates.model=" model \
+             " --set aggregates.merge_limit=" $col["merge_limit_vesc"] \
              " --set aggregates.frag_limit=" $col["frag_limit_vesc"] " --set aggregates.strength_tensile=" \
              $col["strength_pa"] " --set aggregates.strength_shear=" $col["strength_pa"]
     else

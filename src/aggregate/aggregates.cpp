@@ -391,7 +391,11 @@ void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, dou
     }
     changed = true;
     totals_.stress_liberations += leaving.size();
-    Breakup parts = break_up(body, leaving, frame_rate_, next_id_);
+    // Every member whose own load fails leaves (Perrine (2011) §2.2, §2.3.4); the rest splits
+    // or stays one body (aggregates.remainder).
+    Breakup parts = break_up(
+        body, leaving, frame_rate_, next_id_,
+        rules_.one_body ? config::Remainder::one_body : config::Remainder::connected_pieces);
     for (const MemberState& s : parts.freed) {
       const std::size_t i = index_of(s.id);
       if (i == npos) continue;  // another rank's: it frees it the same way

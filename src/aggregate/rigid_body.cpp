@@ -1,5 +1,5 @@
-// src/aggregate/rigid_body.cpp — assembling rigid aggregates from their members and splitting them
-// into touching groups (Perrine (2011) §2.2; the split is its "future work" made present).
+// src/aggregate/rigid_body.cpp — assembling rigid aggregates from their members, and liberation:
+// splitting the rest into touching groups, or keeping it one body with holes (Perrine (2011) §2.2).
 #include "ringpatch/aggregate/rigid_body.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -188,8 +188,68 @@ collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance) {
   return out;
 }
 
+namespace {
+
+// The members `leaves` marks removed from a body that stays one rigid body, holes and all
+// (Perrine (2011) §2.2). The leaving members' mass, first moment and inertia about the old COM are
+// subtracted (O(leaving)), the parallel-axis term moves the inertia to the new COM, and the 3x3
+// tensor is re-diagonalised; only the offsets are rewritten for the new COM and axes (one
+// multiply-add per member). The rest keeps the rigid motion: the same inertial spin and the rigid
+// velocity at its new COM, so the members' momenta are conserved exactly. When most of the mass
+// leaves, the remainder is summed afresh instead (assemble), so the round-off of the subtraction
+// never exceeds twice that of a fresh sum.
+RigidBody without_members(const RigidBody& body, const std::vector<bool>& leaves,
+                          const std::vector<MemberState>& rest, double frame_rate) {
+  double leaving_mass = 0;
+  Vec3 first_moment = Vec3::Zero();
+  Mat3 leaving_inertia = Mat3::Zero();
+  for (std::size_t k = 0; k < body.members.size(); ++k) {
+    if (!leaves[k]) continue;
+    const Member& m = body.members[k];
+    const Vec3 d = body.arm(k);
+    const double own = 0.4 * m.mass * m.radius * m.radius;
+    leaving_mass += m.mass;
+    first_moment += m.mass * d;
+    leaving_inertia +=
+        own * Mat3::Identity() + m.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+  }
+  const double mass = body.mass - leaving_mass;
+  if (mass < 0.5 * body.mass) {
+    RigidBody fresh = assemble(rest, frame_rate, body.id);
+    fresh.momentum_y = body.momentum_y;
+    return fresh;
+  }
+  RigidBody out;
+  out.id = body.id;
+  out.mass = mass;
+  const Vec3 shift = -first_moment / mass;  // new COM - old COM
+  out.centre = body.centre + shift;
+  out.velocity = body.velocity + body.patch_spin(frame_rate).cross(shift);
+  out.momentum_y = body.momentum_y;  // callers set P_y for the new COM
+  const Mat3 inertia = body.inertia() - leaving_inertia -
+                       mass * (shift.squaredNorm() * Mat3::Identity() - shift * shift.transpose());
+  const Eigen::SelfAdjointEigenSolver<Mat3> solver(inertia);
+  out.moments = solver.eigenvalues();
+  out.orientation = solver.eigenvectors();
+  if (out.orientation.determinant() < 0) out.orientation.col(2) *= -1;  // right-handed body axes
+  out.spin = out.orientation.transpose() * body.space_spin();
+  const Mat3 to_new = out.orientation.transpose() * body.orientation;
+  const Vec3 shift_new = out.orientation.transpose() * shift;
+  out.members.reserve(rest.size());
+  for (std::size_t k = 0; k < body.members.size(); ++k) {
+    if (leaves[k]) continue;
+    Member m = body.members[k];
+    m.offset = to_new * m.offset - shift_new;
+    out.enclosing_radius = std::max(out.enclosing_radius, m.offset.norm() + m.radius);
+    out.members.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace
+
 Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving, double frame_rate,
-                 std::int64_t& next_id) {
+                 std::int64_t& next_id, config::Remainder remainder) {
   Breakup out;
   std::vector<bool> leaves(body.members.size(), false);
   for (std::size_t k : leaving) leaves[k] = true;
@@ -207,6 +267,11 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
   if (rest.size() < 2) {
     out.freed.insert(out.freed.end(), rest.begin(), rest.end());
     out.freed_from.insert(out.freed_from.end(), rest_from.begin(), rest_from.end());
+    return out;
+  }
+  if (remainder == config::Remainder::one_body) {
+    out.parts.push_back(without_members(body, leaves, rest, frame_rate));
+    out.parts_from.push_back(std::move(rest_from));
     return out;
   }
   // Most liberations leave the rest in one piece, and a look at the members around the leaving

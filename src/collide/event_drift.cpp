@@ -626,10 +626,13 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   auto add = [&](const std::vector<std::uint32_t>& more) {
     touched.insert(touched.end(), more.begin(), more.end());
   };
-  // A pair sticks or breaks at its first impact of the step; touching again within the step
-  // (a sliding contact, or the freed member against its old neighbours) it bounces. Otherwise a
-  // member freed by a grazing hit re-sticks and is freed again, at one instant, without end.
-  const bool decides = bodies.rules.enabled && !(pair && pair->settled);
+  // pair_decisions = "once_per_step": a pair sticks or breaks at its first impact of the step;
+  // touching again within the step (a sliding contact, or the freed member against its old
+  // neighbours) it bounces, so a member freed by a grazing hit cannot re-stick and be freed again
+  // at one instant. "every_contact" (Perrine (2011) §2.2) decides each contact by the limits; the
+  // jammed-pair guard above still ends such a cycle.
+  const bool decides =
+      bodies.rules.enabled && (bodies.rules.every_contact || !(pair && pair->settled));
   if (pair && decides) pair->settled = true;
   if (decides && impact_speed < bodies.rules.merge_limit * scale) {
     kind = Outcome::merge;
@@ -840,7 +843,7 @@ std::vector<std::uint32_t> EventDrift::merge(std::uint32_t a, std::uint32_t b, i
 std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
                                                 std::vector<std::uint32_t>& fresh) {
   // The member leaves with its rigid-body velocity and the body's spin; the rest of the body
-  // falls into its connected groups ("no holes", aggregate::break_up).
+  // falls into its connected groups or stays one body (aggregates.remainder, aggregate::break_up).
   std::vector<Mover>& movers = *movers_;
   DriftBodies& bodies = *bodies_;
   const auto slot = static_cast<std::uint32_t>(movers[mover].body);
@@ -850,9 +853,9 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
   bodies.bodies[slot].alive = false;
   const Listing previous = listing_of(slot);
   ++bodies.liberations;
-  aggregate::Breakup parts =
-      aggregate::break_up(old.body, {static_cast<std::size_t>(movers[mover].member)},
-                          bodies.frame_rate, bodies.next_id);
+  aggregate::Breakup parts = aggregate::break_up(
+      old.body, {static_cast<std::size_t>(movers[mover].member)}, bodies.frame_rate, bodies.next_id,
+      bodies.rules.one_body ? config::Remainder::one_body : config::Remainder::connected_pieces);
   // old.movers[k] is the mover of the old body's member k (the members' movers keep their
   // positions: synced at t).
   // Pairs across the split were never partners: every freed member and every part but the

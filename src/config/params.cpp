@@ -6,6 +6,7 @@
 
 #include <toml++/toml.h>
 
+#include "ringpatch/config/aggregate_model.hpp"
 #include "ringpatch/core/error.hpp"
 
 namespace ringpatch::config {
@@ -175,8 +176,24 @@ Params Params::parse(const std::string& text, const std::string& source_name,
     }
     p.assign(*spec, std::move(value), where);
   }
+  p.apply_model_defaults();
   p.fill_settings();
   return p;
+}
+
+void Params::apply_model_defaults() {
+  const auto& model_value = entries_[static_cast<std::size_t>(Key::aggregates_model)].value;
+  const auto model = enumerator_of<AggregateModel>(std::get<std::string>(*model_value));
+  const std::string origin =
+      model == AggregateModel::ringpatch
+          ? "default"
+          : std::string(model_origin_prefix) + "\"" + std::string(word_of(model)) + "\"";
+  for (const ModelDefault& d : model_defaults(model)) {
+    Entry& e = entries_[static_cast<std::size_t>(d.key)];
+    if (e.origin != "default" && !e.origin.starts_with(model_origin_prefix)) continue;  // given
+    e.value = std::string(d.word);
+    e.origin = origin;
+  }
 }
 
 void Params::assign(const ParamSpec& spec, Value value, const std::string& origin) {
@@ -194,6 +211,7 @@ void Params::set(std::string_view name, Value value) {
   if (!value_matches(*spec, value))
     throw config_error("set " + spec->name() + ": expected " + describe_expected(*spec));
   assign(*spec, std::move(value), "--set " + std::string(name));
+  apply_model_defaults();
   fill_settings();
 }
 
@@ -204,7 +222,8 @@ Key Params::key_of(std::string_view name) {
 }
 
 bool Params::is_set(Key key) const {
-  return entries_.at(static_cast<std::size_t>(key)).origin != "default";
+  const std::string& origin = entries_.at(static_cast<std::size_t>(key)).origin;
+  return origin != "default" && !origin.starts_with(model_origin_prefix);
 }
 std::string Params::origin(Key key) const {
   return entries_.at(static_cast<std::size_t>(key)).origin;

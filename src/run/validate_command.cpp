@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ringpatch/collide/drift_bodies.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/units.hpp"
 #include "ringpatch/run/commands.hpp"
@@ -14,9 +15,11 @@ namespace ringpatch::run {
 namespace {
 
 // Appendix A's aggregate scales: the limits in mm/s, the impact pressure and the lab strength.
-std::string aggregate_scales(const config::Settings::aggregates_keys& a, double radius,
-                             double density, double v_esc) {
-  const double unit = a.limit_units == config::LimitUnits::v_esc ? v_esc : 1.0;
+std::string aggregate_scales(const config::Settings& settings, double radius, double density,
+                             double v_esc) {
+  const config::Settings::aggregates_keys& a = settings.aggregates;
+  const collide::StickingRules rules = collide::StickingRules::from(settings);
+  const double unit = rules.in_escape_speeds ? v_esc : rules.fixed_unit;
   const double frag = a.frag_limit * unit;
   const double strength = a.strength_tensile;
   char line[512];
@@ -53,8 +56,7 @@ std::string characteristic_scales(const config::Params& params, const Scene& sce
                 scene.ly / lambda,
                 units::hill_radius_ratio(mass, mass, planet, scene.orbit_radius, 2 * radius));
   std::string out = line;
-  if (settings.aggregates.enabled)
-    out += aggregate_scales(settings.aggregates, radius, spec.density, v_esc);
+  if (settings.aggregates.enabled) out += aggregate_scales(settings, radius, spec.density, v_esc);
   return out;
 }
 

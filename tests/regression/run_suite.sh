@@ -19,6 +19,10 @@ param() { h5dump -a "/RunParameters/$1" "$work/s/A-M1-poly-4/checkpoint_00000.h5
 [ "$(param aggregates.merge_limit)" = 0.175 ] && [ "$(param initial.radius_min)" = 0.8 ] &&
   [ "$(param aggregates.frag_limit)" = 1 ] && pass "A-M1-poly-4 has the row's parameters" ||
   fail "A-M1-poly-4 parameters: merge $(param aggregates.merge_limit), radius_min $(param initial.radius_min)"
+# The dissertation's model by default: fixed-speed limits, every contact decided, no splits.
+[ "$(param aggregates.model)" = perrine2011 ] && [ "$(param aggregates.limit_units)" = v_esc_fiducial ] &&
+  [ "$(param aggregates.remainder)" = one_body ] && pass "the suite runs aggregates.model = perrine2011" ||
+  fail "A-M1-poly-4 model $(param aggregates.model), limit_units $(param aggregates.limit_units)"
 bash "$suite" A-M1-poly --out "$work/s" "${short[@]}" > "$work/again.log" 2>&1
 [ "$(grep -c 'finished already, skipped' "$work/again.log")" = 7 ] && pass "a second call skips all 7" ||
   { fail "second call did not skip"; cat "$work/again.log"; }

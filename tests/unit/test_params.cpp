@@ -43,7 +43,7 @@ TEST(Params, DefaultsExistForEveryKeyWithADefault) {
 TEST(Params, KeysNameTheirSchemaEntries) {
   EXPECT_EQ(config::name_of(config::Key::gravity_theta), "gravity.theta");
   EXPECT_EQ(spec_of(config::Key::aggregates_limit_units).choices,
-            (std::vector<std::string>{"v_esc", "m/s"}));
+            (std::vector<std::string>{"v_esc", "m/s", "v_esc_fiducial"}));
   ASSERT_EQ(schema().size(), config::key_count);
   for (std::size_t i = 0; i < schema().size(); ++i)
     EXPECT_EQ(schema()[i].name(), config::key_names[i]);

@@ -1,6 +1,6 @@
 // ringpatch/aggregate/rigid_body.hpp — one cohesive rigid aggregate (Perrine (2011) §2.2, §2.3.1):
 // its state and members' body-frame offsets, assembled from members (merging) and taken apart
-// (liberation, connected components).
+// (liberation: connected pieces or one body with holes).
 #pragma once
 
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ringpatch/collide/overlaps.hpp"
+#include "ringpatch/config/choices.hpp"
 #include "ringpatch/core/vector.hpp"
 
 // Frames (§2.3.1): body axes are the principal axes; the patch frame rotates at Omega z relative
@@ -105,9 +106,13 @@ bool stays_connected_without(const RigidBody& body, const std::vector<std::size_
 collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance);
 
 // What is left when the members `leaving` (indices) are liberated: they go free with the body's
-// rigid motion, the rest falls into its connected groups (two or more members become rigid bodies
-// keeping that motion, single members go free). The largest group keeps the body's id; others
-// take next_id++. Linear and angular momentum are the body's to round-off.
+// rigid motion (the rigid velocity at their place and the body's inertial spin). With
+// Remainder::connected_pieces the rest falls into its connected groups (two or more members become
+// rigid bodies keeping that motion, single members go free; the largest group keeps the body's id,
+// others take next_id++). With Remainder::one_body (Perrine (2011) §2.2: "bodies cannot split")
+// the rest stays one rigid body with the body's id, holes and all, its mass, COM and inertia
+// updated by subtracting the leaving members. A single remaining member goes free either way.
+// Linear and angular momentum are the body's to round-off.
 struct Breakup {
   std::vector<MemberState> freed;  // the liberated members and the lone ones
   std::vector<RigidBody> parts;
@@ -117,6 +122,7 @@ struct Breakup {
   std::vector<std::vector<std::size_t>> parts_from;
 };
 Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving, double frame_rate,
-                 std::int64_t& next_id);
+                 std::int64_t& next_id,
+                 config::Remainder remainder = config::Remainder::connected_pieces);
 
 }  // namespace ringpatch::aggregate

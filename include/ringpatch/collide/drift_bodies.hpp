@@ -23,9 +23,13 @@ namespace ringpatch::collide {
 struct StickingRules {
   bool enabled = false;
   double merge_limit = 0, frag_limit = 0;
-  bool in_escape_speeds = true;  // limits in multiples of the mutual escape speed, else m/s
+  bool in_escape_speeds = true;  // limits in multiples of the pair's mutual escape speed
+  double fixed_unit = 1.0;       // else in multiples of this speed (m/s; limit_units)
   bool total_speed = true;       // compare the full relative speed of the centres, else normal
-  // The limits for a pair of particles: mutual escape speed sqrt(2 G (m1 + m2) / (R1 + R2)).
+  bool every_contact = false;    // every contact of a pair decided, not only the step's first
+  bool one_body = false;         // liberation leaves one body, holes and all (no split)
+  // The limits' unit for a pair of particles: their mutual escape speed
+  // sqrt(2 G (m1 + m2) / (R1 + R2)), or the fixed unit.
   double scale(double m1, double r1, double m2, double r2) const;
   // The speed compared with the limits: |relative velocity of the two particles' centres| (the
   // "impact speed" whose floor is the shear speed, Perrine (2011) §4.5) or its component along

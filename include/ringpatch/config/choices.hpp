@@ -20,9 +20,12 @@ enum class AzimuthalWrap { periodic, random };
 enum class InitialSource { random, file };
 enum class RestitutionLaw { constant, borderies, bridges };
 enum class OverlapStrategy { repel, backstep, adjust };
-enum class LimitUnits { v_esc, meters_per_second };
+enum class LimitUnits { v_esc, meters_per_second, v_esc_fiducial };
 enum class ImpactSpeed { total, normal };
 enum class Prediction { quadratic, quartic };
+enum class AggregateModel { ringpatch, perrine2011 };
+enum class PairDecisions { once_per_step, every_contact };
+enum class Remainder { connected_pieces, one_body };
 
 template <>
 struct Choices<Frame> {
@@ -55,8 +58,10 @@ struct Choices<OverlapStrategy> {
 };
 template <>
 struct Choices<LimitUnits> {
-  static constexpr std::array<Word<LimitUnits>, 2> words{
-      {{LimitUnits::v_esc, "v_esc"}, {LimitUnits::meters_per_second, "m/s"}}};
+  static constexpr std::array<Word<LimitUnits>, 3> words{
+      {{LimitUnits::v_esc, "v_esc"},
+       {LimitUnits::meters_per_second, "m/s"},
+       {LimitUnits::v_esc_fiducial, "v_esc_fiducial"}}};
 };
 template <>
 struct Choices<ImpactSpeed> {
@@ -67,6 +72,23 @@ template <>
 struct Choices<Prediction> {
   static constexpr std::array<Word<Prediction>, 2> words{
       {{Prediction::quadratic, "quadratic"}, {Prediction::quartic, "quartic"}}};
+};
+
+template <>
+struct Choices<AggregateModel> {
+  static constexpr std::array<Word<AggregateModel>, 2> words{
+      {{AggregateModel::ringpatch, "ringpatch"}, {AggregateModel::perrine2011, "perrine2011"}}};
+};
+template <>
+struct Choices<PairDecisions> {
+  static constexpr std::array<Word<PairDecisions>, 2> words{
+      {{PairDecisions::once_per_step, "once_per_step"},
+       {PairDecisions::every_contact, "every_contact"}}};
+};
+template <>
+struct Choices<Remainder> {
+  static constexpr std::array<Word<Remainder>, 2> words{
+      {{Remainder::connected_pieces, "connected_pieces"}, {Remainder::one_body, "one_body"}}};
 };
 
 // The word of a value, as written in a parameter file.

@@ -132,32 +132,49 @@ inline constexpr bool inclusive = false, exclusive = true;
        "Envelope of a particle's drift beyond its swept sphere, in radii: wider envelopes "     \
        "bring more ghosts, narrower ones more re-done drifts (never a missed collision).")
 
-#define RINGPATCH_KEYS_aggregates(REAL, OPTIONAL_REAL, INTEGER, BOOLEAN, TEXT, OPTIONAL_TEXT,   \
-                                  CHOICE)                                                       \
-  BOOLEAN(aggregates, enabled, false,                                                           \
-          "Cohesive rigid aggregates: impacts stick, bounce or break (Perrine (2011) §2.2).")   \
-  REAL(aggregates, merge_limit, 0.5, "limit_units", 0, inf, inclusive,                          \
-       "Impacts slower than this stick (Perrine (2011) §2.2; fiducial 0.5 v_esc).")             \
-  REAL(aggregates, frag_limit, 1.0, "limit_units", 0, inf, inclusive,                           \
-       "Impacts faster than this liberate the impacted particle (fiducial 1 or 2 v_esc).")      \
-  CHOICE(aggregates, limit_units, LimitUnits, v_esc, "Units of merge_limit and frag_limit.")    \
-  CHOICE(aggregates, impact_speed, ImpactSpeed, total,                                          \
-         "Speed compared with merge_limit and frag_limit: the full relative speed of the two "  \
-         "particles' centres (grazing shear encounters do not stick, Perrine (2011) §4.5) or " \
-         "only its component along the line of centres.")                                       \
-  REAL(aggregates, strength_tensile, 100.0, "Pa", 0, inf, inclusive,                            \
-       "Tensile bond strength (parameter strength, beta = 2; inf = unbreakable).")              \
-  REAL(aggregates, strength_shear, 100.0, "Pa", 0, inf, inclusive,                              \
-       "Shear bond strength (inf = unbreakable).")                                              \
-  REAL(aggregates, strength_exponent, 0.0, "", -inf, inf, inclusive,                            \
-       "Exponent of a size scaling of the strength (0 = none).")                                \
-  CHOICE(aggregates, prediction, Prediction, quadratic,                                         \
-         "Order of the collision-time polynomial for members of rotating aggregates.")          \
-  BOOLEAN(aggregates, refine_contacts, true,                                                    \
-          "Revise predicted contact times of aggregates on their exact paths (Perrine (2011) "  \
-          "§2.3.6 footnote 5): fewer overlaps.")                                                \
-  REAL(aggregates, rotation_tolerance, 1e-10, "rad", 0, inf, exclusive,                         \
-       "Error per step of the adaptive Runge-Kutta for Euler's equations (rotation angle and "  \
+#define RINGPATCH_KEYS_aggregates(REAL, OPTIONAL_REAL, INTEGER, BOOLEAN, TEXT, OPTIONAL_TEXT,    \
+                                  CHOICE)                                                        \
+  BOOLEAN(aggregates, enabled, false,                                                            \
+          "Cohesive rigid aggregates: impacts stick, bounce or break (Perrine (2011) §2.2).")    \
+  CHOICE(aggregates, model, AggregateModel, ringpatch,                                           \
+         "Which set of aggregate choices the keys marked (model) default to: this code's own "   \
+         "(\"ringpatch\") or the dissertation's (\"perrine2011\", Perrine (2011) §2.2-§3.1). " \
+         "A marked key given explicitly overrides the model (docs/physics.md).")                 \
+  REAL(aggregates, merge_limit, 0.5, "limit_units", 0, inf, inclusive,                           \
+       "Impacts slower than this stick (Perrine (2011) §2.2; fiducial 0.5 v_esc).")              \
+  REAL(aggregates, frag_limit, 1.0, "limit_units", 0, inf, inclusive,                            \
+       "Impacts faster than this liberate the impacted particle (fiducial 1 or 2 v_esc).")       \
+  CHOICE(aggregates, limit_units, LimitUnits, v_esc,                                             \
+         "(model) Units of merge_limit and frag_limit: each pair's own mutual escape speed, "    \
+         "m/s, or \"v_esc_fiducial\", one fixed speed for every pair: the escape speed "         \
+         "sqrt(2 G m / R) of a particle of initial.radius and initial.density (0.529 mm/s for "  \
+         "1 m at 500 kg/m^3; Perrine (2011) §3.1 fixed limits, 1 v_esc = 0.53 mm/s). "          \
+         "ringpatch: v_esc; perrine2011: v_esc_fiducial.")                                       \
+  CHOICE(aggregates, impact_speed, ImpactSpeed, total,                                           \
+         "(model) Speed compared with merge_limit and frag_limit: the full relative speed of "   \
+         "the two particles' centres (grazing shear encounters do not stick, Perrine (2011) "    \
+         "§4.5) or only its component along the line of centres. Both models: total.")           \
+  CHOICE(aggregates, pair_decisions, PairDecisions, once_per_step,                               \
+         "(model) Which contacts of a pair the limits decide: the first of the step (later "     \
+         "ones bounce) or every contact as it comes (Perrine (2011) §2.2). ringpatch: "         \
+         "once_per_step; perrine2011: every_contact.")                                           \
+  CHOICE(aggregates, remainder, Remainder, connected_pieces,                                     \
+         "(model) What is left of a body when members are liberated (impact or stress): its "    \
+         "connected pieces, or one rigid body holes and all (Perrine (2011) §2.2: bodies "      \
+         "cannot split). ringpatch: connected_pieces; perrine2011: one_body.")                   \
+  REAL(aggregates, strength_tensile, 100.0, "Pa", 0, inf, inclusive,                             \
+       "Tensile bond strength (parameter strength, beta = 2; inf = unbreakable).")               \
+  REAL(aggregates, strength_shear, 100.0, "Pa", 0, inf, inclusive,                               \
+       "Shear bond strength (inf = unbreakable).")                                               \
+  REAL(aggregates, strength_exponent, 0.0, "", -inf, inf, inclusive,                             \
+       "Exponent of a size scaling of the strength (0 = none).")                                 \
+  CHOICE(aggregates, prediction, Prediction, quadratic,                                          \
+         "Order of the collision-time polynomial for members of rotating aggregates.")           \
+  BOOLEAN(aggregates, refine_contacts, true,                                                     \
+          "Revise predicted contact times of aggregates on their exact paths (Perrine (2011) "   \
+          "§2.3.6 footnote 5): fewer overlaps.")                                                 \
+  REAL(aggregates, rotation_tolerance, 1e-10, "rad", 0, inf, exclusive,                          \
+       "Error per step of the adaptive Runge-Kutta for Euler's equations (rotation angle and "   \
        "attitude entries).")
 
 #define RINGPATCH_KEYS_perturber(REAL, OPTIONAL_REAL, INTEGER, BOOLEAN, TEXT, OPTIONAL_TEXT,     \

@@ -27,7 +27,8 @@ class Params {
   // The typed values (settings().gravity.theta), filled whenever the set changes.
   const Settings& settings() const { return settings_; }
 
-  bool is_set(Key key) const;         // given by the user
+  // Given by the user (a key defaulted by aggregates.model is not: config/aggregate_model.hpp).
+  bool is_set(Key key) const;
   std::string origin(Key key) const;  // "demo.toml:12", "--set section.key", "default"
   // Given with --set: a key that says on the command line what the file says with another (run
   // length, population) replaces the file's one.
@@ -56,6 +57,8 @@ class Params {
   static Key key_of(std::string_view name);
   void assign(const ParamSpec& spec, Value value, const std::string& origin);
   void fill_settings();
+  // Keys governed by aggregates.model and not given take the model's default.
+  void apply_model_defaults();
 
   std::vector<Entry> entries_;  // one per key, in Key order
   Settings settings_;
