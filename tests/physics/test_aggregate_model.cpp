@@ -24,7 +24,8 @@
 //  2. liberating the middle of a chain: connected_pieces gives two bodies, one_body one body with
 //     a hole whose mass, COM, velocity, inertia tensor and angular momentum equal a from-scratch
 //     assembly of the remaining members, with the momenta of body + freed member conserved;
-//  3. through the whole step: the holed body moves rigidly;
+//  3. through the whole step: the holed body moves rigidly; stress failure removes exactly the
+//     failing members, an interior one leaving a hole under one_body;
 //  4. a sphere between two heavy walls meets one wall twice in one step, first between the
 //     limits (a bounce), then slower than merge_limit: every_contact sticks, once_per_step bounces;
 //  5. two pairs of different sizes at the same impact speed: fixed limits decide them alike,
@@ -337,6 +338,56 @@ TEST(AggregateModel, LineOfFiveHitInTheMiddleSplitsOrKeepsAHoleAndMovesRigidly) 
         if (i < j) {
           EXPECT_NEAR(distance(q, i, j), distance(p, i, j), 1e-9) << i << "-" << j;
         }
+  }
+}
+
+// Stress failure (Perrine (2011) §2.2, §2.3.4): every member whose own load exceeds its strength
+// leaves. A symmetric chain spun about z: a 0.3 m member at the centre, 1.2 m members at +-1.5 m,
+// 0.4 m members at +-3.1 m. The tensile load omega^2 r passes the limit S pi R^2 / m =
+// 3 S / (4 rho R) where r R > 3 S / (4 rho omega^2) = 1.5 m^2 (omega^2 = 0.1 s^-2, S = 100 Pa):
+// the 1.2 m members (r R = 1.8) fail, the outer ones (1.24) and the centre (0) hold. The three
+// left touch none of each other: free spheres under connected_pieces, one body under one_body.
+TEST(AggregateModel, StressFailureRemovesTheFailingMembersAndLeavesOneBodyWithHoles) {
+  const double omega = std::sqrt(0.1);
+  const double x[] = {-3.1, -1.5, 0.0, 1.5, 3.1}, radii[] = {0.4, 1.2, 0.3, 1.2, 0.4};
+  for (const char* model : {"ringpatch", "perrine2011"}) {
+    ParticleStore all;
+    for (std::uint64_t k = 0; k < 5; ++k) {
+      const Vec3 r(x[k], 0, 0);
+      ParticleRecord p = sphere(k, 1, r, Vec3(0, 0, omega).cross(r), radii[k]);
+      p.spin[2] = omega;
+      all.append(p);
+    }
+    char toml[512];
+    std::snprintf(toml, sizeof toml,
+                  "[scene]\nframe = \"inertial\"\n[run]\ndt = 0.01\n[collisions]\nenabled = "
+                  "true\n[aggregates]\nenabled = true\nmodel = \"%s\"\nstrength_tensile = 100.0\n"
+                  "strength_shear = inf\n",
+                  model);
+    BodyRun run = start(toml, all);
+    ASSERT_EQ(run.aggregates->bodies().size(), 1u);
+    run.sim->advance();
+    const ParticleStore p = everyone(run.sim->particles());
+    std::printf(
+        "%s: spun chain after the stress test: ids %lld %lld %lld %lld %lld, %zu bodies\n", model,
+        static_cast<long long>(p.aggregate_id[0]), static_cast<long long>(p.aggregate_id[1]),
+        static_cast<long long>(p.aggregate_id[2]), static_cast<long long>(p.aggregate_id[3]),
+        static_cast<long long>(p.aggregate_id[4]), run.aggregates->bodies().size());
+    EXPECT_EQ(run.aggregates->totals().stress_liberations, 2u) << model;
+    EXPECT_EQ(p.aggregate_id[1], -1) << model;
+    EXPECT_EQ(p.aggregate_id[3], -1) << model;
+    if (std::string(model) == "ringpatch") {
+      EXPECT_TRUE(run.aggregates->bodies().empty());
+      for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(p.aggregate_id[k], -1) << k;
+      continue;
+    }
+    ASSERT_EQ(run.aggregates->bodies().size(), 1u);
+    const RigidBody& b = run.aggregates->bodies()[0];
+    EXPECT_EQ(b.members.size(), 3u);
+    EXPECT_NEAR(b.mass, sphere_mass(0.4) * 2 + sphere_mass(0.3), 1e-9 * b.mass);
+    EXPECT_LT(b.centre.norm(), 1e-9);  // symmetric: the COM stays at the centre
+    EXPECT_NEAR(b.space_spin()[2], omega, 1e-12);
+    for (std::size_t k : {0u, 2u, 4u}) EXPECT_EQ(p.aggregate_id[k], b.id) << k;
   }
 }
 
