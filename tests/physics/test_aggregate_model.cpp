@@ -15,6 +15,7 @@
 #include "ringpatch/config/aggregate_model.hpp"
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/random.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "tools/sphere_record.hpp"
 
@@ -25,7 +26,8 @@
 //     a hole whose mass, COM, velocity, inertia tensor and angular momentum equal a from-scratch
 //     assembly of the remaining members, with the momenta of body + freed member conserved;
 //  3. through the whole step: the holed body moves rigidly; stress failure removes exactly the
-//     failing members, an interior one leaving a hole under one_body;
+//     failing members, an interior one leaving a hole under one_body; the event drift's listing
+//     bound holds for holed bodies;
 //  4. a sphere between two heavy walls meets one wall twice in one step, first between the
 //     limits (a bounce), then slower than merge_limit: every_contact sticks, once_per_step bounces;
 //  5. two pairs of different sizes at the same impact speed: fixed limits decide them alike,
@@ -388,6 +390,60 @@ TEST(AggregateModel, StressFailureRemovesTheFailingMembersAndLeavesOneBodyWithHo
     EXPECT_LT(b.centre.norm(), 1e-9);  // symmetric: the COM stays at the centre
     EXPECT_NEAR(b.space_spin()[2], omega, 1e-12);
     for (std::size_t k : {0u, 2u, 4u}) EXPECT_EQ(p.aggregate_id[k], b.id) << k;
+  }
+}
+
+// The listing bound of the event drift (EventDrift::Listing: after an event a body's members are
+// spared a search when one bound shows them inside their listed capsules) carried onto holed
+// bodies: a 6 x 6 x 2 block in the patch frame (spinning at 4 Omega) in a rain of 60 spheres
+// fast enough to liberate, in the middle and across the radial boundary; the exact capsule test,
+// member by member, never finds a member wrongly spared.
+TEST(AggregateModel, HoledBodiesKeepTheEventDriftsListingsRight) {
+  const char* toml_head =
+      "[scene]\nframe = \"patch\"\n[patch]\nlx = 400.0\nly = 400.0\n[run]\ndt = 20.0\n"
+      "[collisions]\nenabled = true\nrestitution = \"constant\"\neps_n = 1.0\n[aggregates]\n"
+      "enabled = true\nmodel = \"perrine2011\"\nlimit_units = \"m/s\"\nmerge_limit = 0.0\n"
+      "frag_limit = 2e-3\nstrength_tensile = inf\nstrength_shear = inf\n"
+      "rotation_tolerance = 1e-12\n";
+  const double omega = Scene::from(config::Params::parse(toml_head, "t")).omega;
+  for (const double x : {0.0, 200.0 - 3.0}) {
+    ParticleStore all;
+    Random random(11);
+    std::uint64_t id = 0;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j)
+        for (int k = 0; k < 2; ++k) {
+          const Vec3 r = Vec3(x, 0, 0) + Vec3(2.0 * i - 5, 2.0 * j - 5, 2.0 * k - 1);
+          all.append(
+              testing::sphere(id++, r, {0, -1.5 * omega * r[0], 0}, 4 * omega, 0, 1.0, density));
+        }
+    while (id < 132) {
+      const double angle = random.uniform(0, 2 * pi), lift = random.uniform(-0.3, 0.3);
+      const Vec3 direction(std::cos(angle) * std::cos(lift), std::sin(angle) * std::cos(lift),
+                           std::sin(lift));
+      const Vec3 r = Vec3(x, 0, 0) + direction * random.uniform(10.0, 13.0);
+      const Vec3 v = -direction * random.uniform(3e-3, 8e-3) + Vec3(0, -1.5 * omega * r[0], 0);
+      all.append(sphere(id++, -1, r, v));
+    }
+    BodyRun run = start(toml_head, all);
+    run.aggregates->verify_listings(true);
+    std::size_t most_bodies = 0;
+    for (int s = 0; s < 150; ++s) {
+      run.sim->advance();
+      most_bodies = std::max(most_bodies, run.aggregates->bodies().size());
+    }
+    const AggregateTotals& t = run.aggregates->totals();
+    const auto sum = [](std::uint64_t n) { return world().sum(n); };
+    std::printf(
+        "holed block at x = %g m: %llu liberations, at most %zu bodies; %llu events spared the "
+        "body's searches, %llu members wrongly spared\n",
+        x, static_cast<unsigned long long>(sum(t.liberations)), most_bodies,
+        static_cast<unsigned long long>(sum(t.listings_kept)),
+        static_cast<unsigned long long>(sum(t.listing_violations)));
+    EXPECT_EQ(sum(t.listing_violations), 0u) << x;
+    EXPECT_GT(sum(t.listings_kept), 10u) << x;
+    EXPECT_GT(sum(t.liberations), 10u) << x;
+    EXPECT_EQ(most_bodies, 1u) << x;  // merge_limit 0: no new bodies, and one_body never splits
   }
 }
 
