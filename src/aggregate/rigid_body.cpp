@@ -198,8 +198,10 @@ namespace {
 // velocity at its new COM, so the members' momenta are conserved exactly. When most of the mass
 // leaves, the remainder is summed afresh instead (assemble), so the round-off of the subtraction
 // never exceeds twice that of a fresh sum.
+// `rest_states` gives the remaining members' states (only needed for the fresh sum).
 RigidBody without_members(const RigidBody& body, const std::vector<bool>& leaves,
-                          const std::vector<MemberState>& rest, double frame_rate) {
+                          const std::function<std::vector<MemberState>()>& rest_states,
+                          double frame_rate) {
   double leaving_mass = 0;
   Vec3 first_moment = Vec3::Zero();
   Mat3 leaving_inertia = Mat3::Zero();
@@ -215,7 +217,7 @@ RigidBody without_members(const RigidBody& body, const std::vector<bool>& leaves
   }
   const double mass = body.mass - leaving_mass;
   if (mass < 0.5 * body.mass) {
-    RigidBody fresh = assemble(rest, frame_rate, body.id);
+    RigidBody fresh = assemble(rest_states(), frame_rate, body.id);
     fresh.momentum_y = body.momentum_y;
     return fresh;
   }
@@ -235,7 +237,7 @@ RigidBody without_members(const RigidBody& body, const std::vector<bool>& leaves
   out.spin = out.orientation.transpose() * body.space_spin();
   const Mat3 to_new = out.orientation.transpose() * body.orientation;
   const Vec3 shift_new = out.orientation.transpose() * shift;
-  out.members.reserve(rest.size());
+  out.members.reserve(body.members.size());
   for (std::size_t k = 0; k < body.members.size(); ++k) {
     if (leaves[k]) continue;
     Member m = body.members[k];
@@ -253,27 +255,32 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
   Breakup out;
   std::vector<bool> leaves(body.members.size(), false);
   for (std::size_t k : leaving) leaves[k] = true;
-  std::vector<MemberState> rest;
-  std::vector<std::size_t> rest_from;  // rest's index -> the body's member index
+  std::vector<std::size_t> rest_from;  // the remaining members' indices in the body
   for (std::size_t k = 0; k < body.members.size(); ++k) {
     if (leaves[k]) {
       out.freed.push_back(body.member_state(k, frame_rate));
       out.freed_from.push_back(k);
     } else {
-      rest.push_back(body.member_state(k, frame_rate));
       rest_from.push_back(k);
     }
   }
-  if (rest.size() < 2) {
-    out.freed.insert(out.freed.end(), rest.begin(), rest.end());
+  auto rest_states = [&] {
+    std::vector<MemberState> states;
+    states.reserve(rest_from.size());
+    for (std::size_t k : rest_from) states.push_back(body.member_state(k, frame_rate));
+    return states;
+  };
+  if (rest_from.size() < 2) {
+    for (const MemberState& s : rest_states()) out.freed.push_back(s);
     out.freed_from.insert(out.freed_from.end(), rest_from.begin(), rest_from.end());
     return out;
   }
   if (remainder == config::Remainder::one_body) {
-    out.parts.push_back(without_members(body, leaves, rest, frame_rate));
+    out.parts.push_back(without_members(body, leaves, rest_states, frame_rate));
     out.parts_from.push_back(std::move(rest_from));
     return out;
   }
+  const std::vector<MemberState> rest = rest_states();
   // Most liberations leave the rest in one piece, and a look at the members around the leaving
   // ones shows it; otherwise the rest is split into its touching groups (bodies are connected:
   // built by merges at contact and split into connected parts).
