@@ -77,6 +77,88 @@ RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, s
 }
 
 namespace {
+
+// A part entering a merge: its mass, COM state, inertia tensor about its COM and inertial angular
+// momentum about it (patch axes).
+struct Part {
+  double mass;
+  Vec3 centre, velocity;
+  Mat3 inertia;
+  Vec3 angular;
+};
+
+// Steiner's theorem: the inertia of a point mass m at d from the axis point.
+Mat3 point_inertia(double m, const Vec3& d) {
+  return m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+}
+
+// `body` becomes the union of itself and `guest`, whose members (`guest_members`) sit at
+// `guest_arms` (patch axes) from its COM; every offset is re-expressed about the new COM in the
+// new principal axes.
+void combine(RigidBody& body, const Part& guest, double frame_rate,
+             const std::vector<Vec3>& guest_arms, const std::vector<Member>& guest_members) {
+  const Vec3 frame(0, 0, frame_rate);
+  const Part host{body.mass, body.centre, body.velocity, body.inertia(), body.angular_momentum()};
+  const double mass = host.mass + guest.mass;
+  const Vec3 centre = (host.mass * host.centre + guest.mass * guest.centre) / mass;
+  const Vec3 velocity = (host.mass * host.velocity + guest.mass * guest.velocity) / mass;
+  Mat3 inertia = Mat3::Zero();
+  Vec3 angular = Vec3::Zero();
+  for (const Part* part : {&host, &guest}) {
+    // About the new COM: each part's own terms plus those of its mass at its COM (the cross
+    // terms vanish: each part's members' moments about its own COM sum to zero).
+    const Vec3 d = part->centre - centre;
+    inertia += part->inertia + point_inertia(part->mass, d);
+    angular += part->angular + part->mass * d.cross(part->velocity - velocity + frame.cross(d));
+  }
+  const Mat3 old_orientation = body.orientation;
+  const Vec3 host_shift = host.centre - centre, guest_shift = guest.centre - centre;
+  const Eigen::SelfAdjointEigenSolver<Mat3> solver(inertia);
+  body.mass = mass;
+  body.centre = centre;
+  body.velocity = velocity;
+  body.moments = solver.eigenvalues();
+  body.orientation = solver.eigenvectors();
+  if (body.orientation.determinant() < 0) body.orientation.col(2) *= -1;  // right-handed axes
+  body.set_angular_momentum(angular);
+  // New offsets: o' = Lambda'^T (Lambda o + shift), as one matrix and one vector per part.
+  const Mat3 back = body.orientation.transpose();
+  const Mat3 turn = back * old_orientation;
+  const Vec3 moved = back * host_shift;
+  body.enclosing_radius = 0;
+  for (Member& m : body.members) {
+    m.offset = turn * m.offset + moved;
+    body.enclosing_radius = std::max(body.enclosing_radius, m.offset.norm() + m.radius);
+  }
+  body.members.reserve(body.members.size() + guest_members.size());
+  for (std::size_t k = 0; k < guest_members.size(); ++k) {
+    Member m = guest_members[k];
+    m.offset = back * (guest_arms[k] + guest_shift);
+    body.enclosing_radius = std::max(body.enclosing_radius, m.offset.norm() + m.radius);
+    body.members.push_back(m);
+  }
+}
+
+}  // namespace
+
+void absorb(RigidBody& body, const MemberState& joining, double frame_rate) {
+  const double own = 0.4 * joining.mass * joining.radius * joining.radius;  // (2/5) m R^2
+  combine(body,
+          {joining.mass, joining.position, joining.velocity, own * Mat3::Identity(),
+           own * joining.spin},
+          frame_rate, {Vec3::Zero()}, {{joining.id, Vec3::Zero(), joining.mass, joining.radius}});
+}
+
+void absorb(RigidBody& body, const RigidBody& joining, double frame_rate) {
+  std::vector<Vec3> arms(joining.members.size());
+  for (std::size_t k = 0; k < arms.size(); ++k) arms[k] = joining.arm(k);
+  combine(body,
+          {joining.mass, joining.centre, joining.velocity, joining.inertia(),
+           joining.angular_momentum()},
+          frame_rate, arms, joining.members);
+}
+
+namespace {
 constexpr std::size_t max_neighbourhood = 1024;  // stays_connected_without; ~170 around 1 m
 
 // Whether two members' centres are closer than (R_a + R_b) reach_factor: "touching" with

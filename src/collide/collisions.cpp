@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
@@ -148,6 +149,21 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     ++totals_.retries;
     margin = 2 * margin + 2;
   }
+  drift_pairs_.reset();
+  if (aggregates_) {  // every mover is local here: the pairs of all ranks
+    std::vector<EndPair> pairs;
+    for (const OverlapPair& pair : engine_.final_overlaps()) {
+      const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
+      if (a.aggregate >= 0 && a.aggregate == b.aggregate) continue;  // frozen (see take_census)
+      pairs.push_back({a.id, b.id, pair.image_x, pair.image_y, pair.separation, a.mass, a.radius,
+                       b.mass, b.radius});
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const EndPair& x, const EndPair& y) {
+      return std::tie(x.first, x.second, x.image_x, x.image_y) <
+             std::tie(y.first, y.second, y.image_x, y.image_y);
+    });
+    drift_pairs_ = std::move(pairs);
+  }
   if (replicated)  // from here on each rank speaks for its own particles (counts, log, census)
     for (std::size_t m = 0; m < known.movers.size(); ++m) {
       known.movers[m].local = owner_of[m] == comm_.rank();
@@ -223,6 +239,34 @@ void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPai
   stats.has_collisions = true;
 }
 
+void Collisions::census_from_drift_pairs(const ParticleStore& p, StepStats& stats) {
+  // This rank's particles by id (ids are 0..N-1), as take_census counts them.
+  std::uint64_t largest = 0;
+  for (std::uint64_t id : p.id) largest = std::max(largest, id);
+  for (const EndPair& pair : *drift_pairs_) largest = std::max(largest, pair.second);
+  constexpr std::size_t absent = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> index_of(largest + 1, absent);
+  for (std::size_t i = 0; i < p.size(); ++i) index_of[p.id[i]] = i;
+  OverlapStats local;
+  contacts_.clear();
+  for (const EndPair& pair : *drift_pairs_) {
+    const std::size_t a = index_of[pair.first], b = index_of[pair.second];
+    if (a != absent) {
+      local.add(pair.first_radius, pair.second_radius, pair.separation.norm());
+      contacts_.push_back({a, pair.separation, pair.second_mass, pair.second_radius});
+    }
+    if (b != absent) contacts_.push_back({b, -pair.separation, pair.first_mass, pair.first_radius});
+  }
+  double volume = 0;
+  for (double r : p.radius) volume += 4.0 / 3.0 * constants::pi * r * r * r;
+  std::vector<double> sums{static_cast<double>(local.count), local.overlapped_volume, volume};
+  comm_.sum_in_place(sums);
+  stats.overlaps = static_cast<std::uint64_t>(sums[0]);
+  stats.deepest_overlap = comm_.max(local.deepest);
+  stats.overlap_volume_fraction = sums[2] > 0 ? sums[1] / sums[2] : 0.0;
+  stats.has_collisions = true;
+}
+
 void Collisions::inspect(ParticleStore& p, double time, StepStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   // Neighbours close in memory: the searches below and in the drift then stay in cache.
@@ -232,6 +276,10 @@ void Collisions::inspect(ParticleStore& p, double time, StepStats& stats) {
   if (drift_census_ && drift_census_->overlaps == 0) {
     stats = *drift_census_;
     contacts_.clear();
+  } else if (drift_census_ && drift_pairs_) {
+    const auto census_start = std::chrono::steady_clock::now();
+    census_from_drift_pairs(p, stats);
+    totals_.census_seconds += seconds_since(census_start);
   } else {
     const KnownSet known = gather_known_set(comm_, p, scene_, {time, 0.0, 0.0, false});
     const auto census_start = std::chrono::steady_clock::now();
@@ -239,6 +287,7 @@ void Collisions::inspect(ParticleStore& p, double time, StepStats& stats) {
     totals_.census_seconds += seconds_since(census_start);
   }
   drift_census_.reset();
+  drift_pairs_.reset();
   totals_.seconds += seconds_since(start);
 }
 

@@ -124,6 +124,11 @@ bool EventDrift::holds(const Capsule& outer, const Capsule& inner) {
 void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
   for (const Partner& p : partners_[a])
     if (p.mover == b && p.image_x == ix && p.image_y == iy) return;
+  for (std::uint32_t k : {a, b}) {
+    const Mover& m = (*movers_)[k];
+    if (m.is_member() && partners_.empty(k))
+      partnered_of(static_cast<std::uint32_t>(m.body)).push_back(k);
+  }
   partners_.push(a, {b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0, false});
   partners_.push(b, {a, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0, false});
   ++candidates_;
@@ -141,20 +146,23 @@ void EventDrift::search(std::uint32_t m, double from, bool renew) {
     const Capsule padded = capsule_of(self, from, pad);
     listed_[k] = padded;
     listed_epoch_[m] = 0;  // listed on its own: no longer with its body's listing
+    if (body >= 0) mark_loose(m, static_cast<std::uint32_t>(body));
     const Box3 box = padded.box();
     grid_.insert(k, box);
     grid_.for_each_near(box, [&](std::uint32_t f) {
       const Appearance& other = appearances_[f];
-      if (other.mover == m || !meet(padded, listed_[f])) return;
+      if (other.mover == m) return;
       const int ix = other.image_x - self.image_x, iy = other.image_y - self.image_y;
       // Members of one body never meet, except through a periodic image (which is an error).
       if (body >= 0 && same_image_of_body((*movers_)[m], (*movers_)[other.mover], ix, iy)) return;
+      if (!meet(padded, listed_[f])) return;
       add_partner(m, other.mover, ix, iy);
     });
   }
 }
 
 void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t revisions) {
+  if (partner.jammed) return;
   std::uint32_t b = partner.mover;
   int ix = partner.image_x, iy = partner.image_y;
   const std::vector<Mover>& movers = *movers_;
@@ -420,21 +428,50 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     boxes[k] = listed_[k].box();
     region.include(boxes[k]);
   }
+  partnered_.assign(bodies_ ? bodies_->bodies.size() : 0, {});
+  loose_.assign(bodies_ ? bodies_->bodies.size() : 0, {});
+  in_loose_.assign(n, 0);
+  member_arm_.assign(n, Vec3::Zero());
+  member_patch_spin_.assign(n, Vec3::Zero());
   if (bodies_)
-    for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b)
-      if (bodies_->bodies[b].alive) start_listing(b, 0.0);
+    for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b) {
+      const DriftBody& d = bodies_->bodies[b];
+      if (!d.alive) continue;
+      start_listing(b, 0.0);
+      const Vec3 w = d.body.patch_spin(bodies_->frame_rate);
+      for (std::size_t k = 0; k < d.movers.size(); ++k) {
+        member_arm_[d.movers[k]] = d.body.arm(k);
+        member_patch_spin_[d.movers[k]] = w;
+      }
+    }
   grid_.build(region, typical_extent(boxes), boxes);
-  // Each pair of boxes from the lower id's side; ids copied so the loop stays in cache.
-  std::vector<std::uint64_t> ids(boxes.size());
-  for (std::size_t k = 0; k < boxes.size(); ++k) ids[k] = movers[appearances_[k].mover].id;
+  // Each pair of boxes from the lower id's side; ids and each appearance's place in its body (the
+  // body and its image box there) copied so the loop stays in cache. Members of one body in its
+  // own image are most of a member's neighbours: they are passed over before the capsule test.
+  struct Place {
+    std::uint64_t id;
+    std::int32_t body;
+    std::int32_t box_x, box_y;
+  };
+  std::vector<Place> places(boxes.size());
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const Appearance& a = appearances_[k];
+    const Mover& m = movers[a.mover];
+    places[k] = {m.id, m.body, m.box_x - a.image_x, m.box_y - a.image_y};
+  }
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     const Box3 box = boxes[k];
-    const std::uint64_t id = ids[k];
+    const Place self_place = places[k];
     grid_.for_each_near(box, [&](std::uint32_t f) {
-      if (ids[f] <= id || !box.overlaps(boxes[f]) || !meet(listed_[k], listed_[f])) return;
+      const Place& other_place = places[f];
+      // same_image_of_body: b - a = box_b - box_a, with each appearance's image taken out.
+      if (other_place.id <= self_place.id ||
+          (self_place.body >= 0 && other_place.body == self_place.body &&
+           other_place.box_x == self_place.box_x && other_place.box_y == self_place.box_y) ||
+          !box.overlaps(boxes[f]) || !meet(listed_[k], listed_[f]))
+        return;
       const Appearance &self = appearances_[k], &other = appearances_[f];
       const int ix = other.image_x - self.image_x, iy = other.image_y - self.image_y;
-      if (same_image_of_body(movers[self.mover], movers[other.mover], ix, iy)) return;
       add_partner(self.mover, other.mover, ix, iy);
     });
   }
@@ -465,10 +502,11 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
 
 EventDrift::Motion EventDrift::motion_at(const Mover& m, double t) const {
   if (!m.is_member()) return {m.at(t), m.velocity, Vec3::Zero()};
-  const DriftBody& d = bodies_->bodies[static_cast<std::size_t>(m.body)];
-  const Vec3 w = d.body.patch_spin(bodies_->frame_rate);
-  // The centripetal acceleration of the rigid rotation: Richardson et al. (2009)'s q.
-  const Vec3 q = w.cross(w.cross(d.body.arm(static_cast<std::size_t>(m.member))));
+  // The centripetal acceleration of the rigid rotation: Richardson et al. (2009)'s q, from the
+  // arm and patch spin the mover was placed with (place: the body's at the mover's time).
+  const auto k = static_cast<std::size_t>(&m - movers_->data());
+  const Vec3& w = member_patch_spin_[k];
+  const Vec3 q = w.cross(w.cross(member_arm_[k]));
   const double tau = t - m.since;
   return {m.position + m.velocity * tau + 0.5 * tau * tau * q, m.velocity + tau * q, q};
 }
@@ -489,12 +527,16 @@ const Mover& EventDrift::current(std::uint32_t k) const {
 }
 
 void EventDrift::place(Mover& m, const DriftBody& d) const {
+  const auto k = static_cast<std::size_t>(&m - movers_->data());
   const Vec3 arm = d.body.arm(static_cast<std::size_t>(m.member));
+  const Vec3 space_spin = d.body.space_spin();
+  const Vec3 patch_spin = space_spin - Vec3(0, 0, bodies_->frame_rate);
   m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
-  m.velocity = d.body.velocity + d.body.patch_spin(bodies_->frame_rate).cross(arm) -
-               settings_->images.velocity_shift(m.box_x);
-  m.spin = d.body.space_spin();
+  m.velocity = d.body.velocity + patch_spin.cross(arm) - settings_->images.velocity_shift(m.box_x);
+  m.spin = space_spin;
   m.since = d.since;
+  member_arm_[k] = arm;
+  member_patch_spin_[k] = patch_spin;
 }
 
 void EventDrift::move_to(std::uint32_t mover, double t) {
@@ -538,6 +580,12 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   // The pair's entry (its counters) stays put until the searches at the end add partners.
   Partner* pair = pair_of(e);
   if (pair && pair->collisions >= 2 * collapse_limit) {
+    // Counted once per pair, and on both sides never predicted again in this step: predicting
+    // it again after every event on its bodies would only queue events that do nothing.
+    pair->jammed = true;
+    for (Partner& mirror : partners_[e.b])
+      if (mirror.mover == e.a && mirror.image_x == -e.image_x && mirror.image_y == -e.image_y)
+        mirror.jammed = true;
     ++bodies.jammed;
     return;
   }
@@ -626,6 +674,10 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   auto add = [&](const std::vector<std::uint32_t>& more) {
     touched.insert(touched.end(), more.begin(), more.end());
   };
+  // Bodies whose motion changed: which of their members are touched is decided below, once it is
+  // known whether their listings hold.
+  std::vector<std::uint32_t> moved_bodies;
+  auto add_body = [&](std::uint32_t b) { moved_bodies.push_back(b); };
   // A pair sticks or breaks at its first impact of the step; touching again within the step
   // (a sliding contact, or the freed member against its old neighbours) it bounces. Otherwise a
   // member freed by a grazing hit re-sticks and is freed again, at one instant, without end.
@@ -633,7 +685,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   if (pair && decides) pair->settled = true;
   if (decides && impact_speed < bodies.rules.merge_limit * scale) {
     kind = Outcome::merge;
-    add(merge(e.a, e.b, e.image_x, e.image_y, t));
+    add_body(merge(e.a, e.b, e.image_x, e.image_y, t));
   } else {
     if (decides && bonded && impact_speed > bodies.rules.frag_limit * scale) {
       kind = Outcome::liberation;
@@ -671,7 +723,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
         body.velocity += dv;
         body.spin = body.orientation.transpose() * (body.space_spin() + dspin);
         body_changed(b);  // members follow when read (current)
-        add(bodies.bodies[b].movers);
+        add_body(b);
       };
       apply(p, j.dv1, j.dspin1);
       apply(q, j.dv2, j.dspin2);
@@ -699,6 +751,13 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
       body_stamp_[b] = touch_epoch_;
       changed_bodies.push_back(b);
     }
+  body_moved_.resize(bodies.bodies.size(), 0);
+  for (std::uint32_t b : moved_bodies) {
+    body_moved_[b] = touch_epoch_;
+    if (body_stamp_[b] == touch_epoch_) continue;
+    body_stamp_[b] = touch_epoch_;
+    changed_bodies.push_back(b);
+  }
   body_kept_.resize(bodies.bodies.size(), 0);
   for (std::uint32_t b : changed_bodies) {
     aggregate::RigidBody& body = bodies.bodies[b].body;
@@ -707,6 +766,27 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
                              : body.velocity[1];
     body_turn_[b] = bodies.turn(bodies.bodies[b], t);
     if (still_listed(b, t)) body_kept_[b] = touch_epoch_;
+  }
+  // The members of the bodies that moved. When the listing holds (and no histories are kept), a
+  // listed member without partners has no prediction to renew and a path inside its listed
+  // capsule and envelope: nothing to do. So only the members with partners and those outside
+  // the listing are touched: O(surface) per event instead of O(members).
+  auto take = [&](std::uint32_t k) {
+    if (touch_stamp_[k] == touch_epoch_) return;
+    touch_stamp_[k] = touch_epoch_;
+    touched.push_back(k);
+  };
+  for (std::uint32_t b : changed_bodies) {
+    if (body_moved_[b] != touch_epoch_) continue;
+    const bool listed =
+        !s.keep_histories && body_kept_[b] == touch_epoch_ && listings_[b].within_envelopes;
+    if (!listed) {
+      for (std::uint32_t k : bodies.bodies[b].movers) take(k);
+      continue;
+    }
+    for (std::uint32_t k : partnered_of(b)) take(k);
+    for (std::uint32_t k : loose_of(b))
+      if (listed_epoch_[k] != listings_[b].epoch) take(k);
   }
   for (std::uint32_t k : touched) {
     const Mover& as_listed = movers[k];
@@ -750,91 +830,93 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
     for (const Partner& partner : partners_[k]) predict(k, partner);
 }
 
-std::vector<std::uint32_t> EventDrift::merge(std::uint32_t a, std::uint32_t b, int ix, int iy,
-                                             double t) {
-  // Everything in the frame of a's body (or of a itself when free): b's side sits in the box
-  // K = box_a + (ix, iy) - box_b of that frame (Perrine (2011) §2.3.2 without position #2).
+std::uint32_t EventDrift::merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t) {
+  // The host is the larger body of the pair (a's on a tie), or a's new body when both are free;
+  // everything joins it in its own frame: the guest side sits in the box
+  // K = box_host + (image of the guest seen from the host) - box_guest of that frame (Perrine
+  // (2011) §2.3.2 without position #2). The host's members keep their indices and boxes; the
+  // guest's are appended (aggregate::absorb: O(1) sums, one 3x3 product per member).
   std::vector<Mover>& movers = *movers_;
   DriftBodies& bodies = *bodies_;
   const double omega = bodies.frame_rate;
-  const Mover &p = movers[a], &q = movers[b];
-  const int kx = p.box_x + ix - q.box_x, ky = p.box_y + iy - q.box_y;
-  struct Entry {
-    std::uint32_t mover;
-    int box_x, box_y;
+  auto size_of = [&](const Mover& m) {
+    return m.is_member() ? bodies.bodies[static_cast<std::size_t>(m.body)].movers.size() : 1;
   };
-  std::vector<aggregate::MemberState> states;
-  std::vector<Entry> entries;
-  auto take = [&](const Mover& m, std::uint32_t index, int sx, int sy) {
-    const Vec3 offset = image_at(sx, sy, t), vshift = settings_->images.velocity_shift(sx);
-    if (!m.is_member()) {
-      states.push_back({m.id, m.mass, m.radius, m.position + offset, m.velocity + vshift, m.spin});
-      entries.push_back({index, sx, sy});
-      return;
-    }
-    const DriftBody& d = bodies.bodies[static_cast<std::size_t>(m.body)];
-    for (std::size_t k = 0; k < d.movers.size(); ++k) {
-      aggregate::MemberState st = d.body.member_state(k, omega);
-      st.position += offset;
-      st.velocity += vshift;
-      states.push_back(st);
-      const Mover& member = movers[d.movers[k]];
-      entries.push_back({d.movers[k], member.box_x + sx, member.box_y + sy});
-    }
+  const bool a_hosts = size_of(movers[a]) >= size_of(movers[b]);
+  const std::uint32_t h = a_hosts ? a : b, g = a_hosts ? b : a;
+  const int rx = a_hosts ? ix : -ix, ry = a_hosts ? iy : -iy;
+  const Mover &host = movers[h], &guest = movers[g];
+  const int kx = host.box_x + rx - guest.box_x, ky = host.box_y + ry - guest.box_y;
+  const Vec3 offset = image_at(kx, ky, t), vshift = settings_->images.velocity_shift(kx);
+  const std::int64_t id = host.is_member() && guest.is_member()
+                              ? std::min(host.aggregate, guest.aggregate)
+                              : (host.is_member() ? host.aggregate : bodies.next_id++);
+  auto join = [&](std::uint32_t k, int box_x, int box_y, std::uint32_t slot, std::size_t index) {
+    Mover& m = movers[k];
+    m.body = static_cast<std::int32_t>(slot);
+    m.member = static_cast<std::int32_t>(index);
+    m.box_x = static_cast<std::int8_t>(box_x);
+    m.box_y = static_cast<std::int8_t>(box_y);
+    m.aggregate = id;
+    bodies.bodies[slot].movers.push_back(k);
   };
-  take(p, a, 0, 0);
-  take(q, b, kx, ky);
-  std::int64_t id;
-  if (p.is_member() && q.is_member())
-    id = std::min(p.aggregate, q.aggregate);
-  else if (p.is_member() || q.is_member())
-    id = p.is_member() ? p.aggregate : q.aggregate;
-  else
-    id = bodies.next_id++;
   std::uint32_t slot;
-  if (p.is_member()) {
-    slot = static_cast<std::uint32_t>(p.body);
-  } else if (q.is_member()) {
-    slot = static_cast<std::uint32_t>(q.body);
-  } else {
+  if (!host.is_member()) {  // two free spheres (then a hosts): a new body
     slot = static_cast<std::uint32_t>(bodies.bodies.size());
     bodies.bodies.emplace_back();
+    const aggregate::MemberState first{host.id,       host.mass,     host.radius,
+                                       host.position, host.velocity, host.spin};
+    const aggregate::MemberState second{
+        guest.id,  guest.mass, guest.radius, guest.position + offset, guest.velocity + vshift,
+        guest.spin};
+    DriftBody& made = bodies.bodies[slot];
+    made.body = aggregate::assemble({first, second}, omega, id);
+    made.since = t;
+    made.alive = true;
+    join(h, 0, 0, slot, 0);
+    join(g, kx, ky, slot, 1);
+    for (std::uint32_t k : {h, g}) joined(k, slot);
+    body_changed(slot);
+    ++bodies.merges;
+    return slot;
   }
-  if (p.is_member() && q.is_member() && q.body != p.body)
-    bodies.bodies[static_cast<std::size_t>(q.body)].alive = false;
-  // The slot's body keeps its listing, carried onto the merged body (the other side's members
-  // are not in it and are searched on their own until the body is listed again).
-  Listing previous;
-  Vec3 centre_before = Vec3::Zero();
-  Mat3 orientation_before = Mat3::Identity();
-  int frame_x = 0, frame_y = 0;
-  if (p.is_member() || q.is_member()) {
-    previous = listing_of(slot);
-    centre_before = bodies.bodies[slot].body.centre;
-    orientation_before = bodies.bodies[slot].body.orientation;
-    if (!p.is_member()) frame_x = kx, frame_y = ky;
-  }
+  slot = static_cast<std::uint32_t>(host.body);
   DriftBody& merged = bodies.bodies[slot];
-  merged.body = aggregate::assemble(states, omega, id);
-  listing_of(slot) =
-      carried(previous, centre_before, orientation_before, merged.body, frame_x, frame_y, t);
-  merged.since = t;
-  merged.alive = true;
-  merged.movers.clear();
-  std::vector<std::uint32_t> touched;
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    Mover& m = movers[entries[k].mover];
-    m.body = static_cast<std::int32_t>(slot);
-    m.member = static_cast<std::int32_t>(k);
-    m.box_x = static_cast<std::int8_t>(entries[k].box_x);
-    m.box_y = static_cast<std::int8_t>(entries[k].box_y);
-    m.aggregate = id;
-    merged.movers.push_back(entries[k].mover);
-    touched.push_back(entries[k].mover);
+  // The host keeps its listing, carried onto the merged body (the guest's members are not in it
+  // and are searched on their own until the body is listed again).
+  const Vec3 centre_before = merged.body.centre;
+  const Mat3 orientation_before = merged.body.orientation;
+  merged.body.id = id;
+  if (!guest.is_member()) {
+    aggregate::absorb(merged.body,
+                      {guest.id, guest.mass, guest.radius, guest.position + offset,
+                       guest.velocity + vshift, guest.spin},
+                      omega);
+    join(g, kx, ky, slot, merged.movers.size());
+    joined(g, slot);
+  } else {
+    DriftBody& other = bodies.bodies[static_cast<std::size_t>(guest.body)];
+    aggregate::RigidBody moved = std::move(other.body);
+    moved.centre += offset;
+    moved.velocity += vshift;
+    aggregate::absorb(merged.body, moved, omega);
+    other.alive = false;
+    const std::vector<std::uint32_t> guests = std::move(other.movers);
+    other.movers.clear();
+    for (std::uint32_t k : loose_of(static_cast<std::uint32_t>(guest.body))) in_loose_[k] = 0;
+    loose_of(static_cast<std::uint32_t>(guest.body)).clear();
+    partnered_of(static_cast<std::uint32_t>(guest.body)).clear();
+    for (std::uint32_t k : guests) {
+      join(k, movers[k].box_x + kx, movers[k].box_y + ky, slot, merged.movers.size());
+      joined(k, slot);
+    }
   }
+  listing_of(slot) =
+      carried(listing_of(slot), centre_before, orientation_before, merged.body, 0, 0, t);
+  merged.since = t;
   body_changed(slot);
   ++bodies.merges;
-  return touched;
+  return slot;
 }
 
 std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
@@ -849,6 +931,9 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
   const DriftBody old = std::move(bodies.bodies[slot]);
   bodies.bodies[slot].alive = false;
   const Listing previous = listing_of(slot);
+  for (std::uint32_t k : loose_of(slot)) in_loose_[k] = 0;
+  loose_of(slot).clear();
+  partnered_of(slot).clear();
   ++bodies.liberations;
   aggregate::Breakup parts =
       aggregate::break_up(old.body, {static_cast<std::size_t>(movers[mover].member)},
@@ -896,6 +981,8 @@ std::vector<std::uint32_t> EventDrift::liberate(std::uint32_t mover, double t,
       m.member = static_cast<std::int32_t>(k);
       m.aggregate = d.body.id;
       d.movers.push_back(index);
+      if (!partners_.empty(index)) partnered_of(target).push_back(index);
+      if (listed_epoch_[index] != listing_of(target).epoch) mark_loose(index, target);
     }
     body_changed(target);
   }
@@ -927,6 +1014,28 @@ EventDrift::Listing& EventDrift::listing_of(std::uint32_t body) {
   return listings_[body];
 }
 
+std::vector<std::uint32_t>& EventDrift::partnered_of(std::uint32_t body) {
+  if (partnered_.size() <= body) partnered_.resize(body + 1);
+  return partnered_[body];
+}
+
+std::vector<std::uint32_t>& EventDrift::loose_of(std::uint32_t body) {
+  if (loose_.size() <= body) loose_.resize(body + 1);
+  return loose_[body];
+}
+
+void EventDrift::mark_loose(std::uint32_t mover, std::uint32_t body) {
+  if (in_loose_[mover]) return;
+  in_loose_[mover] = 1;
+  loose_of(body).push_back(mover);
+}
+
+void EventDrift::joined(std::uint32_t mover, std::uint32_t body) {
+  // Listed with another body or on its own: outside this body's listing.
+  if (!partners_.empty(mover)) partnered_of(body).push_back(mover);
+  mark_loose(mover, body);
+}
+
 void EventDrift::list_body(std::uint32_t b, double t) {
   for (std::uint32_t m : bodies_->bodies[b].movers) search(m, t, true);
   start_listing(b, t);
@@ -934,6 +1043,8 @@ void EventDrift::list_body(std::uint32_t b, double t) {
 
 void EventDrift::start_listing(std::uint32_t b, double t) {
   const DriftBody& d = bodies_->bodies[b];
+  for (std::uint32_t k : loose_of(b)) in_loose_[k] = 0;
+  loose_of(b).clear();
   Listing& listing = listing_of(b);
   listing = {
       next_epoch_++,       t,  d.body.centre, d.body.velocity, d.body.orientation, d.body.centre,
@@ -1016,13 +1127,15 @@ void EventDrift::search_touched(const std::vector<std::uint32_t>& touched,
     // Members that joined since the listing are searched on their own; many: list the body.
     const std::uint64_t epoch = listings_[b].epoch;
     std::size_t loose = 0;
-    for (std::uint32_t m : d.movers) loose += listed_epoch_[m] != epoch;
+    for (std::uint32_t m : loose_of(b)) loose += listed_epoch_[m] != epoch;
     if (loose > 16 + d.movers.size() / 8) {
       list_body(b, t);
       continue;
     }
-    for (std::uint32_t m : d.movers)
-      if (listed_epoch_[m] != epoch) search(m, t, is_fresh(m));
+    // The loose list grows while its members are searched (they stay loose): by index.
+    std::vector<std::uint32_t>& list = loose_of(b);
+    for (std::size_t k = 0; k < list.size(); ++k)
+      if (listed_epoch_[list[k]] != epoch) search(list[k], t, is_fresh(list[k]));
     ++bodies_->listings_kept;
     if (bodies_->verify_listings)  // tests: the bound's claim, member by member
       for (std::uint32_t m : d.movers)

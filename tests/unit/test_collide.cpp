@@ -1,11 +1,13 @@
 // tests/unit/test_collide.cpp — the first pieces of the collision module: restitution
 // laws against hand values, the Richardson (1994) bounce against analytic post-collision states
-// and conservation laws, and the straight-line contact time.
+// and conservation laws, the straight-line contact time, and the in-place merge of a particle or a
+// body into an aggregate against a from-scratch assembly of the merged members.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
+#include "ringpatch/aggregate/rigid_body.hpp"
 #include "ringpatch/collide/brute_force.hpp"
 #include "ringpatch/collide/hard_sphere.hpp"
 #include "ringpatch/collide/restitution.hpp"
@@ -188,6 +190,107 @@ TEST(BruteForce, NoContactWithoutTheShear) {
   const ParticleStore p = two({47.0, 10.0, 0.0}, {0.005, 0.0, 0.0},
                               {-47.0, std::remainder(10.0 + s, 300.0), 0.0}, {-0.005, 0.0, 0.0});
   EXPECT_TRUE(brute_force_contacts(p, scene, time, 500.0).empty());
+}
+
+// ---- aggregate::absorb against aggregate::assemble ----
+
+// Members of a lumpy body: a 4 x 3 x 3 lattice of touching 1 m spheres with fixed jitter, moving
+// rigidly (COM velocity plus a spin), each sphere spinning with the body.
+std::vector<aggregate::MemberState> lumpy_members(const Vec3& centre, const Vec3& velocity,
+                                                  const Vec3& spin, std::uint64_t first_id,
+                                                  double omega) {
+  std::vector<aggregate::MemberState> out;
+  std::uint64_t id = first_id;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const double x = static_cast<double>(id);
+        const Vec3 jitter(0.01 * std::sin(1.0 + x), 0.01 * std::cos(2.0 * x),
+                          0.005 * static_cast<double>(id % 3));
+        const Vec3 d = Vec3(2.0 * i - 3.0, 2.0 * j - 2.0, 2.0 * k - 2.0) + jitter;
+        const double radius = 0.8 + 0.05 * static_cast<double>(id % 5);
+        const double mass = 900.0 * 4.0 / 3.0 * 3.141592653589793 * radius * radius * radius;
+        // Rigid motion as seen in the patch: the patch spin is the inertial spin minus Omega z.
+        const Vec3 patch_spin = spin - Vec3(0, 0, omega);
+        out.push_back({id++, mass, radius, centre + d, velocity + patch_spin.cross(d), spin});
+      }
+  return out;
+}
+
+// The inertial angular momentum of members about `centre` in the assemble convention:
+// orbital m d x (v - V + Omega z x d) plus (2/5) m R^2 spin, counted member by member.
+Vec3 member_angular_momentum(const std::vector<aggregate::MemberState>& members, const Vec3& centre,
+                             const Vec3& velocity, double omega) {
+  Vec3 total = Vec3::Zero();
+  for (const aggregate::MemberState& m : members) {
+    const Vec3 d = m.position - centre;
+    total += m.mass * d.cross(m.velocity - velocity + Vec3(0, 0, omega).cross(d)) +
+             0.4 * m.mass * m.radius * m.radius * m.spin;
+  }
+  return total;
+}
+
+void expect_same_body(const aggregate::RigidBody& merged, const aggregate::RigidBody& scratch,
+                      const std::vector<aggregate::MemberState>& members, double omega) {
+  // Round-off: sums of ~40 terms of size |x| ~ 10 m and eigen-decompositions to ~10 eps of the
+  // tensor's norm; 1e-12 relative leaves two orders of magnitude of room.
+  const double tolerance = 1e-12;
+  EXPECT_NEAR(merged.mass, scratch.mass, tolerance * scratch.mass);
+  const double size = 10.0;
+  EXPECT_LT((merged.centre - scratch.centre).norm(), tolerance * size);
+  EXPECT_LT((merged.velocity - scratch.velocity).norm(),
+            tolerance * (scratch.velocity.norm() + 1.0));
+  const Mat3 inertia = merged.inertia(), reference = scratch.inertia();
+  EXPECT_LT((inertia - reference).norm(), tolerance * reference.norm());
+  // Total linear and angular momentum: the members' own, counted independently of both.
+  Vec3 momentum = Vec3::Zero(), weighted = Vec3::Zero();
+  double mass = 0;
+  for (const aggregate::MemberState& m : members) {
+    momentum += m.mass * m.velocity;
+    weighted += m.mass * m.position;
+    mass += m.mass;
+  }
+  EXPECT_LT((merged.mass * merged.velocity - momentum).norm(), tolerance * momentum.norm());
+  const Vec3 angular = member_angular_momentum(members, weighted / mass, momentum / mass, omega);
+  EXPECT_LT((merged.angular_momentum() - angular).norm(), tolerance * angular.norm());
+  EXPECT_LT((scratch.angular_momentum() - angular).norm(), tolerance * angular.norm());
+  // Every member where it was: the offsets in the new axes place the members back.
+  ASSERT_EQ(merged.members.size(), members.size());
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    EXPECT_EQ(merged.members[k].id, members[k].id);
+    EXPECT_LT((merged.centre + merged.arm(k) - members[k].position).norm(), tolerance * size);
+  }
+  EXPECT_NEAR(merged.enclosing_radius, scratch.enclosing_radius, tolerance * size);
+}
+
+TEST(Absorb, AParticleJoiningABodyGivesTheAssembledBody) {
+  const double omega = 1.9e-4;  // the A ring's Omega (rad/s): the patch frame's term counts
+  std::vector<aggregate::MemberState> members =
+      lumpy_members(Vec3(30, -12, 1), Vec3(0.02, -0.01, 0.003), Vec3(1e-3, -2e-3, 3e-3), 0, omega);
+  aggregate::RigidBody body = aggregate::assemble(members, omega, 7);
+  // A particle arriving at the end of the body with its own velocity and spin (a merger: the
+  // motion that is not rigid is lost, momentum is not).
+  const aggregate::MemberState particle{99,
+                                        3000.0,
+                                        0.9,
+                                        Vec3(30 + 4.85, -12 + 0.3, 1 - 0.2),
+                                        Vec3(-0.05, 0.04, -0.01),
+                                        Vec3(0.2, -0.1, 0.05)};
+  aggregate::absorb(body, particle, omega);
+  members.push_back(particle);
+  expect_same_body(body, aggregate::assemble(members, omega, 7), members, omega);
+}
+
+TEST(Absorb, TwoBodiesJoiningGiveTheAssembledBody) {
+  const double omega = 1.9e-4;
+  std::vector<aggregate::MemberState> first =
+      lumpy_members(Vec3(0, 0, 0), Vec3(0.01, 0.0, 0.0), Vec3(0, 0, 2e-3), 0, omega);
+  const std::vector<aggregate::MemberState> second =
+      lumpy_members(Vec3(8.1, 1.0, -0.5), Vec3(-0.03, 0.02, 0.01), Vec3(4e-3, 1e-3, 0), 100, omega);
+  aggregate::RigidBody body = aggregate::assemble(first, omega, 1);
+  aggregate::absorb(body, aggregate::assemble(second, omega, 2), omega);
+  first.insert(first.end(), second.begin(), second.end());
+  expect_same_body(body, aggregate::assemble(first, omega, 1), first, omega);
 }
 
 }  // namespace

@@ -77,6 +77,16 @@ struct RigidBody {
 // `frame_rate` = Omega in the patch frame, 0 in an inertial one.
 RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, std::int64_t id);
 
+// Adds `joining` (a free particle, or another body's members as a second RigidBody) to `body` in
+// place, the result being assemble() of all the members to round-off: mass, COM and its velocity
+// by weighted sums, the inertia tensor about the new COM by the parallel-axis theorem (Steiner)
+// from the two parts' own tensors, the inertial angular momentum about it from the parts' own plus
+// their orbital terms, then principal axes again. Members keep their order, the joining ones
+// appended; each offset is re-expressed in the new axes (a 3x3 product per member, no sums over
+// them). `joining` is in `body`'s frame (positions unwrapped near it).
+void absorb(RigidBody& body, const MemberState& joining, double frame_rate);
+void absorb(RigidBody& body, const RigidBody& joining, double frame_rate);
+
 // The groups of members that touch one another (centre distance <= (R_i + R_j)(1 + tolerance)),
 // found by sweep and prune on the body-frame offsets: O(members log members). Each group lists
 // member indices in ascending order; groups are ordered by their first member. Relative tolerance

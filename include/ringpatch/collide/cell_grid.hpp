@@ -1,6 +1,7 @@
 // ringpatch/collide/cell_grid.hpp — the candidate search of the collision predictor: axis-aligned
 // boxes (a sphere swept along its straight drift path, Perrine (2011) §2.1) binned in a uniform
-// grid over the patch plane. A box is listed in every cell it overlaps, so two boxes that overlap
+// 3-D grid (a ring is tens of radii thick: columns of the patch plane would hold whole stacks of
+// particles). A box is listed in every cell it overlaps, so two boxes that overlap
 // share a cell whatever their sizes: a 100 m moonlet among 1 m particles is listed in many cells,
 // and the search never depends on a neighbour count (pkdgrav's n_smooth) that can miss a partner.
 // Cells outside the grid are clamped to its border, so boxes that grow during the drift (after a
@@ -43,12 +44,12 @@ struct Box3 {
   }
 };
 
-// Items (small integers naming boxes held by the caller) binned by the x-y extent of their boxes:
+// Items (small integers naming boxes held by the caller) binned by the extent of their boxes:
 // the bulk in one compressed array (built at once by counting), later insertions (boxes that
 // changed during the drift) in per-cell overflow lists.
 class CellGrid {
  public:
-  // A grid over `region` with cells of about `cell` metres (at most ~4 cells per box), holding
+  // A grid over `region` with cells of about `cell` metres (at most ~64 cells per box), holding
   // item k in every cell boxes[k] overlaps.
   void build(const Box3& region, double cell, const std::vector<Box3>& boxes);
   // Lists `item` in every cell `box` overlaps (items may be listed again; queries report once).
@@ -58,17 +59,18 @@ class CellGrid {
   template <class F>
   void for_each_near(const Box3& box, F&& f) {
     ++stamp_;
-    int lo[2], hi[2];
+    int lo[3], hi[3];
     cell_range(box, lo, hi);
-    for (int j = lo[1]; j <= hi[1]; ++j)
-      for (int i = lo[0]; i <= hi[0]; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j) * nx_ + i;
-        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) visit(items_[k], f);
-        if (overflow_.empty()) continue;
-        const auto more = overflow_.find(c);
-        if (more != overflow_.end())
-          for (std::uint32_t item : more->second) visit(item, f);
-      }
+    for (int l = lo[2]; l <= hi[2]; ++l)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const std::size_t c = index(i, j, l);
+          for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) visit(items_[k], f);
+          if (overflow_.empty()) continue;
+          const auto more = overflow_.find(c);
+          if (more != overflow_.end())
+            for (std::uint32_t item : more->second) visit(item, f);
+        }
   }
 
  private:
@@ -78,10 +80,16 @@ class CellGrid {
     seen_[item] = stamp_;
     f(item);
   }
-  void cell_range(const Box3& box, int lo[2], int hi[2]) const;
-  double origin_[2] = {0, 0};
-  double inverse_cell_[2] = {1, 1};
-  int nx_ = 1, ny_ = 1;
+  void cell_range(const Box3& box, int lo[3], int hi[3]) const;
+  std::size_t index(int i, int j, int l) const {
+    return (static_cast<std::size_t>(l) * static_cast<std::size_t>(ny_) +
+            static_cast<std::size_t>(j)) *
+               static_cast<std::size_t>(nx_) +
+           static_cast<std::size_t>(i);
+  }
+  double origin_[3] = {0, 0, 0};
+  double inverse_cell_[3] = {1, 1, 1};
+  int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::uint32_t> start_{0, 0};  // items of cell c: items_[start_[c], start_[c + 1])
   std::vector<std::uint32_t> items_;
   std::unordered_map<std::size_t, std::vector<std::uint32_t>> overflow_;  // by cell

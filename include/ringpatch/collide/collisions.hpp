@@ -110,6 +110,18 @@ class Collisions : public DriftModule {
   // The census of the end of the last drift: what the next inspection would find, unless it is
   // not zero (then the inspection searches again, for the contacts of the repulsion).
   std::optional<StepStats> drift_census_;
+  // With aggregates the drift sees every particle (one rank, or replicated): the pairs that
+  // overlap at its end, of all ranks, sorted by ids. Wrapping and migration move no pair relative
+  // to its images, so the inspection takes the census and the contacts from them instead of a
+  // static search (the same pairs on every rank count).
+  struct EndPair {
+    std::uint64_t first, second;  // ids, first < second
+    int image_x, image_y;
+    Vec3 separation;  // second's image minus first
+    double first_mass, first_radius, second_mass, second_radius;
+  };
+  std::optional<std::vector<EndPair>> drift_pairs_;
+  void census_from_drift_pairs(const ParticleStore& particles, StepStats& stats);
 };
 
 }  // namespace ringpatch::collide

@@ -113,6 +113,7 @@ class EventDrift {
     std::int8_t image_x, image_y;  // of the partner relative to this mover
     std::uint32_t collisions;      // of the pair in this step (counted on one side)
     bool settled = false;          // the pair stuck or broke at an impact of this step
+    bool jammed = false;  // left to overlap for the rest of the step: never predicted again
   };
   // Each mover's partners as a linked list in one flat array (few per mover; no allocations).
   class PartnerLists {
@@ -146,6 +147,7 @@ class EventDrift {
       links_.push_back({p, head_[m]});
       head_[m] = static_cast<std::int32_t>(links_.size() - 1);
     }
+    bool empty(std::uint32_t m) const { return head_[m] < 0; }
     Range operator[](std::uint32_t m) { return {links_.data(), head_[m]}; }
     Range operator[](std::uint32_t m) const { return {const_cast<Link*>(links_.data()), head_[m]}; }
 
@@ -201,7 +203,8 @@ class EventDrift {
   void resolve_with_bodies(const Pending& e);
   Partner* pair_of(const Pending& e);  // the pair's entry on its lower id's side
   double restitution_of(Partner* pair, double normal_speed, double collapsed = 1.0);
-  std::vector<std::uint32_t> merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t);
+  // Returns the body slot of the merged body.
+  std::uint32_t merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t);
   // Frees `mover` from its body and splits the rest; returns the movers whose paths changed and
   // adds to `fresh` those with pairs that were never partners.
   std::vector<std::uint32_t> liberate(std::uint32_t mover, double t,
@@ -266,13 +269,26 @@ class EventDrift {
   std::vector<Capsule> listed_;
   std::vector<Listing> listings_;            // per body slot
   std::vector<std::uint64_t> listed_epoch_;  // per mover: the listing its capsules belong to
+  // Per body slot: its members with partners (the only ones with predictions), and those that may
+  // be outside its listing (listed_epoch_ differs; a superset, each once by in_loose_). With them
+  // an event on a body whose listing holds touches its surface, not all its members.
+  std::vector<std::vector<std::uint32_t>> partnered_, loose_;
+  std::vector<std::uint8_t> in_loose_;  // per mover
+  std::vector<std::uint32_t>& partnered_of(std::uint32_t body);
+  std::vector<std::uint32_t>& loose_of(std::uint32_t body);
+  void mark_loose(std::uint32_t mover, std::uint32_t body);
+  void joined(std::uint32_t mover, std::uint32_t body);  // a mover that joined `body` in a merge
   std::uint64_t next_epoch_ = 1;
   mutable std::vector<std::uint64_t> synced_;  // per mover: the body state it shows
-  std::vector<std::uint64_t> body_state_;      // per body slot
+  // Per member's mover: its arm (patch axes) and its body's patch spin when it was placed, for
+  // the curved prediction (motion_at) without the body's matrices.
+  mutable std::vector<Vec3> member_arm_, member_patch_spin_;
+  std::vector<std::uint64_t> body_state_;  // per body slot
   std::uint64_t next_state_ = 0;
   std::vector<std::uint32_t> body_stamp_;  // resolve_with_bodies' once-per-event mark of bodies
   std::vector<double> body_turn_;          // and their DriftBodies::turn at the event
   std::vector<std::uint32_t> body_kept_;   // stamp: the body's listing holds after the event
+  std::vector<std::uint32_t> body_moved_;  // stamp: the body's motion changed in the event
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
   std::vector<std::uint32_t> touch_stamp_;  // resolve_with_bodies' once-per-event mark
