@@ -37,6 +37,7 @@ add_library(ringpatch
   scene/sheared_boundary.cpp
   gravity/direct_sum.cpp
   gravity/essential_tree.cpp
+  gravity/float_walk.cpp
   gravity/kd_tree.cpp
   gravity/replicas.cpp
   gravity/self_gravity.cpp
@@ -66,6 +67,8 @@ add_library(ringpatch
   run/validate_command.cpp
 )
 add_library(ringpatch::ringpatch ALIAS ringpatch)
+# The float gravity kernels are written as plain a * b + c: let them be fused (FMA).
+set_source_files_properties(gravity/float_walk.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
 target_include_directories(ringpatch PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # mpi.h from C++ would pull in the deprecated C++ bindings; we use the C API only.

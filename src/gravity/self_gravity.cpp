@@ -18,6 +18,7 @@ GravitySettings GravitySettings::from(const config::Settings& c) {
   s.bucket_size = static_cast<int>(c.gravity.bucket_size);
   s.multipole_order = static_cast<int>(c.gravity.multipole_order);
   s.replicas = static_cast<int>(c.patch.replicas);
+  s.single_precision = c.gravity.precision == config::GravityPrecision::single_precision;
   return s;
 }
 
@@ -27,7 +28,8 @@ SelfGravity::SelfGravity(const Scene& scene, const GravitySettings& settings,
 
 void SelfGravity::add_accelerations(const ParticleStore& p, double time, AccelerationField& field) {
   const WalkSettings walk_settings{settings_.theta, settings_.softening,
-                                   constants::gravitational_constant, settings_.multipole_order};
+                                   constants::gravitational_constant, settings_.multipole_order,
+                                   settings_.single_precision};
   const std::vector<Vec3> offsets = replica_offsets(scene_, time, settings_.replicas);
   using Clock = std::chrono::steady_clock;
   auto seconds_since = [](Clock::time_point t) {

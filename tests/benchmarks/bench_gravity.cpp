@@ -3,7 +3,8 @@
 // = 354.5 m x 886.2 m, about 75,000 particles). For each setting it prints the wall time per force
 // evaluation (slowest rank, mean of 3), interactions per particle, and the rms relative force
 // error against direct summation over the same replicas on 2000 sampled particles.
-// Run through scripts/bench/gravity.sh (np = 1 and 2); sweeps: theta, replicas, bucket, order.
+// Run through scripts/bench/gravity.sh (np = 1 and 2); sweeps: theta, replicas, bucket, order,
+// precision; `compare` (not in `all`) prints the rows scripts/bench/gravity_vs_commit.sh reads.
 // `bench_gravity theta STATE.h5` measures the opening angles of the atlas (0.25 ... 1) on a saved
 // state instead (its patch, Omega and time; scripts/atlas/run_atlas.sh).
 #include <chrono>
@@ -191,6 +192,32 @@ int main(int argc, char** argv) {
       GravitySettings g = base;
       g.bucket_size = bucket;
       row(comm, "bucket", g, measure(comm, s, g, reference_for(1)));
+    }
+  }
+  if (sweep == "all" || sweep == "precision") {
+    header(comm, "precision");
+    for (bool single : {false, true})
+      for (double theta : {0.5, 0.7}) {
+        GravitySettings g = base;
+        g.theta = theta;
+        g.single_precision = single;
+        row(comm, single ? "float" : "double", g, measure(comm, s, g, reference_for(1)));
+      }
+  }
+  if (sweep == "compare") {
+    // The settings scripts/bench/gravity_vs_commit.sh weighs against an older build's theta 0.5:
+    // the same setting, then the faster kernels and opening tests at comparable accuracy.
+    header(comm, "compare");
+    struct Candidate {
+      const char* name;
+      double theta;
+      bool single;
+    };
+    for (const Candidate c : {Candidate{"double", 0.5, false}, Candidate{"float", 0.5, true}}) {
+      GravitySettings g = base;
+      g.theta = c.theta;
+      g.single_precision = c.single;
+      row(comm, c.name, g, measure(comm, s, g, reference_for(1)));
     }
   }
   if (sweep == "all" || sweep == "replicas") {

@@ -23,6 +23,7 @@ enum class OverlapStrategy { repel, backstep, adjust };
 enum class LimitUnits { v_esc, meters_per_second };
 enum class ImpactSpeed { total, normal };
 enum class Prediction { quadratic, quartic };
+enum class GravityPrecision { double_precision, single_precision };
 
 template <>
 struct Choices<Frame> {
@@ -67,6 +68,12 @@ template <>
 struct Choices<Prediction> {
   static constexpr std::array<Word<Prediction>, 2> words{
       {{Prediction::quadratic, "quadratic"}, {Prediction::quartic, "quartic"}}};
+};
+template <>
+struct Choices<GravityPrecision> {
+  static constexpr std::array<Word<GravityPrecision>, 2> words{
+      {{GravityPrecision::double_precision, "double"},
+       {GravityPrecision::single_precision, "float"}}};
 };
 
 // The word of a value, as written in a parameter file.

@@ -108,7 +108,10 @@ inline constexpr bool inclusive = false, exclusive = true;
   INTEGER(gravity, multipole_order, 4, "", 2, 4,                                                   \
           "Highest multipole of tree cells: 2 quadrupole, 3 octupole, 4 hexadecapole.")            \
   INTEGER(gravity, bucket_size, 16, "", 1, 4096,                                                   \
-          "Most particles in a leaf of the tree (they share one interaction list).")
+          "Most particles in a leaf of the tree (they share one interaction list).")               \
+  CHOICE(gravity, precision, GravityPrecision, double_precision,                                   \
+         "Arithmetic of the force kernels: double, or float (8 vector lanes, positions relative "  \
+         "to each bucket's centre, sums in double; about 1e-6 relative error per interaction).")
 
 #define RINGPATCH_KEYS_collisions(REAL, OPTIONAL_REAL, INTEGER, BOOLEAN, TEXT, OPTIONAL_TEXT,   \
                                   CHOICE)                                                       \

@@ -22,6 +22,7 @@ struct GravitySettings {
   int bucket_size = 16;
   int multipole_order = 4;
   int replicas = 1;
+  bool single_precision = false;  // gravity.precision = "float"
   static GravitySettings from(const config::Settings& settings);
 };
 

@@ -25,7 +25,8 @@ struct WalkSettings {
   double theta = 0.5;
   double softening = 0;
   double gravitational_constant = 0;
-  int multipole_order = 4;  // 2: quadrupole, 3: + octupole, 4: + hexadecapole
+  int multipole_order = 4;        // 2: quadrupole, 3: + octupole, 4: + hexadecapole
+  bool single_precision = false;  // the float kernels of float_walk.hpp instead of double
 };
 
 struct WalkStats {

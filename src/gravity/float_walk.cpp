@@ -1,0 +1,229 @@
+// src/gravity/float_walk.cpp — 8-lane float particle-particle and particle-cell kernels (GCC/Clang
+// vector extensions; the AVX reciprocal square root where available) with double accumulation.
+// Both kernels put list entries in the lanes and loop over the bucket's targets.
+#include "ringpatch/gravity/float_walk.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+namespace ringpatch::gravity {
+namespace {
+
+using v8f = float __attribute__((vector_size(32)));
+using v8i = int __attribute__((vector_size(32)));
+constexpr std::size_t lanes = FloatLists::lanes;
+constexpr std::size_t values = FloatLists::cell_values;
+static_assert(sizeof(v8f) == lanes * sizeof(float));
+
+inline v8f load(const float* p) {
+  v8f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline v8f splat(float s) {
+  return v8f{} + s;
+}
+
+// 1/sqrt(x): the hardware estimate and one Newton step (float_walk.hpp: about 4 eps).
+inline v8f rsqrt(v8f x) {
+#if defined(__AVX__)
+  const v8f y = _mm256_rsqrt_ps(x);
+#else
+  v8f y;
+  for (std::size_t k = 0; k < lanes; ++k) y[k] = 1.0f / std::sqrt(x[k]);
+#endif
+  return y * (1.5f - 0.5f * x * y * y);
+}
+
+inline v8f select(v8i mask, v8f a) {
+  return mask ? a : v8f{};
+}
+
+// Lane sums in double, in a fixed order (results do not depend on anything but the lists).
+inline void flush(v8f& v, double& sum) {
+  for (std::size_t k = 0; k < lanes; ++k) sum += static_cast<double>(v[k]);
+  v = v8f{};
+}
+
+// The contractions of multipole_terms.hpp for 8 cells at once, with fewer operations than the
+// generated double ones: grad(M[r^n])/n = M[r^(n-1)] has, for every component, the weights
+// (n-1)!/(a! b! c!) of the monomials of degree n-1 (so the weighted monomials are formed once),
+// and M[r^n] = r . M[r^(n-1)] (the weights add up: (n-1)!/(a! b! c!) (a + b + c) = n!/(a! b! c!)).
+inline void octupole(const v8f* m, v8f x, v8f y, v8f z, v8f& s, v8f v[3]) {
+  // Degree 2, weights 1 2 2 1 2 1: x^2 xy xz y^2 yz z^2.
+  const v8f w[6] = {x * x, 2.0f * x * y, 2.0f * x * z, y * y, 2.0f * y * z, z * z};
+  v[0] = m[0] * w[0] + m[1] * w[1] + m[2] * w[2] + m[3] * w[3] + m[4] * w[4] + m[5] * w[5];
+  v[1] = m[1] * w[0] + m[3] * w[1] + m[4] * w[2] + m[6] * w[3] + m[7] * w[4] + m[8] * w[5];
+  v[2] = m[2] * w[0] + m[4] * w[1] + m[5] * w[2] + m[7] * w[3] + m[8] * w[4] + m[9] * w[5];
+  s = x * v[0] + y * v[1] + z * v[2];
+}
+
+inline void hexadecapole(const v8f* m, v8f x, v8f y, v8f z, v8f& s, v8f v[3]) {
+  // Degree 3, weights 1 3 3 3 6 3 1 3 3 1: x^3 x^2y x^2z xy^2 xyz xz^2 y^3 y^2z yz^2 z^3.
+  const v8f x2 = x * x, y2 = y * y, z2 = z * z, x3 = 3.0f * x, y3 = 3.0f * y;
+  const v8f w[10] = {x2 * x,  x3 * x * y, x3 * x * z, x3 * y2, 6.0f * x * y * z,
+                     x3 * z2, y2 * y,     y3 * y * z, y3 * z2, z2 * z};
+  v[0] = m[0] * w[0] + m[1] * w[1] + m[2] * w[2] + m[3] * w[3] + m[4] * w[4] + m[5] * w[5] +
+         m[6] * w[6] + m[7] * w[7] + m[8] * w[8] + m[9] * w[9];
+  v[1] = m[1] * w[0] + m[3] * w[1] + m[4] * w[2] + m[6] * w[3] + m[7] * w[4] + m[8] * w[5] +
+         m[10] * w[6] + m[11] * w[7] + m[12] * w[8] + m[13] * w[9];
+  v[2] = m[2] * w[0] + m[4] * w[1] + m[5] * w[2] + m[7] * w[3] + m[8] * w[4] + m[9] * w[5] +
+         m[11] * w[6] + m[12] * w[7] + m[13] * w[8] + m[14] * w[9];
+  s = x * v[0] + y * v[1] + z * v[2];
+}
+
+// Partial sums of one target, flushed into double every `flush_every` blocks.
+constexpr std::size_t flush_every = 16;
+struct Sums {
+  v8f x{}, y{}, z{}, phi{};
+  double dx = 0, dy = 0, dz = 0, dphi = 0;
+  void flush_all() {
+    flush(x, dx);
+    flush(y, dy);
+    flush(z, dz);
+    flush(phi, dphi);
+  }
+};
+
+// Particle-particle (interactions.hpp), sources in the lanes; G applied by the caller.
+void particles(const FloatLists& f, float tx, float ty, float tz, float eps2, Sums& s) {
+  const v8f one = splat(1.0f);
+  for (std::size_t j = 0, block = 0; j < f.n_particles; j += lanes, ++block) {
+    const v8f dx = load(&f.px[j]) - tx, dy = load(&f.py[j]) - ty, dz = load(&f.pz[j]) - tz;
+    const v8f d2 = dx * dx + dy * dy + dz * dz;
+    const v8i other = d2 > 0.0f;  // the target itself contributes nothing
+    const v8f inv = rsqrt(d2 + eps2 + select(~other, one));
+    const v8f m_inv = select(other, load(&f.pm[j])) * inv, m_inv3 = m_inv * inv * inv;
+    s.x += m_inv3 * dx;
+    s.y += m_inv3 * dy;
+    s.z += m_inv3 * dz;
+    s.phi -= m_inv;
+    if (block % flush_every == flush_every - 1) s.flush_all();
+  }
+  s.flush_all();
+}
+
+// Particle-cell through multipole Order (the expansion of interactions.hpp), cells in the lanes.
+template <int Order>
+void cells(const FloatLists& f, float tx, float ty, float tz, float eps2, Sums& s) {
+  for (std::size_t j = 0, block = 0; j < f.n_cells; j += lanes, ++block) {
+    const float* c = &f.cells[block * values * lanes];
+    auto at = [c](std::size_t v) { return load(c + v * lanes); };
+    const v8f mass = at(3);
+    const v8f rx = tx - at(0), ry = ty - at(1), rz = tz - at(2);
+    const v8f r2 = rx * rx + ry * ry + rz * rz;
+    const v8f inv = rsqrt(r2 + eps2), inv2 = inv * inv;
+    const v8f inv3 = inv * inv2, inv5 = inv3 * inv2, inv7 = inv5 * inv2;
+    const v8f q[6] = {at(4), at(5), at(6), at(7), at(8), at(9)};
+    const v8f qrx = q[0] * rx + q[1] * ry + q[2] * rz;
+    const v8f qry = q[1] * rx + q[3] * ry + q[4] * rz;
+    const v8f qrz = q[2] * rx + q[4] * ry + q[5] * rz;
+    const v8f rqr = rx * qrx + ry * qry + rz * qrz;
+    v8f radial = -mass * inv3 - 2.5f * rqr * inv7;
+    v8f ax = qrx * inv5, ay = qry * inv5, az = qrz * inv5;
+    v8f phi = mass * inv + 0.5f * rqr * inv5;
+    if constexpr (Order >= 3) {
+      const v8f inv9 = inv7 * inv2;
+      v8f o[10];
+      for (std::size_t k = 0; k < 10; ++k) o[k] = at(10 + k);
+      const v8f t3[3] = {at(20), at(21), at(22)};
+      v8f s3, v3[3];
+      octupole(o, rx, ry, rz, s3, v3);
+      const v8f rt = t3[0] * rx + t3[1] * ry + t3[2] * rz;
+      const v8f p3 = s3 - 0.6f * r2 * rt;
+      radial -= 17.5f * p3 * inv9;
+      ax += 7.5f * (v3[0] - 0.2f * (2.0f * rx * rt + r2 * t3[0])) * inv7;
+      ay += 7.5f * (v3[1] - 0.2f * (2.0f * ry * rt + r2 * t3[1])) * inv7;
+      az += 7.5f * (v3[2] - 0.2f * (2.0f * rz * rt + r2 * t3[2])) * inv7;
+      phi += 2.5f * p3 * inv7;
+    }
+    if constexpr (Order >= 4) {
+      const v8f inv9 = inv7 * inv2, inv11 = inv9 * inv2;
+      v8f h[15];
+      for (std::size_t k = 0; k < 15; ++k) h[k] = at(23 + k);
+      const v8f t4[6] = {at(38), at(39), at(40), at(41), at(42), at(43)};
+      const v8f s4 = at(44);
+      v8f s4r, v4[3];
+      hexadecapole(h, rx, ry, rz, s4r, v4);
+      const v8f trx = t4[0] * rx + t4[1] * ry + t4[2] * rz;
+      const v8f try_ = t4[1] * rx + t4[3] * ry + t4[4] * rz;
+      const v8f trz = t4[2] * rx + t4[4] * ry + t4[5] * rz;
+      const v8f rtr = rx * trx + ry * try_ + rz * trz;
+      const v8f p4 = s4r - (6.0f / 7.0f) * r2 * rtr + (3.0f / 35.0f) * s4 * r2 * r2;
+      const v8f common = -(3.0f / 7.0f) * rtr + (3.0f / 35.0f) * s4 * r2;
+      radial -= 39.375f * p4 * inv11;
+      ax += 17.5f * (v4[0] + common * rx - (3.0f / 7.0f) * r2 * trx) * inv9;
+      ay += 17.5f * (v4[1] + common * ry - (3.0f / 7.0f) * r2 * try_) * inv9;
+      az += 17.5f * (v4[2] + common * rz - (3.0f / 7.0f) * r2 * trz) * inv9;
+      phi += 4.375f * p4 * inv9;
+    }
+    const v8i real = mass > 0.0f;  // padding lanes (massless, far away) contribute nothing
+    s.x += select(real, ax + radial * rx);
+    s.y += select(real, ay + radial * ry);
+    s.z += select(real, az + radial * rz);
+    s.phi -= select(real, phi);
+    if (block % flush_every == flush_every - 1) s.flush_all();
+  }
+  s.flush_all();
+}
+
+std::size_t padded(std::size_t n) {
+  return (n + lanes - 1) / lanes * lanes;
+}
+
+}  // namespace
+
+void FloatLists::reset(std::size_t n_p, std::size_t n_c) {
+  n_particles = padded(n_p);
+  n_cells = padded(n_c);
+  for (auto* v : {&px, &py, &pz, &pm}) v->assign(n_particles, 0.0f);
+  cells.assign(n_cells * values, 0.0f);
+  for (std::size_t c = n_c; c < n_cells; ++c)
+    for (std::size_t v = 0; v < 3; ++v)
+      cells[(c / lanes) * values * lanes + v * lanes + c % lanes] = 1e3f;
+}
+
+void moment_values(const Multipole& m, float* out) {
+  std::size_t v = 0;
+  auto put = [&](double value) { out[v++] = static_cast<float>(value); };
+  put(m.mass);
+  for (double q : m.quadrupole) put(q);
+  for (double q : m.octupole) put(q);
+  for (double q : m.octupole_trace) put(q);
+  for (double q : m.hexadecapole) put(q);
+  for (double q : m.hexadecapole_trace) put(q);
+  put(m.hexadecapole_trace2);
+}
+
+void evaluate_float(const SourceParticles& tp, std::size_t first, std::size_t n, double ox,
+                    double oy, double oz, const FloatLists& f, int order, double g, double eps2,
+                    std::vector<Acceleration>& out) {
+  const auto e2 = static_cast<float>(eps2);
+  for (std::size_t i = first; i < first + n; ++i) {
+    const auto tx = static_cast<float>(tp.x[i] - ox), ty = static_cast<float>(tp.y[i] - oy),
+               tz = static_cast<float>(tp.z[i] - oz);
+    Sums s;
+    particles(f, tx, ty, tz, e2, s);
+    switch (order) {
+      case 2:
+        cells<2>(f, tx, ty, tz, e2, s);
+        break;
+      case 3:
+        cells<3>(f, tx, ty, tz, e2, s);
+        break;
+      default:
+        cells<4>(f, tx, ty, tz, e2, s);
+        break;
+    }
+    out[i].x += g * s.dx;
+    out[i].y += g * s.dy;
+    out[i].z += g * s.dz;
+    out[i].potential += g * s.dphi;
+  }
+}
+
+}  // namespace ringpatch::gravity
