@@ -27,7 +27,7 @@ Box3 bounding_box(const std::vector<double>& x, const std::vector<double>& y,
 }
 
 KdTree essential_tree(const KdTree& tree, const Box3& box, const std::vector<Vec3>& offsets,
-                      double theta) {
+                      const WalkSettings& settings, double field) {
   std::vector<Cell> cells;
   SourceParticles particles;
   if (box.empty || tree.empty()) {
@@ -43,9 +43,9 @@ KdTree essential_tree(const KdTree& tree, const Box3& box, const std::vector<Vec
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const Cell& original = source[static_cast<std::size_t>(from[i])];
     Cell kept = original;
-    const bool accepted_everywhere =
-        std::all_of(offsets.begin(), offsets.end(),
-                    [&](const Vec3& o) { return accepts(original, box.lo, box.hi, o, theta); });
+    const bool accepted_everywhere = std::all_of(
+        offsets.begin(), offsets.end(),
+        [&](const Vec3& o) { return accepts(original, box.lo, box.hi, o, settings, field); });
     kept.begin = kept.end = 0;
     if (accepted_everywhere) {
       kept.first_child = -1;  // a multipole leaf

@@ -1,39 +1,130 @@
-// src/gravity/kd_tree.cpp — median-split k-d tree with quadrupole moments.
+// src/gravity/kd_tree.cpp — median-split k-d tree; moments to hexadecapole order, shifted up from
+// the leaves.
 #include "ringpatch/gravity/kd_tree.hpp"
 
-#include "ringpatch/gravity/multipole_terms.hpp"
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 namespace ringpatch::gravity {
 namespace {
 
-// Adds a point mass m at d (from the centre) to the moments.
-void add_moments(Multipole& M, double m, double dx, double dy, double dz) {
-  const double d[3] = {dx, dy, dz};
-  const double d2 = dx * dx + dy * dy + dz * dz;
-  const int pair[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
-  for (int q = 0; q < 6; ++q) {
-    const int a = pair[q][0], b = pair[q][1];
-    M.quadrupole[q] += m * (3 * d[a] * d[b] - (a == b ? d2 : 0.0));
-    M.hexadecapole_trace[q] += m * d2 * d[a] * d[b];
+// Raw moments sum m x^a y^b z^c about a cell's centre of mass, for every monomial of degree 0
+// to 4 (35), degree by degree, each degree in the exponent order of multipole_terms.hpp.
+constexpr std::size_t n_raw = 35;
+using Raw = std::array<double, n_raw>;
+struct Exponents {
+  int a, b, c;
+};
+constexpr std::array<Exponents, n_raw> raw_terms = [] {
+  std::array<Exponents, n_raw> t{};
+  std::size_t k = 0;
+  for (int n = 0; n <= 4; ++n)
+    for (int a = n; a >= 0; --a)
+      for (int b = n - a; b >= 0; --b) t[k++] = {a, b, n - a - b};
+  return t;
+}();
+constexpr std::size_t raw_index(int a, int b, int c) {
+  for (std::size_t k = 0; k < n_raw; ++k)
+    if (raw_terms[k].a == a && raw_terms[k].b == b && raw_terms[k].c == c) return k;
+  return n_raw;
+}
+constexpr std::size_t first_of_degree[5] = {0, 1, 4, 10, 20};
+constexpr double binomial[5][5] = {
+    {1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
+
+// The parallel-axis theorem of every degree: about a point at -s, raw moment `to` gains
+// coefficient * s^(a,b,c) * raw moment `from` ((d + s)^a expanded binomially per coordinate).
+struct ShiftTerm {
+  std::size_t to, from;
+  int a, b, c;
+  double coefficient;
+};
+constexpr std::size_t n_shift_terms = [] {
+  std::size_t n = 0;
+  for (const auto& e : raw_terms) n += static_cast<std::size_t>((e.a + 1) * (e.b + 1) * (e.c + 1));
+  return n;
+}();
+constexpr std::array<ShiftTerm, n_shift_terms> shift_terms = [] {
+  std::array<ShiftTerm, n_shift_terms> t{};
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < n_raw; ++k) {
+    const auto& e = raw_terms[k];
+    for (int a = 0; a <= e.a; ++a)
+      for (int b = 0; b <= e.b; ++b)
+        for (int c = 0; c <= e.c; ++c)
+          t[n++] = {k,       raw_index(a, b, c),
+                    e.a - a, e.b - b,
+                    e.c - c, binomial[e.a][a] * binomial[e.b][b] * binomial[e.c][c]};
   }
-  for (int k = 0; k < 3; ++k) M.octupole_trace[k] += m * d2 * d[k];
-  M.hexadecapole_trace2 += m * d2 * d2;
-  double px[5] = {1, dx, dx * dx, dx * dx * dx, dx * dx * dx * dx};
-  double py[5] = {1, dy, dy * dy, dy * dy * dy, dy * dy * dy * dy};
-  double pz[5] = {1, dz, dz * dz, dz * dz * dz, dz * dz * dz * dz};
-  for (std::size_t t = 0; t < octupole_terms.size(); ++t) {
-    const Monomial& k = octupole_terms[t];
-    M.octupole[t] += m * px[k.a] * py[k.b] * pz[k.c];
+  return t;
+}();
+
+struct Powers {
+  double x[5], y[5], z[5];
+  Powers(double dx, double dy, double dz)
+      : x{1, dx, dx * dx, dx * dx * dx, dx * dx * dx * dx},
+        y{1, dy, dy * dy, dy * dy * dy, dy * dy * dy * dy},
+        z{1, dz, dz * dz, dz * dz * dz, dz * dz * dz * dz} {}
+};
+
+// Unrolled at compile time (the indices are constants), so the sums stay in registers.
+template <std::size_t... K>
+void add_point(Raw& r, double m, const Powers& p, std::index_sequence<K...>) {
+  ((r[K] += m * p.x[raw_terms[K].a] * p.y[raw_terms[K].b] * p.z[raw_terms[K].c]), ...);
+}
+template <std::size_t... T>
+void add_shifted(Raw& r, const Raw& child, const Powers& p, std::index_sequence<T...>) {
+  ((r[shift_terms[T].to] += shift_terms[T].coefficient * p.x[shift_terms[T].a] *
+                            p.y[shift_terms[T].b] * p.z[shift_terms[T].c] *
+                            child[shift_terms[T].from]),
+   ...);
+}
+
+// Where the traces of to_multipole read: raw moments with (2,0,0), (0,2,0), (0,0,2) added to the
+// exponents of d_k d_l (hexadecapole traces), of d_k (octupole trace) and of 1 (the trace of M2).
+struct TraceIndices {
+  std::size_t hexadecapole[6][3], octupole[3][3], quadrupole[3];
+};
+constexpr TraceIndices trace_indices = [] {
+  TraceIndices t{};
+  for (std::size_t q = 0; q < 6; ++q) {
+    const auto& e = raw_terms[first_of_degree[2] + q];
+    t.hexadecapole[q][0] = raw_index(e.a + 2, e.b, e.c);
+    t.hexadecapole[q][1] = raw_index(e.a, e.b + 2, e.c);
+    t.hexadecapole[q][2] = raw_index(e.a, e.b, e.c + 2);
   }
-  for (std::size_t t = 0; t < hexadecapole_terms.size(); ++t) {
-    const Monomial& k = hexadecapole_terms[t];
-    M.hexadecapole[t] += m * px[k.a] * py[k.b] * pz[k.c];
+  for (int k = 0; k < 3; ++k) {
+    const int a = k == 0, b = k == 1, c = k == 2;
+    t.octupole[k][0] = raw_index(a + 2, b, c);
+    t.octupole[k][1] = raw_index(a, b + 2, c);
+    t.octupole[k][2] = raw_index(a, b, c + 2);
   }
+  t.quadrupole[0] = raw_index(2, 0, 0);
+  t.quadrupole[1] = raw_index(0, 2, 0);
+  t.quadrupole[2] = raw_index(0, 0, 2);
+  return t;
+}();
+
+// The stored moments (kd_tree.hpp) of raw moments about the centre of mass.
+void to_multipole(const Raw& r, Multipole& m) {
+  const auto& t = trace_indices;
+  const double trace2 = r[t.quadrupole[0]] + r[t.quadrupole[1]] + r[t.quadrupole[2]];
+  constexpr bool diagonal[6] = {true, false, false, true, false, true};  // xx xy xz yy yz zz
+  for (std::size_t q = 0; q < 6; ++q) {
+    m.quadrupole[q] = 3 * r[first_of_degree[2] + q] - (diagonal[q] ? trace2 : 0.0);
+    m.hexadecapole_trace[q] =
+        r[t.hexadecapole[q][0]] + r[t.hexadecapole[q][1]] + r[t.hexadecapole[q][2]];
+  }
+  for (std::size_t k = 0; k < 3; ++k)
+    m.octupole_trace[k] = r[t.octupole[k][0]] + r[t.octupole[k][1]] + r[t.octupole[k][2]];
+  for (std::size_t i = 0; i < 10; ++i) m.octupole[i] = r[first_of_degree[3] + i];
+  for (std::size_t i = 0; i < 15; ++i) m.hexadecapole[i] = r[first_of_degree[4] + i];
+  m.hexadecapole_trace2 =
+      m.hexadecapole_trace[0] + m.hexadecapole_trace[3] + m.hexadecapole_trace[5];
 }
 
 }  // namespace
@@ -42,9 +133,15 @@ void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
                    const std::vector<double>& z, const std::vector<double>& mass, int bucket_size) {
   const auto n = static_cast<std::int32_t>(x.size());
   const std::int32_t bucket = std::max(1, bucket_size);
-  const std::vector<double>* coordinate[3] = {&x, &y, &z};
-  order_.resize(static_cast<std::size_t>(n));
-  std::iota(order_.begin(), order_.end(), 0);
+  // The points with their input index, packed: the median splits then move 32-byte records
+  // rather than chase indices into three arrays (the same comparisons, so the same order).
+  struct Point {
+    double r[3];
+    std::int32_t index;
+  };
+  std::vector<Point> points(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    points[i] = {{x[i], y[i], z[i]}, static_cast<std::int32_t>(i)};
   cells_.clear();
   cells_.reserve(static_cast<std::size_t>(4 * n / bucket + 2));
   Cell root;
@@ -59,11 +156,10 @@ void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
       cell.hi[k] = n ? std::numeric_limits<double>::lowest() : 0.0;
     }
     for (std::int32_t i = cell.begin; i < cell.end; ++i) {
+      const Point& q = points[static_cast<std::size_t>(i)];
       for (int k = 0; k < 3; ++k) {
-        const double v =
-            (*coordinate[k])[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])];
-        cell.lo[k] = std::min(cell.lo[k], v);
-        cell.hi[k] = std::max(cell.hi[k], v);
+        cell.lo[k] = std::min(cell.lo[k], q.r[k]);
+        cell.hi[k] = std::max(cell.hi[k], q.r[k]);
       }
     }
     if (cell.end - cell.begin > bucket) {
@@ -71,11 +167,9 @@ void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
       for (int k = 1; k < 3; ++k)
         if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
       const std::int32_t middle = cell.begin + (cell.end - cell.begin) / 2;
-      const auto& v = *coordinate[axis];
-      std::nth_element(order_.begin() + cell.begin, order_.begin() + middle,
-                       order_.begin() + cell.end, [&v](std::int32_t a, std::int32_t b) {
-                         return v[static_cast<std::size_t>(a)] < v[static_cast<std::size_t>(b)];
-                       });
+      std::nth_element(points.begin() + cell.begin, points.begin() + middle,
+                       points.begin() + cell.end,
+                       [axis](const Point& a, const Point& b) { return a.r[axis] < b.r[axis]; });
       cell.first_child = static_cast<std::int32_t>(cells_.size());
       Cell below, above;
       below.begin = cell.begin;
@@ -88,40 +182,68 @@ void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
     cells_[c] = cell;
   }
   // Particles in tree order, so that every cell's particles are contiguous.
+  order_.resize(static_cast<std::size_t>(n));
   particles_ = SourceParticles{};
   for (auto* column : {&particles_.x, &particles_.y, &particles_.z, &particles_.mass})
     column->resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
-    const auto from = static_cast<std::size_t>(order_[i]);
+    const auto from = static_cast<std::size_t>(points[i].index);
+    order_[i] = points[i].index;
     particles_.x[i] = x[from];
     particles_.y[i] = y[from];
     particles_.z[i] = z[from];
     particles_.mass[i] = mass[from];
   }
-  for (auto c = cells_.rbegin(); c != cells_.rend(); ++c) finish_cell(*c);
+  // Leaves sum their particles; every other cell shifts its children's raw moments to its own
+  // centre of mass (children have larger indices): O(N) in all.
+  std::vector<Raw> raw(cells_.size());
+  for (std::size_t i = cells_.size(); i-- > 0;) finish_cell(cells_[i], raw, i);
 }
 
-void KdTree::finish_cell(Cell& c) const {
-  // Every cell sums its own particles (contiguous in tree order): O(N log N) in all, and no
-  // error-prone shifting of high-order moments between centres.
+void KdTree::finish_cell(Cell& c, std::vector<std::array<double, 35>>& raw, std::size_t i) const {
   Multipole m;
+  Raw& r = raw[i];
+  r.fill(0.0);
   const auto& p = particles_;
-  for (std::int32_t i = c.begin; i < c.end; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    m.mass += p.mass[k];
-    m.centre[0] += p.mass[k] * p.x[k];
-    m.centre[1] += p.mass[k] * p.y[k];
-    m.centre[2] += p.mass[k] * p.z[k];
+  if (c.leaf()) {
+    for (std::int32_t j = c.begin; j < c.end; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      m.mass += p.mass[k];
+      m.centre[0] += p.mass[k] * p.x[k];
+      m.centre[1] += p.mass[k] * p.y[k];
+      m.centre[2] += p.mass[k] * p.z[k];
+    }
+  } else {
+    for (int child = 0; child < 2; ++child) {
+      const Multipole& cm = cells_[static_cast<std::size_t>(c.first_child + child)].moments;
+      m.mass += cm.mass;
+      for (int k = 0; k < 3; ++k) m.centre[k] += cm.mass * cm.centre[k];
+    }
   }
   if (m.mass > 0) {
     for (double& v : m.centre) v /= m.mass;
   } else {
     for (int k = 0; k < 3; ++k) m.centre[k] = 0.5 * (c.lo[k] + c.hi[k]);
   }
-  for (std::int32_t i = c.begin; i < c.end; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    add_moments(m, p.mass[k], p.x[k] - m.centre[0], p.y[k] - m.centre[1], p.z[k] - m.centre[2]);
+  if (c.leaf()) {
+    for (std::int32_t j = c.begin; j < c.end; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      add_point(r, p.mass[k],
+                Powers(p.x[k] - m.centre[0], p.y[k] - m.centre[1], p.z[k] - m.centre[2]),
+                std::make_index_sequence<n_raw>{});
+    }
+  } else {
+    for (int child = 0; child < 2; ++child) {
+      const auto ci = static_cast<std::size_t>(c.first_child + child);
+      const Multipole& cm = cells_[ci].moments;
+      if (cm.mass == 0) continue;
+      add_shifted(r, raw[ci],
+                  Powers(cm.centre[0] - m.centre[0], cm.centre[1] - m.centre[1],
+                         cm.centre[2] - m.centre[2]),
+                  std::make_index_sequence<n_shift_terms>{});
+    }
   }
+  to_multipole(r, m);
   c.moments = m;
   // b_max: the farthest corner of the bounding box from the centre of mass bounds every particle.
   double b2 = 0;

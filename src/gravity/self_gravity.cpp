@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "ringpatch/core/constants.hpp"
@@ -19,6 +21,7 @@ GravitySettings GravitySettings::from(const config::Settings& c) {
   s.multipole_order = static_cast<int>(c.gravity.multipole_order);
   s.replicas = static_cast<int>(c.patch.replicas);
   s.single_precision = c.gravity.precision == config::GravityPrecision::single_precision;
+  s.accuracy = c.gravity.accuracy;
   return s;
 }
 
@@ -27,9 +30,9 @@ SelfGravity::SelfGravity(const Scene& scene, const GravitySettings& settings,
     : scene_(scene), settings_(settings), comm_(comm) {}
 
 void SelfGravity::add_accelerations(const ParticleStore& p, double time, AccelerationField& field) {
-  const WalkSettings walk_settings{settings_.theta, settings_.softening,
-                                   constants::gravitational_constant, settings_.multipole_order,
-                                   settings_.single_precision};
+  const WalkSettings walk_settings{
+      settings_.theta,           settings_.softening,        constants::gravitational_constant,
+      settings_.multipole_order, settings_.single_precision, settings_.accuracy};
   const std::vector<Vec3> offsets = replica_offsets(scene_, time, settings_.replicas);
   using Clock = std::chrono::steady_clock;
   auto seconds_since = [](Clock::time_point t) {
@@ -55,25 +58,63 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
   timing_.tree = seconds_since(start);
   std::vector<Acceleration> acc(p.size());
   std::vector<double> cost(p.size(), 0.0);
+  const auto ranks = static_cast<std::size_t>(comm_.size());
+  const Box3 mine = bounding_box(x, y, z);
+  // The accuracy test's field scale of every bucket (tree_walk.hpp), from this rank's tree and,
+  // on several ranks, from the others' trees pruned for that first pass (theta 1).
+  std::vector<double> scale;
+  double least_field = std::numeric_limits<double>::infinity();
+  if (settings_.accuracy > 0) {
+    start = Clock::now();
+    std::vector<Acceleration> estimate(tree.cells().size());
+    estimate_bucket_fields(tree, tree, offsets, constants::gravitational_constant, estimate);
+    if (ranks > 1) {
+      WalkSettings coarse;
+      coarse.theta = 1.0;
+      const std::vector<Box3> boxes = comm_.exchange(std::vector<std::vector<Box3>>(ranks, {mine}));
+      std::vector<std::vector<std::byte>> outgoing(ranks);
+      for (std::size_t r = 0; r < ranks; ++r)
+        if (static_cast<int>(r) != comm_.rank() && !boxes[r].empty)
+          serialize(essential_tree(tree, boxes[r], offsets, coarse), outgoing[r]);
+      for (const auto& bytes : outgoing) totals_.bytes_sent += bytes.size();
+      for (const KdTree& remote : deserialize_all(comm_.exchange(outgoing)))
+        estimate_bucket_fields(tree, remote, offsets, constants::gravitational_constant, estimate);
+    }
+    scale.assign(tree.cells().size(), 0.0);
+    for (std::size_t c = 0; c < scale.size(); ++c) {
+      const Cell& cell = tree.cells()[c];
+      if (!cell.leaf() || cell.end == cell.begin) continue;
+      scale[c] = std::sqrt(estimate[c].x * estimate[c].x + estimate[c].y * estimate[c].y +
+                           estimate[c].z * estimate[c].z);
+      least_field = std::min(least_field, scale[c]);
+    }
+    timing_.tree += seconds_since(start);
+  }
+  const std::vector<double>* field_scale = scale.empty() ? nullptr : &scale;
   start = Clock::now();
-  stats_ = walk(tree, tree, offsets, walk_settings, acc, &cost);
+  stats_ = walk(tree, tree, offsets, walk_settings, acc, &cost, field_scale);
   timing_.walk = seconds_since(start);
 
-  if (comm_.size() > 1) {
+  if (ranks > 1) {
     start = Clock::now();
-    const Box3 mine = bounding_box(x, y, z);
-    const auto ranks = static_cast<std::size_t>(comm_.size());
-    const std::vector<Box3> boxes = comm_.exchange(std::vector<std::vector<Box3>>(ranks, {mine}));
+    struct Domain {
+      Box3 box;
+      double least_field;
+    };
+    const std::vector<Domain> domains =
+        comm_.exchange(std::vector<std::vector<Domain>>(ranks, {Domain{mine, least_field}}));
     std::vector<std::vector<std::byte>> outgoing(ranks);
     for (std::size_t r = 0; r < ranks; ++r)
-      if (static_cast<int>(r) != comm_.rank() && !boxes[r].empty)
-        serialize(essential_tree(tree, boxes[r], offsets, settings_.theta), outgoing[r]);
+      if (static_cast<int>(r) != comm_.rank() && !domains[r].box.empty)
+        serialize(
+            essential_tree(tree, domains[r].box, offsets, walk_settings, domains[r].least_field),
+            outgoing[r]);
     for (const auto& bytes : outgoing) totals_.bytes_sent += bytes.size();
     const std::vector<KdTree> remotes = deserialize_all(comm_.exchange(outgoing));
     timing_.exchange = seconds_since(start);
     start = Clock::now();
     for (const KdTree& remote : remotes)
-      stats_ += walk(tree, remote, offsets, walk_settings, acc, &cost);
+      stats_ += walk(tree, remote, offsets, walk_settings, acc, &cost, field_scale);
     timing_.walk += seconds_since(start);
   }
 

@@ -3,6 +3,7 @@
 #include "ringpatch/gravity/tree_walk.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "ringpatch/gravity/float_walk.hpp"
 
@@ -19,13 +20,28 @@ bool accepts(const Cell& cell, const double lo[3], const double hi[3], const Vec
   return d2 * theta * theta > cell.b_max * cell.b_max;
 }
 
+bool accepts(const Cell& cell, const double lo[3], const double hi[3], const Vec3& offset,
+             const WalkSettings& s, double field) {
+  if (!accepts(cell, lo, hi, offset, s.theta)) return false;
+  if (s.accuracy <= 0) return true;
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double cell_lo = cell.lo[k] + offset[k], cell_hi = cell.hi[k] + offset[k];
+    const double gap = std::max({lo[k] - cell_hi, cell_lo - hi[k], 0.0});
+    d2 += gap * gap;
+  }
+  // In the walk's form (collect), so that both decide alike.
+  return truncation_bound(cell.moments.mass, cell.b_max, std::sqrt(d2), s.multipole_order) <=
+         s.accuracy * field / s.gravitational_constant;
+}
+
 namespace {
 
 // What the walk reads of a source cell, packed (a Cell with its moments is ~440 bytes; the walk
 // visits many cells per bucket and should not stream the moments through the cache).
 struct Node {
   double lo[3], hi[3];
-  double b_max2;
+  double b_max2, b_max, mass;
   std::int32_t first_child, begin, end;
   bool massless, point;  // point: all mass at the centre (every moment zero)
 };
@@ -46,6 +62,8 @@ struct Source {
         n.hi[k] = c.hi[k];
       }
       n.b_max2 = c.b_max * c.b_max;
+      n.b_max = c.b_max;
+      n.mass = c.moments.mass;
       n.first_child = c.first_child;
       n.begin = c.begin;
       n.end = c.end;
@@ -73,8 +91,16 @@ struct Refs {
   }
 };
 
-void collect(const Source& source, const Cell& bucket, const Vec3& offset, std::int32_t o,
-             double theta, Refs& r, WalkStats& stats) {
+// The accuracy test's part beyond theta: `tolerance` = accuracy * field / G.
+struct ErrorTest {
+  bool active = false;  // false: theta alone
+  double tolerance = 0;
+  int order = 4;
+};
+
+[[gnu::noinline]] void collect(const Source& source, const Cell& bucket, const Vec3& offset,
+                               std::int32_t o, double theta, const ErrorTest& e, Refs& r,
+                               WalkStats& stats) {
   const Node* nodes = source.nodes.data();
   r.stack.clear();
   r.stack.push_back(0);
@@ -90,7 +116,8 @@ void collect(const Source& source, const Cell& bucket, const Vec3& offset, std::
       const double gap = std::max({bucket.lo[k] - cell_hi, cell_lo - bucket.hi[k], 0.0});
       d2 += gap * gap;
     }
-    if (d2 * theta * theta > c.b_max2) {
+    if (d2 * theta * theta > c.b_max2 &&
+        (!e.active || truncation_bound(c.mass, c.b_max, std::sqrt(d2), e.order) <= e.tolerance)) {
       r.cells.push_back({i, o});
     } else if (c.first_child >= 0) {
       r.stack.push_back(c.first_child);
@@ -134,8 +161,8 @@ struct Lists {
 };
 
 // The float lists, relative to the bucket's centre (ox, oy, oz); a point cell is a particle.
-void fill_float(const Source& s, const Refs& r, const std::vector<Vec3>& offsets, double ox,
-                double oy, double oz, FloatLists& f) {
+[[gnu::noinline]] void fill_float(const Source& s, const Refs& r, const std::vector<Vec3>& offsets,
+                                  double ox, double oy, double oz, FloatLists& f) {
   std::size_t points = 0;
   for (const Ref& cell : r.cells) points += s.nodes[static_cast<std::size_t>(cell.index)].point;
   f.reset(r.n_particles + points, r.cells.size() - points);
@@ -221,8 +248,64 @@ void evaluate_double(const SourceParticles& tp, std::size_t first, std::size_t m
 
 }  // namespace
 
+void estimate_bucket_fields(const KdTree& targets, const KdTree& sources,
+                            const std::vector<Vec3>& offsets, double g,
+                            std::vector<Acceleration>& out) {
+  if (sources.empty()) return;
+  const Source source(sources, false);
+  const auto& cells = targets.cells();
+  const auto& p = sources.particles();
+  const auto n_cells = static_cast<std::int64_t>(cells.size());
+#pragma omp parallel
+  {
+    Refs refs;
+    WalkStats stats;
+#pragma omp for schedule(dynamic, 16)
+    for (std::int64_t b = 0; b < n_cells; ++b) {
+      const Cell& bucket = cells[static_cast<std::size_t>(b)];
+      if (!bucket.leaf() || bucket.end == bucket.begin) continue;
+      refs.clear();
+      for (std::size_t o = 0; o < offsets.size(); ++o)
+        collect(source, bucket, offsets[o], static_cast<std::int32_t>(o), 1.0, ErrorTest{}, refs,
+                stats);
+      double centre[3], h2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        centre[k] = 0.5 * (bucket.lo[k] + bucket.hi[k]);
+        h2 += 0.25 * (bucket.hi[k] - bucket.lo[k]) * (bucket.hi[k] - bucket.lo[k]);
+      }
+      Acceleration a;
+      auto add = [&](double x, double y, double z, double m) {
+        const double dx = x - centre[0], dy = y - centre[1], dz = z - centre[2];
+        const double r2 = dx * dx + dy * dy + dz * dz + h2;
+        const double inv = r2 > 0 ? 1 / std::sqrt(r2) : 0.0, f = g * m * inv * inv * inv;
+        a.x += f * dx;
+        a.y += f * dy;
+        a.z += f * dz;
+      };
+      for (const Ref& leaf : refs.leaves) {
+        const Node& c = source.nodes[static_cast<std::size_t>(leaf.index)];
+        const Vec3& o = offsets[static_cast<std::size_t>(leaf.offset)];
+        for (std::int32_t i = c.begin; i < c.end; ++i) {
+          const auto k = static_cast<std::size_t>(i);
+          add(p.x[k] + o[0], p.y[k] + o[1], p.z[k] + o[2], p.mass[k]);
+        }
+      }
+      for (const Ref& cell : refs.cells) {
+        const Multipole& m = sources.cells()[static_cast<std::size_t>(cell.index)].moments;
+        const Vec3& o = offsets[static_cast<std::size_t>(cell.offset)];
+        add(m.centre[0] + o[0], m.centre[1] + o[1], m.centre[2] + o[2], m.mass);
+      }
+      Acceleration& to = out[static_cast<std::size_t>(b)];
+      to.x += a.x;
+      to.y += a.y;
+      to.z += a.z;
+    }
+  }
+}
+
 WalkStats walk(const KdTree& targets, const KdTree& sources, const std::vector<Vec3>& offsets,
-               const WalkSettings& s, std::vector<Acceleration>& out, std::vector<double>* cost) {
+               const WalkSettings& s, std::vector<Acceleration>& out, std::vector<double>* cost,
+               const std::vector<double>* field) {
   WalkStats total;
   if (sources.empty() || targets.particles().size() == 0) return total;
   std::vector<std::int32_t> buckets;
@@ -244,8 +327,14 @@ WalkStats walk(const KdTree& targets, const KdTree& sources, const std::vector<V
       const Cell& bucket =
           targets.cells()[static_cast<std::size_t>(buckets[static_cast<std::size_t>(b)])];
       refs.clear();
+      ErrorTest e;
+      e.order = s.multipole_order;
+      e.active = s.accuracy > 0 && field;
+      if (e.active)
+        e.tolerance = s.accuracy *
+                      (*field)[static_cast<std::size_t>(buckets[static_cast<std::size_t>(b)])] / g;
       for (std::size_t o = 0; o < offsets.size(); ++o)
-        collect(source, bucket, offsets[o], static_cast<std::int32_t>(o), s.theta, refs, stats);
+        collect(source, bucket, offsets[o], static_cast<std::int32_t>(o), s.theta, e, refs, stats);
       const auto first = static_cast<std::size_t>(bucket.begin);
       const auto members = static_cast<std::size_t>(bucket.end - bucket.begin);
       if (s.single_precision) {

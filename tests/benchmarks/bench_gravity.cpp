@@ -204,6 +204,19 @@ int main(int argc, char** argv) {
         row(comm, single ? "float" : "double", g, measure(comm, s, g, reference_for(1)));
       }
   }
+  if (sweep == "all" || sweep == "accuracy") {
+    header(comm, "accuracy");
+    for (double cap : {0.7, 1.0})
+      for (double accuracy : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
+        GravitySettings g = base;
+        g.theta = cap;
+        g.accuracy = accuracy;
+        g.single_precision = true;
+        char knob[48];
+        std::snprintf(knob, sizeof knob, "float acc %.0e", accuracy);
+        row(comm, knob, g, measure(comm, s, g, reference_for(1)));
+      }
+  }
   if (sweep == "compare") {
     // The settings scripts/bench/gravity_vs_commit.sh weighs against an older build's theta 0.5:
     // the same setting, then the faster kernels and opening tests at comparable accuracy.
@@ -212,11 +225,17 @@ int main(int argc, char** argv) {
       const char* name;
       double theta;
       bool single;
+      int bucket;
     };
-    for (const Candidate c : {Candidate{"double", 0.5, false}, Candidate{"float", 0.5, true}}) {
+    for (const Candidate c :
+         {Candidate{"double", 0.5, false, 16}, Candidate{"float", 0.5, true, 16},
+          Candidate{"float b32", 0.5, true, 32}, Candidate{"float b32", 0.55, true, 32},
+          Candidate{"float b32", 0.6, true, 32}, Candidate{"float b48", 0.55, true, 48},
+          Candidate{"float b48", 0.6, true, 48}, Candidate{"float b64", 0.6, true, 64}}) {
       GravitySettings g = base;
       g.theta = c.theta;
       g.single_precision = c.single;
+      g.bucket_size = c.bucket;
       row(comm, c.name, g, measure(comm, s, g, reference_for(1)));
     }
   }

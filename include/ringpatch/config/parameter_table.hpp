@@ -111,7 +111,11 @@ inline constexpr bool inclusive = false, exclusive = true;
           "Most particles in a leaf of the tree (they share one interaction list).")               \
   CHOICE(gravity, precision, GravityPrecision, double_precision,                                   \
          "Arithmetic of the force kernels: double, or float (8 vector lanes, positions relative "  \
-         "to each bucket's centre, sums in double; about 1e-6 relative error per interaction).")
+         "to each bucket's centre, sums in double; about 1e-6 relative error per interaction).")   \
+  REAL(gravity, accuracy, 0.0, "", 0, inf, inclusive,                                              \
+       "Relative force-error target of the opening test: a cell is used when its multipole "       \
+       "error bound is at most accuracy times the bucket's field (theta then caps b_max / d; "     \
+       "0: theta alone).")
 
 #define RINGPATCH_KEYS_collisions(REAL, OPTIONAL_REAL, INTEGER, BOOLEAN, TEXT, OPTIONAL_TEXT,   \
                                   CHOICE)                                                       \

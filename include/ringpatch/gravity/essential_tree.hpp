@@ -11,6 +11,7 @@
 
 #include "ringpatch/core/vector.hpp"
 #include "ringpatch/gravity/kd_tree.hpp"
+#include "ringpatch/gravity/tree_walk.hpp"
 
 namespace ringpatch::gravity {
 
@@ -24,9 +25,10 @@ static_assert(std::is_trivially_copyable_v<Box3>);
 Box3 bounding_box(const std::vector<double>& x, const std::vector<double>& y,
                   const std::vector<double>& z);
 
-// The part of `tree` that a receiver whose particles lie in `box` needs.
+// The part of `tree` that a receiver whose particles lie in `box` needs, for the opening test of
+// `settings`; with the accuracy test, `field` is the least field scale of the receiver's buckets.
 KdTree essential_tree(const KdTree& tree, const Box3& box, const std::vector<Vec3>& offsets,
-                      double theta);
+                      const WalkSettings& settings, double field = 0);
 
 // Flat byte form for Communicator::exchange, and back (a buffer may hold several trees).
 void serialize(const KdTree& tree, std::vector<std::byte>& out);

@@ -4,6 +4,7 @@
 // (locally essential trees), whose unopened cells are multipole-only leaves.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -60,7 +61,8 @@ class KdTree {
   bool empty() const { return cells_.empty() || cells_[0].moments.mass == 0; }
 
  private:
-  void finish_cell(Cell& c) const;  // moments and b_max from children or particles
+  // Moments and b_max of cell i from its particles (a leaf) or its children's raw moments.
+  void finish_cell(Cell& c, std::vector<std::array<double, 35>>& raw, std::size_t i) const;
 
   std::vector<Cell> cells_;
   SourceParticles particles_;

@@ -23,6 +23,7 @@ struct GravitySettings {
   int multipole_order = 4;
   int replicas = 1;
   bool single_precision = false;  // gravity.precision = "float"
+  double accuracy = 0;            // gravity.accuracy (0: theta alone)
   static GravitySettings from(const config::Settings& settings);
 };
 
