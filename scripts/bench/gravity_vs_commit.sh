@@ -84,7 +84,8 @@ for scene in ("late", "start"):
                   f"| {x['pp']:.0f} + {x['pc']:.0f} | {x['rms']:.2e} | {x['walk']:.0f} "
                   f"| {efficiency(x, kind):.0%} ({kind} kernels) |")
             if x["rms"] <= b["rms"] * 1.0000001:
-                ratios.setdefault(x["knob"], []).append(b["ms"] / x["ms"])
+                key = f"{x['knob']} theta {x['theta']:.2f}"
+                ratios.setdefault(key, []).append(b["ms"] / x["ms"])
     print()
     for knob, rs in ratios.items():
         print(f"{scene}: speed ratio base / new [{knob}] at equal-or-better rms error: "

@@ -226,16 +226,18 @@ int main(int argc, char** argv) {
       double theta;
       bool single;
       int bucket;
+      double accuracy;
     };
     for (const Candidate c :
-         {Candidate{"double", 0.5, false, 16}, Candidate{"float", 0.5, true, 16},
-          Candidate{"float b32", 0.5, true, 32}, Candidate{"float b32", 0.55, true, 32},
-          Candidate{"float b32", 0.6, true, 32}, Candidate{"float b48", 0.55, true, 48},
-          Candidate{"float b48", 0.6, true, 48}, Candidate{"float b64", 0.6, true, 64}}) {
+         {Candidate{"double", 0.5, false, 16, 0}, Candidate{"float", 0.5, true, 16, 0},
+          Candidate{"float b48", 0.5, true, 48, 0}, Candidate{"float b48", 0.53, true, 48, 0},
+          Candidate{"float b32", 0.53, true, 32, 0}, Candidate{"float b64", 0.53, true, 64, 0},
+          Candidate{"float b48 acc 1e-2", 1.0, true, 48, 1e-2}}) {
       GravitySettings g = base;
       g.theta = c.theta;
       g.single_precision = c.single;
       g.bucket_size = c.bucket;
+      g.accuracy = c.accuracy;
       row(comm, c.name, g, measure(comm, s, g, reference_for(1)));
     }
   }

@@ -1,7 +1,9 @@
 // tests/physics/test_gravity.cpp — self-gravity against answers written down elsewhere: direct
 // summation with the same sheared replicas, Newton's law for two bodies, the images of the sheared
 // boundary, invariance under lattice shifts of the sheared patch, the field 2 pi G Sigma of a wide
-// uniform sheet, and conservation of momentum and energy. Runs on 1, 2 and 3 ranks.
+// uniform sheet, and conservation of momentum and energy; the float kernels against the double
+// ones within their derived bound, the tree's moments against direct sums, and the accuracy test
+// meeting its target on random, wake-like and clumped states. Runs on 1, 2 and 3 ranks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,7 @@
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
 #include "ringpatch/gravity/direct_sum.hpp"
+#include "ringpatch/gravity/multipole_terms.hpp"
 #include "ringpatch/gravity/replicas.hpp"
 #include "ringpatch/gravity/self_gravity.hpp"
 #include "ringpatch/integrate/simulation.hpp"
@@ -336,6 +339,173 @@ TEST(Gravity, ClusterConservesMomentumAndEnergyWithinTheTreeError) {
   EXPECT_LT(std::abs(tree_end.energy - tree_start.energy),
             exact_drift + 1e-3 * std::abs(tree_start.energy));
   EXPECT_NEAR(tree_start.energy, exact_start.energy, 1e-3 * std::abs(exact_start.energy));
+}
+
+// The float kernels (float_walk.hpp) differ from the double ones, on the same lists, by at most
+// ~40 eps sum_j |a_j| per target (eps = 2^-24: positions rounded relative to the bucket centre,
+// 1/sqrt after one Newton step ~4 eps, so ~20 eps per term, plus <= 16 eps of float partial
+// sums); sum_j |a_j| is bounded here by the direct sum of G m_j / r_ij^2 over every source and
+// replica (a cell's terms are close to the sum of its members').
+TEST(Gravity, FloatKernelsMatchTheDoubleOnesWithinTheirDerivedBound) {
+  const auto params = config::Params::parse(patch_2000, "test");
+  const Scene scene = Scene::from(params);
+  const ParticleStore all = generate_random_ring(scene, RandomRingSpec::from(params));
+  const double time = 12345.0;
+  const auto offsets = replica_offsets(scene, time, 1);
+  for (const int bucket : {16, 32}) {
+    GravitySettings d = settings(0.5, 1);
+    d.bucket_size = bucket;
+    GravitySettings f = d;
+    f.single_precision = true;
+    const Field fd = tree_field(scene, all, d, time), ff = tree_field(scene, all, f, time);
+    const double eps = 0x1.0p-24;
+    double worst = 0, rms = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      double magnitudes = 0;
+      for (const Vec3& o : offsets)
+        for (std::size_t j = 0; j < all.size(); ++j) {
+          const double dx = all.position[0][j] + o[0] - all.position[0][i],
+                       dy = all.position[1][j] + o[1] - all.position[1][i],
+                       dz = all.position[2][j] + o[2] - all.position[2][i];
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          if (r2 > 0) magnitudes += G * all.mass[j] / r2;
+        }
+      const double diff = std::hypot(ff.ax[i] - fd.ax[i], ff.ay[i] - fd.ay[i], ff.az[i] - fd.az[i]);
+      worst = std::max(worst, diff / (eps * magnitudes));
+      rms += std::pow(diff / std::hypot(fd.ax[i], fd.ay[i], fd.az[i]), 2);
+    }
+    rms = std::sqrt(rms / static_cast<double>(all.size()));
+    if (world().is_root())
+      std::printf(
+          "float vs double, bucket %d: worst |da| = %.3g eps sum|a_j| (bound 40); rms "
+          "relative difference %.3g\n",
+          bucket, worst, rms);
+    EXPECT_LE(worst, 40.0);
+    EXPECT_GT(worst, 0.0);  // the float kernels really ran
+    EXPECT_LT(rms, 1e-5);   // far below the tree's own error (~1e-4 at theta 0.5)
+  }
+}
+
+// The root cell's moments, built upwards by shifting the children's, against sums over every
+// particle about the root's centre of mass.
+TEST(Gravity, ShiftedMomentsEqualDirectSumsAboutTheRoot) {
+  Random rng(5);
+  std::vector<double> x, y, z, m;
+  for (int i = 0; i < 3000; ++i) {
+    x.push_back(rng.uniform(-50, 30));
+    y.push_back(rng.uniform(-200, 200));
+    z.push_back(rng.uniform(-3, 3));
+    m.push_back(rng.uniform(1, 5) * 1e3);
+  }
+  KdTree tree;
+  tree.build(x, y, z, m, 16);
+  const Multipole& root = tree.cells()[0].moments;
+  Multipole direct;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    direct.mass += m[i];
+    direct.centre[0] += m[i] * x[i];
+    direct.centre[1] += m[i] * y[i];
+    direct.centre[2] += m[i] * z[i];
+  }
+  for (double& c : direct.centre) c /= direct.mass;
+  double scale2 = 0, scale3 = 0, scale4 = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double d[3] = {x[i] - direct.centre[0], y[i] - direct.centre[1], z[i] - direct.centre[2]};
+    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    scale2 += m[i] * d2;
+    scale3 += m[i] * d2 * std::sqrt(d2);
+    scale4 += m[i] * d2 * d2;
+    const int pair[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+    for (int q = 0; q < 6; ++q) {
+      const int a = pair[q][0], b = pair[q][1];
+      direct.quadrupole[q] += m[i] * (3 * d[a] * d[b] - (a == b ? d2 : 0.0));
+      direct.hexadecapole_trace[q] += m[i] * d2 * d[a] * d[b];
+    }
+    for (int k = 0; k < 3; ++k) direct.octupole_trace[k] += m[i] * d2 * d[k];
+    direct.hexadecapole_trace2 += m[i] * d2 * d2;
+    for (std::size_t t = 0; t < octupole_terms.size(); ++t) {
+      const auto& e = octupole_terms[t];
+      direct.octupole[t] += m[i] * std::pow(d[0], e.a) * std::pow(d[1], e.b) * std::pow(d[2], e.c);
+    }
+    for (std::size_t t = 0; t < hexadecapole_terms.size(); ++t) {
+      const auto& e = hexadecapole_terms[t];
+      direct.hexadecapole[t] +=
+          m[i] * std::pow(d[0], e.a) * std::pow(d[1], e.b) * std::pow(d[2], e.c);
+    }
+  }
+  EXPECT_NEAR(root.mass, direct.mass, 1e-12 * direct.mass);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(root.centre[k], direct.centre[k], 1e-9);
+  for (int q = 0; q < 6; ++q) {
+    EXPECT_NEAR(root.quadrupole[q], direct.quadrupole[q], 1e-10 * scale2) << q;
+    EXPECT_NEAR(root.hexadecapole_trace[q], direct.hexadecapole_trace[q], 1e-10 * scale4) << q;
+  }
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(root.octupole_trace[k], direct.octupole_trace[k], 1e-10 * scale3) << k;
+  for (std::size_t t = 0; t < 10; ++t)
+    EXPECT_NEAR(root.octupole[t], direct.octupole[t], 1e-10 * scale3) << t;
+  for (std::size_t t = 0; t < 15; ++t)
+    EXPECT_NEAR(root.hexadecapole[t], direct.hexadecapole[t], 1e-10 * scale4) << t;
+  EXPECT_NEAR(root.hexadecapole_trace2, direct.hexadecapole_trace2, 1e-10 * scale4);
+}
+
+// States for the accuracy test: the random patch; a wake-like one (density bands pitched 20
+// degrees from the azimuth with contrast 10, the look of self-gravity wakes); a clumped one (a
+// quarter of the mass in a 4 m ball inside the random patch).
+ParticleStore wake_like(const Scene& scene, std::size_t n, double mass) {
+  ParticleStore p;
+  Random rng(8);
+  const double pitch = 20.0 * constants::pi / 180, wavelength = 30.0;
+  while (p.size() < n) {
+    const double x = rng.uniform(-scene.lx / 2, scene.lx / 2),
+                 y = rng.uniform(-scene.ly / 2, scene.ly / 2), z = rng.uniform(-2, 2);
+    const double phase =
+        2 * constants::pi * (x * std::cos(pitch) - y * std::sin(pitch)) / wavelength;
+    if (rng.uniform() * 1.9 < 1 + 0.9 * std::cos(phase))
+      p.append(testing::particle(p.size(), mass, 1, {x, y, z}, Vec3::Zero()));
+  }
+  return p;
+}
+
+TEST(Gravity, AccuracyTargetIsMetOnRandomWakeAndClumpedStates) {
+  const auto params = config::Params::parse(patch_2000, "test");
+  const Scene scene = Scene::from(params);
+  const ParticleStore random = generate_random_ring(scene, RandomRingSpec::from(params));
+  const double mass = random.mass[0];
+  ParticleStore clumped = random;
+  Random rng(11);
+  for (std::size_t k = 0; k < 500; ++k) {
+    double r[3];
+    do {
+      for (double& c : r) c = rng.uniform(-4, 4);
+    } while (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] > 16);
+    clumped.append(
+        testing::particle(clumped.size(), mass, 1, {5 + r[0], -20 + r[1], r[2]}, Vec3::Zero()));
+  }
+  struct State {
+    const char* name;
+    ParticleStore particles;
+  };
+  const double time = 12345.0;
+  for (const State& state :
+       {State{"random", random}, State{"wake-like", wake_like(scene, 2000, mass)},
+        State{"clumped", clumped}}) {
+    const auto direct = direct_field(scene, state.particles, 1, time);
+    // The cap alone (theta 1) misses 1e-4; the accuracy test with that cap must meet it.
+    const double cap_only =
+        rms_relative_error(tree_field(scene, state.particles, settings(1.0, 1), time), direct);
+    for (const double target : {1e-3, 1e-4}) {
+      GravitySettings s = settings(1.0, 1);
+      s.accuracy = target;
+      const double error = rms_relative_error(tree_field(scene, state.particles, s, time), direct);
+      if (world().is_root())
+        std::printf(
+            "%s (%zu particles): accuracy %.0e -> rms relative error %.3g (theta 1 "
+            "alone %.3g), ranks %d\n",
+            state.name, state.particles.size(), target, error, cap_only, world().size());
+      EXPECT_LE(error, target) << state.name;
+    }
+    EXPECT_GT(cap_only, 1e-4) << state.name << ": the test needs a cap that misses the target";
+  }
 }
 
 }  // namespace

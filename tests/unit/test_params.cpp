@@ -36,7 +36,7 @@ TEST(Params, DefaultsExistForEveryKeyWithADefault) {
   EXPECT_EQ(s.output.keep_checkpoints, 0);
   EXPECT_EQ(s.output.dir, "out");
   // A default-constructed Settings holds the same defaults.
-  EXPECT_EQ(config::Settings{}.gravity.bucket_size, 16);
+  EXPECT_EQ(config::Settings{}.gravity.bucket_size, 48);
   EXPECT_EQ(config::Settings{}.aggregates.limit_units, config::LimitUnits::v_esc);
 }
 

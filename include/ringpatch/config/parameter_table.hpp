@@ -107,9 +107,9 @@ inline constexpr bool inclusive = false, exclusive = true;
   REAL(gravity, softening, 0.0, "m", 0, inf, inclusive, "Plummer softening length.")               \
   INTEGER(gravity, multipole_order, 4, "", 2, 4,                                                   \
           "Highest multipole of tree cells: 2 quadrupole, 3 octupole, 4 hexadecapole.")            \
-  INTEGER(gravity, bucket_size, 16, "", 1, 4096,                                                   \
+  INTEGER(gravity, bucket_size, 48, "", 1, 4096,                                                   \
           "Most particles in a leaf of the tree (they share one interaction list).")               \
-  CHOICE(gravity, precision, GravityPrecision, double_precision,                                   \
+  CHOICE(gravity, precision, GravityPrecision, single_precision,                                   \
          "Arithmetic of the force kernels: double, or float (8 vector lanes, positions relative "  \
          "to each bucket's centre, sums in double; about 1e-6 relative error per interaction).")   \
   REAL(gravity, accuracy, 0.0, "", 0, inf, inclusive,                                              \

@@ -16,6 +16,9 @@
 
 namespace ringpatch::gravity {
 
+// The defaults here are the double-precision reference the tests compare with (theta 0.5,
+// bucket 16); the parameter table's defaults (gravity.precision = "float", bucket_size 48) are
+// the measured fast setting at equal-or-better force error (docs/tradeoffs.md).
 struct GravitySettings {
   double theta = 0.5;
   double softening = 0;
