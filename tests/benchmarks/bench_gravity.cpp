@@ -4,9 +4,9 @@
 // evaluation (slowest rank, mean of 3), interactions per particle, and the rms relative force
 // error against direct summation over the same replicas on 2000 sampled particles.
 // Run through scripts/bench/gravity.sh (np = 1 and 2); sweeps: theta, replicas, bucket, order,
-// precision; `compare` (not in `all`) prints the rows scripts/bench/gravity_vs_commit.sh reads.
-// `bench_gravity theta STATE.h5` measures the opening angles of the atlas (0.25 ... 1) on a saved
-// state instead (its patch, Omega and time; scripts/atlas/run_atlas.sh).
+// precision, accuracy; `compare` (not in `all`) prints the rows scripts/bench/gravity_vs_commit.sh
+// reads. `bench_gravity theta STATE.h5` measures the opening angles of the atlas (0.25 ... 1) on a
+// saved state instead (its patch, Omega and time; scripts/atlas/run_atlas.sh).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -196,26 +196,35 @@ int main(int argc, char** argv) {
   }
   if (sweep == "all" || sweep == "precision") {
     header(comm, "precision");
-    for (bool single : {false, true})
-      for (double theta : {0.5, 0.7}) {
-        GravitySettings g = base;
-        g.theta = theta;
-        g.single_precision = single;
-        row(comm, single ? "float" : "double", g, measure(comm, s, g, reference_for(1)));
-      }
+    struct Case {
+      bool single;
+      int bucket, order;
+      double theta;
+    };
+    for (const Case c : {Case{false, 16, 4, 0.5}, Case{true, 16, 4, 0.5}, Case{false, 16, 4, 0.7},
+                         Case{true, 16, 4, 0.7}, Case{false, 16, 2, 0.5}, Case{true, 16, 2, 0.5},
+                         Case{false, 48, 4, 0.5}, Case{true, 48, 4, 0.5}, Case{true, 48, 2, 0.5}}) {
+      GravitySettings g = base;
+      g.theta = c.theta;
+      g.single_precision = c.single;
+      g.bucket_size = c.bucket;
+      g.multipole_order = c.order;
+      row(comm, c.single ? "float" : "double", g, measure(comm, s, g, reference_for(1)));
+    }
   }
   if (sweep == "all" || sweep == "accuracy") {
+    // The accuracy test (cap theta 1) against theta alone, float kernels, bucket 48.
     header(comm, "accuracy");
-    for (double cap : {0.7, 1.0})
-      for (double accuracy : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
-        GravitySettings g = base;
-        g.theta = cap;
-        g.accuracy = accuracy;
-        g.single_precision = true;
-        char knob[48];
-        std::snprintf(knob, sizeof knob, "float acc %.0e", accuracy);
-        row(comm, knob, g, measure(comm, s, g, reference_for(1)));
-      }
+    for (double accuracy : {0.0, 3e-2, 1e-2, 3e-3, 1e-3}) {
+      GravitySettings g = base;
+      g.theta = accuracy > 0 ? 1.0 : 0.5;
+      g.accuracy = accuracy;
+      g.single_precision = true;
+      g.bucket_size = 48;
+      char knob[48];
+      std::snprintf(knob, sizeof knob, accuracy > 0 ? "accuracy %.0e" : "theta alone", accuracy);
+      row(comm, knob, g, measure(comm, s, g, reference_for(1)));
+    }
   }
   if (sweep == "compare") {
     // The settings scripts/bench/gravity_vs_commit.sh weighs against an older build's theta 0.5:

@@ -19,7 +19,7 @@
 // terms in float before they are added into double (<= 16 eps of a partial sum). So the float
 // field of a target differs from the double one by at most ~40 eps sum_j |a_j| (sum over its list
 // entries of the magnitudes of their terms, about sum_j G m_j / r_j^2), 2.4e-6 of that sum
-// (tests/physics/test_gravity_float.cpp checks this bound); errors of random sign add up as
+// (tests/physics/test_gravity.cpp checks this bound); errors of random sign add up as
 // sqrt(n), so the rms error is far below it.
 namespace ringpatch::gravity {
 
