@@ -3,9 +3,10 @@
 // = 354.5 m x 886.2 m, about 75,000 particles). For each setting it prints the wall time per force
 // evaluation (slowest rank, mean of 3), interactions per particle, and the rms relative force
 // error against direct summation over the same replicas on 2000 sampled particles.
-// Run through scripts/bench/gravity.sh (np = 1 and 2); sweeps: theta, replicas, bucket, order.
-// `bench_gravity theta STATE.h5` measures the opening angles of the atlas (0.25 ... 1) on a saved
-// state instead (its patch, Omega and time; scripts/atlas/run_atlas.sh).
+// Run through scripts/bench/gravity.sh (np = 1 and 2); sweeps: theta, replicas, bucket, order,
+// precision, accuracy; `compare` (not in `all`) prints the rows scripts/bench/gravity_vs_commit.sh
+// reads. `bench_gravity theta STATE.h5` measures the opening angles of the atlas (0.25 ... 1) on a
+// saved state instead (its patch, Omega and time; scripts/atlas/run_atlas.sh).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -191,6 +192,62 @@ int main(int argc, char** argv) {
       GravitySettings g = base;
       g.bucket_size = bucket;
       row(comm, "bucket", g, measure(comm, s, g, reference_for(1)));
+    }
+  }
+  if (sweep == "all" || sweep == "precision") {
+    header(comm, "precision");
+    struct Case {
+      bool single;
+      int bucket, order;
+      double theta;
+    };
+    for (const Case c : {Case{false, 16, 4, 0.5}, Case{true, 16, 4, 0.5}, Case{false, 16, 4, 0.7},
+                         Case{true, 16, 4, 0.7}, Case{false, 16, 2, 0.5}, Case{true, 16, 2, 0.5},
+                         Case{false, 48, 4, 0.5}, Case{true, 48, 4, 0.5}, Case{true, 48, 2, 0.5}}) {
+      GravitySettings g = base;
+      g.theta = c.theta;
+      g.single_precision = c.single;
+      g.bucket_size = c.bucket;
+      g.multipole_order = c.order;
+      row(comm, c.single ? "float" : "double", g, measure(comm, s, g, reference_for(1)));
+    }
+  }
+  if (sweep == "all" || sweep == "accuracy") {
+    // The accuracy test (cap theta 1) against theta alone, float kernels, bucket 48.
+    header(comm, "accuracy");
+    for (double accuracy : {0.0, 3e-2, 1e-2, 3e-3, 1e-3}) {
+      GravitySettings g = base;
+      g.theta = accuracy > 0 ? 1.0 : 0.5;
+      g.accuracy = accuracy;
+      g.single_precision = true;
+      g.bucket_size = 48;
+      char knob[48];
+      std::snprintf(knob, sizeof knob, accuracy > 0 ? "accuracy %.0e" : "theta alone", accuracy);
+      row(comm, knob, g, measure(comm, s, g, reference_for(1)));
+    }
+  }
+  if (sweep == "compare") {
+    // The settings scripts/bench/gravity_vs_commit.sh weighs against an older build's theta 0.5:
+    // the same setting, then the faster kernels and opening tests at comparable accuracy.
+    header(comm, "compare");
+    struct Candidate {
+      const char* name;
+      double theta;
+      bool single;
+      int bucket;
+      double accuracy;
+    };
+    for (const Candidate c :
+         {Candidate{"double", 0.5, false, 16, 0}, Candidate{"float", 0.5, true, 16, 0},
+          Candidate{"float b48", 0.5, true, 48, 0}, Candidate{"float b48", 0.53, true, 48, 0},
+          Candidate{"float b32", 0.53, true, 32, 0}, Candidate{"float b64", 0.53, true, 64, 0},
+          Candidate{"float b48 acc 1e-2", 1.0, true, 48, 1e-2}}) {
+      GravitySettings g = base;
+      g.theta = c.theta;
+      g.single_precision = c.single;
+      g.bucket_size = c.bucket;
+      g.accuracy = c.accuracy;
+      row(comm, c.name, g, measure(comm, s, g, reference_for(1)));
     }
   }
   if (sweep == "all" || sweep == "replicas") {

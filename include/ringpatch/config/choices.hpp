@@ -26,6 +26,7 @@ enum class Prediction { quadratic, quartic };
 enum class AggregateModel { ringpatch, perrine2011 };
 enum class PairDecisions { once_per_step, every_contact };
 enum class Remainder { connected_pieces, one_body };
+enum class GravityPrecision { double_precision, single_precision };
 
 template <>
 struct Choices<Frame> {
@@ -72,6 +73,12 @@ template <>
 struct Choices<Prediction> {
   static constexpr std::array<Word<Prediction>, 2> words{
       {{Prediction::quadratic, "quadratic"}, {Prediction::quartic, "quartic"}}};
+};
+template <>
+struct Choices<GravityPrecision> {
+  static constexpr std::array<Word<GravityPrecision>, 2> words{
+      {{GravityPrecision::double_precision, "double"},
+       {GravityPrecision::single_precision, "float"}}};
 };
 
 template <>

@@ -107,8 +107,15 @@ inline constexpr bool inclusive = false, exclusive = true;
   REAL(gravity, softening, 0.0, "m", 0, inf, inclusive, "Plummer softening length.")               \
   INTEGER(gravity, multipole_order, 4, "", 2, 4,                                                   \
           "Highest multipole of tree cells: 2 quadrupole, 3 octupole, 4 hexadecapole.")            \
-  INTEGER(gravity, bucket_size, 16, "", 1, 4096,                                                   \
-          "Most particles in a leaf of the tree (they share one interaction list).")
+  INTEGER(gravity, bucket_size, 48, "", 1, 4096,                                                   \
+          "Most particles in a leaf of the tree (they share one interaction list).")               \
+  CHOICE(gravity, precision, GravityPrecision, single_precision,                                   \
+         "Arithmetic of the force kernels: double, or float (8 vector lanes, positions relative "  \
+         "to each bucket's centre, sums in double; about 1e-6 relative error per interaction).")   \
+  REAL(gravity, accuracy, 0.0, "", 0, inf, inclusive,                                              \
+       "Relative force-error target of the opening test: a cell is used when its multipole "       \
+       "error bound is at most accuracy times the bucket's field (theta then caps b_max / d; "     \
+       "0: theta alone).")
 
 #define RINGPATCH_KEYS_collisions(REAL, OPTIONAL_REAL, INTEGER, BOOLEAN, TEXT, OPTIONAL_TEXT,   \
                                   CHOICE)                                                       \

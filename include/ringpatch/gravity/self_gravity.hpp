@@ -16,12 +16,17 @@
 
 namespace ringpatch::gravity {
 
+// The defaults here are the double-precision reference the tests compare with (theta 0.5,
+// bucket 16); the parameter table's defaults (gravity.precision = "float", bucket_size 48) are
+// the measured fast setting at equal-or-better force error (docs/tradeoffs.md).
 struct GravitySettings {
   double theta = 0.5;
   double softening = 0;
   int bucket_size = 16;
   int multipole_order = 4;
   int replicas = 1;
+  bool single_precision = false;  // gravity.precision = "float"
+  double accuracy = 0;            // gravity.accuracy (0: theta alone)
   static GravitySettings from(const config::Settings& settings);
 };
 
