@@ -3,7 +3,7 @@
 linetree collision search on the same particles: the fiducial A-ring patch (seed 3; 2 x 5 root
 boxes of 177.25 m, about 75,000 particles of 1 m) and smaller or larger patches of the same density
 (--boxes), single core each, one ring of sheared ghost boxes, dt = 5 s, constant normal restitution
-0.5. For every patch it times (a) collisions alone (REBOUND: gravity "none", linetree + hardsphere;
+0.5 or (--restitution borderies) the fiducial Borderies law. For every patch it times (a) collisions alone (REBOUND: gravity "none", linetree + hardsphere;
 ringpatch: gravity off), (b) tree gravity + collisions (REBOUND at each --rebound-theta, ringpatch
 at theta 0.5), and, on the REBOUND side only, the integrator alone and the linetree search with a
 resolve routine that does nothing; it counts the collisions each code resolved per step and prints
@@ -44,32 +44,44 @@ CORES = os.cpu_count() or 1
 BUSY = 0.5  # cores used by other processes during a timed section that earn it a warning
 
 HELPERS_C = r"""
+#include <math.h>
 #include <stddef.h>
 /* Argument layout of REBOUND's struct reb_collision (p1, p2, ghost-box reb_vec6d, root box). */
 struct pair { size_t p1, p2; double gb[6]; size_t ri; };
 static double eps_n = 0.5;
 static long long noop_calls = 0;
+static double v_star = 1e-5;
 void set_eps(double e) { eps_n = e; }
+void set_v_star(double v) { v_star = v; }
 double constant_eps(void* sim, double v) { (void)sim; (void)v; return eps_n; }
+/* Borderies et al. (1984) = Perrine (2011) eq. (3.1), as src/collide/restitution.cpp has it. */
+double borderies_eps(void* sim, double v) {
+  (void)sim;
+  if (!(v > v_star)) return 1.0;
+  const double x2 = (v_star / v) * (v_star / v);
+  return sqrt(-2.0 / 3.0 * x2 + sqrt(10.0 / 3.0 * x2 - 5.0 / 9.0 * x2 * x2));
+}
 int noop_resolve(void* sim, struct pair c) { (void)sim; (void)c; ++noop_calls; return 0; }
 long long noop_count(void) { return noop_calls; }
 """
 
 
 class Helpers:
-    """The constant restitution and the no-op resolve, as C function pointers when a C compiler is
-    there, otherwise as Python callbacks (slower per collision; the report says which)."""
+    """The restitution law (constant or Borderies) and the no-op resolve, as C function pointers
+    when a C compiler is there, otherwise as Python callbacks (slower per collision; the report
+    says which)."""
 
-    def __init__(self, work, eps):
-        self.eps = eps
+    def __init__(self, work, eps, law="constant", v_star=1e-5):
+        self.eps, self.law, self.v_star = eps, law, v_star
         self.lib = None
         cc = shutil.which("cc") or shutil.which("gcc")
         if cc:
             src, so = work / "helpers.c", work / "helpers.so"
             src.write_text(HELPERS_C)
-            if subprocess.run([cc, "-O2", "-shared", "-fPIC", str(src), "-o", str(so)]).returncode == 0:
+            if subprocess.run([cc, "-O2", "-shared", "-fPIC", str(src), "-o", str(so), "-lm"]).returncode == 0:
                 self.lib = ctypes.CDLL(str(so))
                 self.lib.set_eps(ctypes.c_double(eps))
+                self.lib.set_v_star(ctypes.c_double(v_star))
                 self.lib.noop_count.restype = ctypes.c_longlong
         self.py_calls = 0
         self.kind = "C function pointers" if self.lib else "Python callbacks (no C compiler)"
@@ -79,8 +91,17 @@ class Helpers:
 
     def set_restitution(self, sim):
         # The setter wraps its argument in CFUNCTYPE: an int is taken as a function address.
-        sim.coefficient_of_restitution = (self.address("constant_eps") if self.lib
-                                          else (lambda s, v: self.eps))
+        if self.lib:
+            sim.coefficient_of_restitution = self.address(f"{self.law}_eps")
+        elif self.law == "borderies":
+            def borderies(s, v):
+                if not v > self.v_star:
+                    return 1.0
+                x2 = (self.v_star / v) ** 2
+                return (-2 / 3 * x2 + (10 / 3 * x2 - 5 / 9 * x2 * x2) ** 0.5) ** 0.5
+            sim.coefficient_of_restitution = borderies
+        else:
+            sim.coefficient_of_restitution = lambda s, v: self.eps
 
     def set_noop(self, sim):
         if self.lib:
@@ -195,14 +216,14 @@ def children_cpu():
     return use.ru_utime + use.ru_stime
 
 
-def ringpatch_collisions(exe, params, work, tag, parts, steps, gravity, timeout):
-    """ringpatch with constant-restitution collisions; None and the error when it cannot run."""
+def ringpatch_collisions(exe, params, work, tag, parts, steps, gravity, timeout, restitution):
+    """ringpatch with the given restitution sets; None and the error when it cannot run."""
     t_end = parts["t"] + (steps + 1) * DT
     start, cpu, busy = time.perf_counter(), children_cpu(), machine_busy()
     try:
         run = run_ringpatch(exe, params, work / tag, [
             f"gravity.enabled={'true' if gravity else 'false'}", "collisions.enabled=true",
-            "collisions.restitution=constant", "collisions.eps_n=0.5", f"run.t_end={t_end!r}"],
+            *restitution, f"run.t_end={t_end!r}"],
             timeout)
     except subprocess.TimeoutExpired:
         return None, f"no result within {timeout:.0f} s (--ringpatch-timeout)"
@@ -262,12 +283,19 @@ def main():
     ap.add_argument("--ringpatch-timeout", type=float,
                     help="seconds before a ringpatch run counts as failed (default 60 + 50 us per "
                     "particle-step)")
+    ap.add_argument("--restitution", choices=("constant", "borderies"), default="constant",
+                    help="normal restitution of both codes: constant 0.5, or Borderies et al. (1984) "
+                    "with v* = 1e-5 m/s (Perrine (2011) eq. (3.1), the fiducial law)")
     ap.add_argument("--initial", help="start both codes from this snapshot instead (e.g. an evolved "
                     "state with more collisions); its patch must be whole root boxes")
     args = ap.parse_args()
     thetas = [float(t) for t in args.rebound_theta.split(",")]
     work = Path(tempfile.mkdtemp(prefix="ringpatch-rebound-coll-"))
-    helpers = Helpers(work, 0.5)
+    helpers = Helpers(work, 0.5, args.restitution)
+    restitution = (["collisions.restitution=borderies", "collisions.v_star=1e-5"]
+                   if args.restitution == "borderies"
+                   else ["collisions.restitution=constant", "collisions.eps_n=0.5"])
+    law = "Borderies (v* = 1e-5 m/s)" if args.restitution == "borderies" else "constant eps_n 0.5"
     if args.initial:
         args.initial = str(Path(args.initial).resolve())
         head = read_particles(args.initial)
@@ -278,7 +306,7 @@ def main():
     else:
         boxes = [tuple(int(v) for v in b.split("x")) for b in args.boxes.split(",")]
     print(f"A-ring patches of {ROOT_BOX} m root boxes, 1 ring of sheared ghost boxes, dt {DT} s, "
-          f"constant eps_n 0.5, single core each; REBOUND {rebound.__version__} (sei, linetree + "
+          f"{law}, single core each; REBOUND {rebound.__version__} (sei, linetree + "
           f"hardsphere, restitution via {helpers.kind}); {args.steps} timed steps "
           f"({args.grav_steps} for REBOUND with gravity) after one untimed step", flush=True)
 
@@ -306,7 +334,7 @@ def main():
         timeout = args.ringpatch_timeout or 60 + 5e-5 * n * (args.steps + 1)
         for key, gravity in (("rp_coll", False), ("rp_grav", True)):
             out, err = ringpatch_collisions(args.exe, params, work / f"patch_{nx}x{ny}", key, parts,
-                                            args.steps, gravity, timeout)
+                                            args.steps, gravity, timeout, restitution)
             res[key] = out
             if err:
                 what = f"{nx}x{ny} {'gravity + ' if gravity else ''}collisions"
