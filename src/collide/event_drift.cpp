@@ -327,8 +327,10 @@ void EventDrift::resolve(const Pending& e) {
   event_movers_.push_back({e.a, e.b});
   search(e.a, t);
   search(e.b, t);
-  for (std::uint32_t m : {e.a, e.b})
-    for (const Partner& partner : partners_[m]) predict(m, partner);
+  // The pair's own entries (every image) are predicted once, from a's side.
+  for (const Partner& partner : partners_[e.a]) predict(e.a, partner);
+  for (const Partner& partner : partners_[e.b])
+    if (partner.mover != e.a) predict(e.b, partner);
 }
 
 void EventDrift::adjust_overlaps() {
@@ -431,18 +433,15 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   partnered_.assign(bodies_ ? bodies_->bodies.size() : 0, {});
   loose_.assign(bodies_ ? bodies_->bodies.size() : 0, {});
   in_loose_.assign(n, 0);
-  member_arm_.assign(n, Vec3::Zero());
-  member_patch_spin_.assign(n, Vec3::Zero());
+  member_curvature_.assign(n, Vec3::Zero());
   if (bodies_)
     for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b) {
       const DriftBody& d = bodies_->bodies[b];
       if (!d.alive) continue;
       start_listing(b, 0.0);
       const Vec3 w = d.body.patch_spin(bodies_->frame_rate);
-      for (std::size_t k = 0; k < d.movers.size(); ++k) {
-        member_arm_[d.movers[k]] = d.body.arm(k);
-        member_patch_spin_[d.movers[k]] = w;
-      }
+      for (std::size_t k = 0; k < d.movers.size(); ++k)
+        member_curvature_[d.movers[k]] = w.cross(w.cross(Vec3(d.body.arm(k))));
     }
   grid_.build(region, typical_extent(boxes), boxes);
   // Each pair of boxes from the lower id's side; ids and each appearance's place in its body (the
@@ -502,11 +501,9 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
 
 EventDrift::Motion EventDrift::motion_at(const Mover& m, double t) const {
   if (!m.is_member()) return {m.at(t), m.velocity, Vec3::Zero()};
-  // The centripetal acceleration of the rigid rotation: Richardson et al. (2009)'s q, from the
-  // arm and patch spin the mover was placed with (place: the body's at the mover's time).
-  const auto k = static_cast<std::size_t>(&m - movers_->data());
-  const Vec3& w = member_patch_spin_[k];
-  const Vec3 q = w.cross(w.cross(member_arm_[k]));
+  // The centripetal acceleration of the rigid rotation: Richardson et al. (2009)'s q, computed
+  // when the mover was placed (place: the body's arm and patch spin at the mover's time).
+  const Vec3& q = member_curvature_[static_cast<std::size_t>(&m - movers_->data())];
   const double tau = t - m.since;
   return {m.position + m.velocity * tau + 0.5 * tau * tau * q, m.velocity + tau * q, q};
 }
@@ -535,8 +532,7 @@ void EventDrift::place(Mover& m, const DriftBody& d) const {
   m.velocity = d.body.velocity + patch_spin.cross(arm) - settings_->images.velocity_shift(m.box_x);
   m.spin = space_spin;
   m.since = d.since;
-  member_arm_[k] = arm;
-  member_patch_spin_[k] = patch_spin;
+  member_curvature_[k] = patch_spin.cross(patch_spin.cross(arm));
 }
 
 void EventDrift::move_to(std::uint32_t mover, double t) {
@@ -829,8 +825,11 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   // can reach (a big body barely changes when it is hit); only pairs across a split are new.
   std::sort(fresh.begin(), fresh.end());
   search_touched(touched, changed_bodies, fresh, t);
+  // A pair of two touched movers is predicted once, from the side of the lower mover index
+  // (predict computes it from the lower id's side either way): ~10% fewer predictions.
   for (std::uint32_t k : touched)
-    for (const Partner& partner : partners_[k]) predict(k, partner);
+    for (const Partner& partner : partners_[k])
+      if (partner.mover > k || touch_stamp_[partner.mover] != touch_epoch_) predict(k, partner);
 }
 
 std::uint32_t EventDrift::merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t) {

@@ -280,9 +280,9 @@ class EventDrift {
   void joined(std::uint32_t mover, std::uint32_t body);  // a mover that joined `body` in a merge
   std::uint64_t next_epoch_ = 1;
   mutable std::vector<std::uint64_t> synced_;  // per mover: the body state it shows
-  // Per member's mover: its arm (patch axes) and its body's patch spin when it was placed, for
-  // the curved prediction (motion_at) without the body's matrices.
-  mutable std::vector<Vec3> member_arm_, member_patch_spin_;
+  // Per member's mover: the centripetal acceleration w x (w x arm) of its body's rotation when it
+  // was placed, for the curved prediction (motion_at) without the body's matrices.
+  mutable std::vector<Vec3> member_curvature_;
   std::vector<std::uint64_t> body_state_;  // per body slot
   std::uint64_t next_state_ = 0;
   std::vector<std::uint32_t> body_stamp_;  // resolve_with_bodies' once-per-event mark of bodies
