@@ -220,6 +220,40 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
   return groups;
 }
 
+namespace {
+// Whether every one of `ends` (indices into `near`) is reached from the first through touching
+// members of `near` (touching: closer_than with reach_factor; no touching pair is `slab` or more
+// apart). Breadth-first, each member compared only with those within the slab along x (sorted):
+// the same graph as comparing every pair, at a fraction of the O(near^2) cost.
+bool all_reached(const std::vector<Member>& members, const std::vector<std::size_t>& near,
+                 const std::vector<std::size_t>& ends, double slab, double reach_factor) {
+  std::vector<std::pair<double, std::size_t>> order(near.size());  // (x, index in near)
+  for (std::size_t u = 0; u < near.size(); ++u) order[u] = {members[near[u]].offset[0], u};
+  std::sort(order.begin(), order.end());
+  std::vector<std::size_t> place(near.size());
+  for (std::size_t i = 0; i < order.size(); ++i) place[order[i].second] = i;
+  slab *= 1 + 1e-9;  // never narrower than a touching pair's |dx| after round-off
+  std::vector<bool> reached(near.size(), false);
+  std::vector<std::size_t> queue{ends[0]};
+  reached[ends[0]] = true;
+  auto visit = [&](const Member& from, std::size_t i) {
+    const std::size_t u = order[i].second;
+    if (!reached[u] && closer_than(from, members[near[u]], reach_factor)) {
+      reached[u] = true;
+      queue.push_back(u);
+    }
+  };
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t i = place[queue[head]];
+    const Member& from = members[near[queue[head]]];
+    const double x = order[i].first;
+    for (std::size_t w = i + 1; w < order.size() && order[w].first - x < slab; ++w) visit(from, w);
+    for (std::size_t w = i; w-- > 0 && x - order[w].first < slab;) visit(from, w);
+  }
+  return std::all_of(ends.begin(), ends.end(), [&](std::size_t u) { return reached[u]; });
+}
+}  // namespace
+
 bool stays_connected_without(const RigidBody& body, const std::vector<std::size_t>& leaving,
                              double tolerance) {
   const std::vector<Member>& members = body.members;
@@ -235,30 +269,21 @@ bool stays_connected_without(const RigidBody& body, const std::vector<std::size_
     if (leaves[j]) continue;
     bool is_near = false, is_end = false;
     for (std::size_t k : leaving) {
+      // One squared distance for both tests (closer_than's, to the same bits).
+      const double d2 = (members[j].offset - members[k].offset).squaredNorm();
       const double reach = members[k].radius + around;
-      is_near = is_near || (members[j].offset - members[k].offset).squaredNorm() < reach * reach;
-      is_end = is_end || closer_than(members[j], members[k], 1 + tolerance);
+      const double touch = (members[j].radius + members[k].radius) * (1 + tolerance);
+      is_near = is_near || d2 < reach * reach;
+      is_end = is_end || d2 < touch * touch;
     }
     if (is_near) near.push_back(j);
     if (is_end) ends.push_back(near.size() - 1);  // an end is near: its index in `near`
   }
   if (ends.size() < 2) return true;  // a leaf (or an isolated member) disconnects nothing
-  // The look is quadratic in the neighbourhood: with a member much larger than the leaving one
-  // (a moonlet in the body) it may hold the whole body, and the split's O(n log n) is cheaper.
+  // With a member much larger than the leaving one (a moonlet in the body) the neighbourhood may
+  // hold the whole body, and the split's O(n log n) is cheaper.
   if (near.size() > max_neighbourhood) return false;
-  // Breadth-first from one end through the neighbourhood; O(near^2) without an adjacency list.
-  std::vector<bool> reached(near.size(), false);
-  std::vector<std::size_t> queue{ends[0]};
-  reached[ends[0]] = true;
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const Member& from = members[near[queue[head]]];
-    for (std::size_t u = 0; u < near.size(); ++u)
-      if (!reached[u] && closer_than(from, members[near[u]], 1 + tolerance)) {
-        reached[u] = true;
-        queue.push_back(u);
-      }
-  }
-  return std::all_of(ends.begin(), ends.end(), [&](std::size_t u) { return reached[u]; });
+  return all_reached(members, near, ends, 2 * largest * (1 + tolerance), 1 + tolerance);
 }
 
 collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance) {
@@ -337,10 +362,18 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
   Breakup out;
   std::vector<bool> leaves(body.members.size(), false);
   for (std::size_t k : leaving) leaves[k] = true;
+  // RigidBody::member_state with the body's spins computed once, not per member.
+  const Vec3 space_spin = body.space_spin(), patch_spin = body.patch_spin(frame_rate);
+  auto state_of = [&](std::size_t k) -> MemberState {
+    const Vec3 d = body.arm(k);
+    const Member& m = body.members[k];
+    return {m.id,      m.mass, m.radius, body.centre + d, body.velocity + patch_spin.cross(d),
+            space_spin};
+  };
   std::vector<std::size_t> rest_from;  // the remaining members' indices in the body
   for (std::size_t k = 0; k < body.members.size(); ++k) {
     if (leaves[k]) {
-      out.freed.push_back(body.member_state(k, frame_rate));
+      out.freed.push_back(state_of(k));
       out.freed_from.push_back(k);
     } else {
       rest_from.push_back(k);
@@ -349,7 +382,7 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
   auto rest_states = [&] {
     std::vector<MemberState> states;
     states.reserve(rest_from.size());
-    for (std::size_t k : rest_from) states.push_back(body.member_state(k, frame_rate));
+    for (std::size_t k : rest_from) states.push_back(state_of(k));
     return states;
   };
   if (rest_from.size() < 2) {
@@ -366,16 +399,15 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
   // Most liberations leave the rest in one piece, and a look at the members around the leaving
   // ones shows it; otherwise the rest is split into its touching groups (bodies are connected:
   // built by merges at contact and split into connected parts).
-  std::vector<std::vector<std::size_t>> groups;
-  if (stays_connected_without(body, leaving)) {
-    groups.emplace_back(rest.size());
-    std::iota(groups[0].begin(), groups[0].end(), 0);
-  } else {
-    RigidBody shape;  // the remaining members' offsets are all the split needs
-    for (std::size_t k = 0; k < body.members.size(); ++k)
-      if (!leaves[k]) shape.members.push_back(body.members[k]);
-    groups = connected_components(shape);
+  if (stays_connected_without(body, leaving)) {  // one part: the states as they are, no copy
+    out.parts.push_back(assemble(rest, frame_rate, body.id));
+    out.parts_from.push_back(std::move(rest_from));
+    return out;
   }
+  RigidBody shape;  // the remaining members' offsets are all the split needs
+  for (std::size_t k = 0; k < body.members.size(); ++k)
+    if (!leaves[k]) shape.members.push_back(body.members[k]);
+  const std::vector<std::vector<std::size_t>> groups = connected_components(shape);
   std::size_t largest = 0;
   for (std::size_t g = 1; g < groups.size(); ++g)
     if (groups[g].size() > groups[largest].size()) largest = g;
