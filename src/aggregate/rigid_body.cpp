@@ -198,6 +198,40 @@ void for_each_close_pair(const RigidBody& body, double reach_factor,
   }
 }
 
+namespace {
+// Calls f(j, k) for every pair for which closer_than(reach_factor) holds, in no fixed order (for
+// callers whose result does not depend on it). Sweep and prune over the members' intervals
+// [x - R f, x + R f] along the longest extent: a large member widens only its own window, not
+// everyone's (for_each_close_pair's slab is twice the largest radius for all members).
+template <class F>
+void for_each_touching_pair(const std::vector<Member>& members, double reach_factor, F&& f) {
+  const std::size_t n = members.size();
+  if (n < 2) return;
+  Vec3 low = members[0].offset, high = low;
+  for (const Member& m : members) {
+    low = low.cwiseMin(m.offset);
+    high = high.cwiseMax(m.offset);
+  }
+  int axis = 0;
+  (high - low).maxCoeff(&axis);
+  const double grow = reach_factor * (1 + 1e-9);  // round-off never drops a touching pair
+  struct Span {
+    double lo, hi;
+    std::size_t k;
+  };
+  std::vector<Span> spans(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = members[k].offset[axis], r = members[k].radius * grow;
+    spans[k] = {x - r, x + r, k};
+  }
+  std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.lo < b.lo; });
+  for (std::size_t u = 0; u < n; ++u)
+    for (std::size_t w = u + 1; w < n && spans[w].lo <= spans[u].hi; ++w)
+      if (closer_than(members[spans[u].k], members[spans[w].k], reach_factor))
+        f(spans[u].k, spans[w].k);
+}
+}  // namespace
+
 std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
                                                            double tolerance) {
   const std::size_t n = body.members.size();
@@ -208,8 +242,10 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
     while (parent[k] != k) k = parent[k] = parent[parent[k]];
     return k;
   };
-  for_each_close_pair(body, 1 + tolerance,
-                      [&](std::size_t j, std::size_t k) { parent[root(k)] = root(j); });
+  // The groups (each in member order, in order of their first member) depend only on which
+  // pairs touch, not on the order they are joined in.
+  for_each_touching_pair(body.members, 1 + tolerance,
+                         [&](std::size_t j, std::size_t k) { parent[root(k)] = root(j); });
   std::vector<std::vector<std::size_t>> groups;
   std::unordered_map<std::size_t, std::size_t> group_of_root;
   for (std::size_t k = 0; k < n; ++k) {
