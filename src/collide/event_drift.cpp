@@ -171,13 +171,15 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
     ix = -ix;
     iy = -iy;
   }
+  // Members of one body in its own image never meet (pairs of two bodies that merged): decided
+  // before current() places either mover (bodies and boxes are always up to date).
+  if (same_image_of_body(movers[a], movers[b], ix, iy)) return;
   const Mover &p = current(a), &q = current(b);
   const ImageGeometry& g = settings_->images;
   const double t0 = std::max(p.since, q.since);
   const Vec3 shift = g.velocity_shift(ix);
   const bool curved = p.is_member() || q.is_member();
   if (curved && p.body == q.body) {
-    if (same_image_of_body(p, q, ix, iy)) return;
     // The same rigid body through a periodic image: it has grown across the patch.
     const Vec3 r = (q.position - p.position) + g.offset(ix, iy) + shift * t0;
     if (r.norm() < p.radius + q.radius) {
