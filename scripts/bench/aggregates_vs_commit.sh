@@ -6,7 +6,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 base_dir=${1:?usage: scripts/bench/aggregates_vs_commit.sh BASE_BIN_DIR [STATE.h5] [STEPS]}
-state=${2:-/work/states/late_2.85_orbits.h5}
+state=${2:-$(bash "$root/scripts/bench/late_state.sh")}
 steps=${3:-20}
 rounds=${ROUNDS:-3}
 new_exe=${NEW_EXE:-$root/build/release/bin/ringpatch}

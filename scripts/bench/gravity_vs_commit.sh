@@ -2,7 +2,7 @@
 # scripts/bench/gravity_vs_commit.sh BASE_BIN_DIR [STATE] [ROUNDS] — one self-gravity force
 # evaluation of an older build (BASE_BIN_DIR/bench_gravity) against this one, side by side on one
 # core (1 rank, OMP_NUM_THREADS=1), alternating, ROUNDS times (default 3), on a saved state
-# (default /work/states/late_2.85_orbits.h5, else pass one) and on bench_gravity's random A-ring start.
+# (default: the late-run state of scripts/bench/late_state.sh) and on bench_gravity's random A-ring start.
 # The old build's row is its theta 0.5 hexadecapole (`bench_gravity order`); this build's are
 # those of `bench_gravity compare`. Prints per binary ms per evaluation, interactions per
 # particle, rms error; the speed ratio of the fastest new row whose rms error is no worse than the
@@ -11,7 +11,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 base=${1:?usage: gravity_vs_commit.sh BASE_BIN_DIR [STATE] [ROUNDS]}
-state=${2:-/work/states/late_2.85_orbits.h5}
+state=${2:-$(bash "$root/scripts/bench/late_state.sh")}
 rounds=${3:-3}
 new=$root/build/release/bin
 for b in "$base/bench_gravity" "$new/bench_gravity" "$new/bench_gravity_kernels"; do
