@@ -127,84 +127,56 @@ void to_multipole(const Raw& r, Multipole& m) {
       m.hexadecapole_trace[0] + m.hexadecapole_trace[3] + m.hexadecapole_trace[5];
 }
 
-}  // namespace
+// The points with their input index, packed: the median splits then move 32-byte records rather
+// than chase indices into three arrays (the same comparisons, so the same order).
+struct Point {
+  double r[3];
+  std::int32_t index;
+};
 
-void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
-                   const std::vector<double>& z, const std::vector<double>& mass, int bucket_size) {
-  const auto n = static_cast<std::int32_t>(x.size());
-  const std::int32_t bucket = std::max(1, bucket_size);
-  // The points with their input index, packed: the median splits then move 32-byte records
-  // rather than chase indices into three arrays (the same comparisons, so the same order).
-  struct Point {
-    double r[3];
-    std::int32_t index;
-  };
-  std::vector<Point> points(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i)
-    points[i] = {{x[i], y[i], z[i]}, static_cast<std::int32_t>(i)};
-  cells_.clear();
-  cells_.reserve(static_cast<std::size_t>(4 * n / bucket + 2));
-  Cell root;
-  root.begin = 0;
-  root.end = n;
-  cells_.push_back(root);
-  // Breadth first: every child has a larger index than its parent.
-  for (std::size_t c = 0; c < cells_.size(); ++c) {
-    Cell cell = cells_[c];
-    for (int k = 0; k < 3; ++k) {
-      cell.lo[k] = n ? std::numeric_limits<double>::max() : 0.0;
-      cell.hi[k] = n ? std::numeric_limits<double>::lowest() : 0.0;
-    }
-    for (std::int32_t i = cell.begin; i < cell.end; ++i) {
-      const Point& q = points[static_cast<std::size_t>(i)];
-      for (int k = 0; k < 3; ++k) {
-        cell.lo[k] = std::min(cell.lo[k], q.r[k]);
-        cell.hi[k] = std::max(cell.hi[k], q.r[k]);
-      }
-    }
-    if (cell.end - cell.begin > bucket) {
-      int axis = 0;
-      for (int k = 1; k < 3; ++k)
-        if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
-      const std::int32_t middle = cell.begin + (cell.end - cell.begin) / 2;
-      std::nth_element(points.begin() + cell.begin, points.begin() + middle,
-                       points.begin() + cell.end,
-                       [axis](const Point& a, const Point& b) { return a.r[axis] < b.r[axis]; });
-      cell.first_child = static_cast<std::int32_t>(cells_.size());
-      Cell below, above;
-      below.begin = cell.begin;
-      below.end = middle;
-      above.begin = middle;
-      above.end = cell.end;
-      cells_.push_back(below);
-      cells_.push_back(above);
-    }
-    cells_[c] = cell;
+void reset_box(Cell& cell) {
+  const bool empty = cell.end == cell.begin;
+  for (int k = 0; k < 3; ++k) {
+    cell.lo[k] = empty ? 0.0 : std::numeric_limits<double>::max();
+    cell.hi[k] = empty ? 0.0 : std::numeric_limits<double>::lowest();
   }
-  // Particles in tree order, so that every cell's particles are contiguous.
-  order_.resize(static_cast<std::size_t>(n));
-  particles_ = SourceParticles{};
-  for (auto* column : {&particles_.x, &particles_.y, &particles_.z, &particles_.mass})
-    column->resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const auto from = static_cast<std::size_t>(points[i].index);
-    order_[i] = points[i].index;
-    particles_.x[i] = x[from];
-    particles_.y[i] = y[from];
-    particles_.z[i] = z[from];
-    particles_.mass[i] = mass[from];
-  }
-  // Leaves sum their particles; every other cell shifts its children's raw moments to its own
-  // centre of mass (children have larger indices): O(N) in all.
-  std::vector<Raw> raw(cells_.size());
-  for (std::size_t i = cells_.size(); i-- > 0;) finish_cell(cells_[i], raw, i);
 }
 
-void KdTree::finish_cell(Cell& c, std::vector<std::array<double, 35>>& raw, std::size_t i) const {
+void widen_box(const std::vector<Point>& points, std::int32_t begin, std::int32_t end, double lo[3],
+               double hi[3]) {
+  for (std::int32_t i = begin; i < end; ++i) {
+    const Point& q = points[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], q.r[k]);
+      hi[k] = std::max(hi[k], q.r[k]);
+    }
+  }
+}
+
+void box_of_serial(const std::vector<Point>& points, Cell& cell) {
+  reset_box(cell);
+  widen_box(points, cell.begin, cell.end, cell.lo, cell.hi);
+}
+
+// Splits a cell of more than `bucket` points at the median of its longest side (points
+// [begin, middle) below, [middle, end) above).
+void split(std::vector<Point>& points, const Cell& cell, std::int32_t bucket) {
+  if (cell.end - cell.begin <= bucket) return;
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
+  const std::int32_t middle = cell.begin + (cell.end - cell.begin) / 2;
+  std::nth_element(points.begin() + cell.begin, points.begin() + middle, points.begin() + cell.end,
+                   [axis](const Point& a, const Point& b) { return a.r[axis] < b.r[axis]; });
+}
+
+// Moments and b_max of cell i from its particles (a leaf) or its children's raw moments.
+void finish_cell(std::vector<Cell>& cells, const SourceParticles& p, std::vector<Raw>& raw,
+                 std::size_t i) {
+  Cell& c = cells[i];
   Multipole m;
   Raw& r = raw[i];
   r.fill(0.0);
-  const auto& p = particles_;
   if (c.leaf()) {
     for (std::int32_t j = c.begin; j < c.end; ++j) {
       const auto k = static_cast<std::size_t>(j);
@@ -215,7 +187,7 @@ void KdTree::finish_cell(Cell& c, std::vector<std::array<double, 35>>& raw, std:
     }
   } else {
     for (int child = 0; child < 2; ++child) {
-      const Multipole& cm = cells_[static_cast<std::size_t>(c.first_child + child)].moments;
+      const Multipole& cm = cells[static_cast<std::size_t>(c.first_child + child)].moments;
       m.mass += cm.mass;
       for (int k = 0; k < 3; ++k) m.centre[k] += cm.mass * cm.centre[k];
     }
@@ -235,7 +207,7 @@ void KdTree::finish_cell(Cell& c, std::vector<std::array<double, 35>>& raw, std:
   } else {
     for (int child = 0; child < 2; ++child) {
       const auto ci = static_cast<std::size_t>(c.first_child + child);
-      const Multipole& cm = cells_[ci].moments;
+      const Multipole& cm = cells[ci].moments;
       if (cm.mass == 0) continue;
       add_shifted(r, raw[ci],
                   Powers(cm.centre[0] - m.centre[0], cm.centre[1] - m.centre[1],
@@ -252,6 +224,117 @@ void KdTree::finish_cell(Cell& c, std::vector<std::array<double, 35>>& raw, std:
     b2 += d * d;
   }
   c.b_max = std::sqrt(b2);
+}
+
+// One build: the cells are laid out first (a median split's halves depend on counts alone), then
+// each subtree is split and finished by one task, so the work needs no barrier per level and every
+// cell does the same arithmetic, in the same order, whatever the thread count.
+struct Builder {
+  std::vector<Point>& points;
+  std::vector<Cell>& cells;
+  SourceParticles& particles;
+  std::vector<std::int32_t>& order;
+  std::vector<Raw>& raw;
+  const std::vector<double>& x;
+  const std::vector<double>& y;
+  const std::vector<double>& z;
+  const std::vector<double>& mass;
+  std::int32_t bucket;
+
+  // Subtrees of at least this many points become tasks; smaller ones run where they are.
+  static constexpr std::int32_t task_points = 4096;
+
+  void descend(std::size_t c) {
+    Cell& cell = cells[c];
+    if (c != 0) box_of_serial(points, cell);  // the root's box: build, with every thread
+    if (cell.leaf()) {
+      for (std::int32_t i = cell.begin; i < cell.end; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        const auto from = static_cast<std::size_t>(points[u].index);
+        order[u] = points[u].index;
+        particles.x[u] = x[from];
+        particles.y[u] = y[from];
+        particles.z[u] = z[from];
+        particles.mass[u] = mass[from];
+      }
+    } else {
+      split(points, cell, bucket);
+      const auto below = static_cast<std::size_t>(cell.first_child);
+      if (cell.end - cell.begin >= task_points) {
+#pragma omp task default(shared) firstprivate(below)
+        descend(below);
+#pragma omp task default(shared) firstprivate(below)
+        descend(below + 1);
+#pragma omp taskwait
+      } else {
+        descend(below);
+        descend(below + 1);
+      }
+    }
+    finish_cell(cells, particles, raw, c);
+  }
+};
+
+}  // namespace
+
+void KdTree::build(const std::vector<double>& x, const std::vector<double>& y,
+                   const std::vector<double>& z, const std::vector<double>& mass, int bucket_size) {
+  const auto n = static_cast<std::int32_t>(x.size());
+  const std::int32_t bucket = std::max(1, bucket_size);
+  // Breadth first: every child has a larger index than its parent (the layout of a serial
+  // breadth-first build, known from the counts before any point moves).
+  cells_.clear();
+  cells_.reserve(static_cast<std::size_t>(4 * n / bucket + 2));
+  Cell root;
+  root.begin = 0;
+  root.end = n;
+  cells_.push_back(root);
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    if (cells_[c].end - cells_[c].begin <= bucket) continue;
+    const std::int32_t middle = cells_[c].begin + (cells_[c].end - cells_[c].begin) / 2;
+    Cell below, above;
+    below.begin = cells_[c].begin;
+    below.end = middle;
+    above.begin = middle;
+    above.end = cells_[c].end;
+    cells_[c].first_child = static_cast<std::int32_t>(cells_.size());
+    cells_.push_back(below);
+    cells_.push_back(above);
+  }
+  std::vector<Point> points(x.size());
+  order_.resize(static_cast<std::size_t>(n));
+  particles_ = SourceParticles{};
+  for (auto* column : {&particles_.x, &particles_.y, &particles_.z, &particles_.mass})
+    column->resize(x.size());
+  std::vector<Raw> raw(cells_.size());
+  Builder builder{points, cells_, particles_, order_, raw, x, y, z, mass, bucket};
+  const auto count = static_cast<std::ptrdiff_t>(x.size());
+  Cell& top = cells_[0];
+  reset_box(top);
+#pragma omp parallel
+  {
+    double lo[3], hi[3];
+    std::copy(top.lo, top.lo + 3, lo);
+    std::copy(top.hi, top.hi + 3, hi);
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < count; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      points[u] = {{x[u], y[u], z[u]}, static_cast<std::int32_t>(i)};
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], points[u].r[k]);
+        hi[k] = std::max(hi[k], points[u].r[k]);
+      }
+    }
+    // min and max are exact: the order the partial boxes meet in does not matter.
+#pragma omp critical
+    for (int k = 0; k < 3; ++k) {
+      top.lo[k] = std::min(top.lo[k], lo[k]);
+      top.hi[k] = std::max(top.hi[k], hi[k]);
+    }
+#pragma omp barrier
+#pragma omp single
+    builder.descend(0);
+  }
 }
 
 void KdTree::adopt(std::vector<Cell> cells, SourceParticles particles) {

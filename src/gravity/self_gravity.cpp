@@ -41,12 +41,24 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
   auto start = Clock::now();
   // The tree is built from the particles in id order, so that forces do not depend on the order
   // migrations left them in (and a restart, which reads them in id order, continues bit for bit).
+  // Ids are unique, so sorting the halves on two threads and merging gives the one order.
   std::vector<std::size_t> by_id(p.size());
   std::iota(by_id.begin(), by_id.end(), std::size_t{0});
-  std::sort(by_id.begin(), by_id.end(),
-            [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  const auto by_id_less = [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; };
+  const auto half = by_id.begin() + static_cast<std::ptrdiff_t>(by_id.size() / 2);
+#pragma omp parallel sections if (by_id.size() > 4096)
+  {
+#pragma omp section
+    std::sort(by_id.begin(), half, by_id_less);
+#pragma omp section
+    std::sort(half, by_id.end(), by_id_less);
+  }
+  std::inplace_merge(by_id.begin(), half, by_id.end(), by_id_less);
+  const auto count = static_cast<std::ptrdiff_t>(p.size());
   std::vector<double> x(p.size()), y(p.size()), z(p.size()), m(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t j = 0; j < count; ++j) {
+    const auto i = static_cast<std::size_t>(j);
     x[i] = p.position[0][by_id[i]];
     y[i] = p.position[1][by_id[i]];
     z[i] = p.position[2][by_id[i]];
@@ -125,7 +137,10 @@ void SelfGravity::add_accelerations(const ParticleStore& p, double time, Acceler
   potential_.resize(p.size());
   cost_.resize(p.size());
   const auto& order = tree.order();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // Tree order and id order are permutations: every particle is written by one iteration.
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t j = 0; j < count; ++j) {
+    const auto i = static_cast<std::size_t>(j);
     const std::size_t k = by_id[static_cast<std::size_t>(order[i])];
     field.a[0][k] += acc[i].x;
     field.a[1][k] += acc[i].y;

@@ -5,8 +5,9 @@
 // error against direct summation over the same replicas on 2000 sampled particles.
 // Run through scripts/bench/gravity.sh (np = 1 and 2); sweeps: theta, replicas, bucket, order,
 // precision, accuracy; `compare` (not in `all`) prints the rows scripts/bench/gravity_vs_commit.sh
-// reads. `bench_gravity theta STATE.h5` measures the opening angles of the atlas (0.25 ... 1) on a
-// saved state instead (its patch, Omega and time; scripts/atlas/run_atlas.sh).
+// reads; `scaling` (not in `all`) the run defaults alone. `bench_gravity theta STATE.h5` measures
+// the opening angles of the atlas (0.25 ... 1) on a saved state instead (its patch, Omega and time;
+// scripts/atlas/run_atlas.sh).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -249,6 +250,15 @@ int main(int argc, char** argv) {
       g.accuracy = c.accuracy;
       row(comm, c.name, g, measure(comm, s, g, reference_for(1)));
     }
+  }
+  if (sweep == "scaling") {
+    // The run defaults alone (float kernels, bucket 48, theta 0.5): scripts/bench/gravity.sh
+    // times them on 1 rank, 2 ranks and 1 rank x 2 threads and prints the ratios.
+    header(comm, "scaling");
+    GravitySettings g = base;
+    g.single_precision = true;
+    g.bucket_size = 48;
+    row(comm, "scaling", g, measure(comm, s, g, reference_for(1)));
   }
   if (sweep == "all" || sweep == "replicas") {
     header(comm, "replicas");

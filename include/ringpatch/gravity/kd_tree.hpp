@@ -50,6 +50,7 @@ class KdTree {
   KdTree() = default;
   // Builds over the given particles (copied in tree order); `order` maps tree position -> input
   // index. Splits each cell at the median of its longest side until at most bucket_size remain.
+  // Subtrees are built by OpenMP tasks; the tree is the same bit for bit on any thread count.
   void build(const std::vector<double>& x, const std::vector<double>& y,
              const std::vector<double>& z, const std::vector<double>& mass, int bucket_size);
   // Adopts cells and particles as they are (a received locally essential tree).
@@ -61,9 +62,6 @@ class KdTree {
   bool empty() const { return cells_.empty() || cells_[0].moments.mass == 0; }
 
  private:
-  // Moments and b_max of cell i from its particles (a leaf) or its children's raw moments.
-  void finish_cell(Cell& c, std::vector<std::array<double, 35>>& raw, std::size_t i) const;
-
   std::vector<Cell> cells_;
   SourceParticles particles_;
   std::vector<std::int32_t> order_;
