@@ -22,6 +22,7 @@ add_library(ringpatch
   collide/cell_grid.cpp
   collide/collisions.cpp
   collide/drift_bodies.cpp
+  collide/energy_ledger.cpp
   collide/event_drift.cpp
   collide/hard_sphere.cpp
   collide/known_set.cpp

@@ -13,6 +13,8 @@
 # grows with R_max), not the bonds' own doing or the aggregates' rotation read as dispersion.
 # STATE=FILE starts from another state instead (a snapshot or checkpoint of the fiducial scene:
 # the late states of scripts/validation/aggregates.sh, with SCALE=1 for its full patch).
+# Each case's energy ledger (the end of its log: what each kind of collision event did to the
+# random kinetic energy, and what happened between events) is printed after the table.
 # Environment: OUT (out/validation/heating), ATLAS_OUT (out/atlas, where the state is cached),
 # STATE, SCALE (the patch's sides over the fiducial 176.8 x 442 m; 0.5, the atlas's), SPAN
 # (10000), PYTHON (.venv/bin/python).
@@ -84,3 +86,8 @@ for case in sys.argv[2:]:
           f"{1e3 * last['internal_rms_x']:.2f} | {last['largest_members']}, {last['largest_radius']:.1f}, "
           f"{1e3 * last['largest_escape_speed']:.2f} | {last['sigma_x_over_escape']:.2f} |")
 PY
+for c in "${cases[@]}"; do
+  name=${c%%|*}
+  echo "== $name"
+  sed -n '/^energy ledger:/,/^  run:/p' "$out/$name/log"
+done

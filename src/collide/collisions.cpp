@@ -149,6 +149,9 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     ++totals_.retries;
     margin = 2 * margin + 2;
   }
+  // A replicated drift is the same on every rank: its ledger is rank 0's alone.
+  if (settings_.energy_ledger && (!replicated || comm_.is_root()))
+    totals_.energy.add(engine_.ledger());
   drift_pairs_.reset();
   if (aggregates_) {  // every mover is local here: the pairs of all ranks
     std::vector<EndPair> pairs;

@@ -309,10 +309,21 @@ void EventDrift::resolve(const Pending& e) {
   const double normal_speed = std::abs(contact_velocity(sp, sq, n, frame_spin).dot(n));
   const double eps_n = restitution_of(pair_of(e), normal_speed);
   const Bounce bounced = bounce(sp, sq, n, eps_n, s.eps_t, frame_spin);
+  const double shear = shear_rate();
+  const EnergyShare before{s.energy_ledger
+                               ? random_energy(p.mass, p.position, p.velocity, shear) +
+                                     random_energy(q.mass, q.position, q.velocity, shear)
+                               : 0.0,
+                           0.0};
   p.velocity += bounced.dv1;
   q.velocity += bounced.dv2;
   p.spin += bounced.dspin1;
   q.spin += bounced.dspin2;
+  if (s.energy_ledger)
+    enter(LedgerKind::free_bounce, e.a, before,
+          {random_energy(p.mass, p.position, p.velocity, shear) +
+               random_energy(q.mass, q.position, q.velocity, shear),
+           0.0});
   for (Mover* m : {&p, &q}) {
     // Perrine (2011) eq. (2.2): P_y consistent with the new drift velocity from here on.
     m->momentum_y = s.hill ? momentum_y_after_event(m->velocity[0], m->velocity[1], m->position[0],
@@ -420,6 +431,11 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   queue_.clear();
   envelope_exceeded_ = false;
   candidates_ = 0;
+  ledger_ = EnergyLedger{};
+  ledger_stamp_.assign(n, 0);
+  ledger_body_stamp_.assign(bodies_ ? bodies_->bodies.size() : 0, 0);
+  ledger_epoch_ = 0;
+  own_inertia_.clear();
 
   std::vector<Box3> boxes(appearances_.size());
   listed_.resize(appearances_.size());
@@ -476,6 +492,11 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
       add_partner(self.mover, other.mover, ix, iy);
     });
   }
+  if (settings.energy_ledger) {
+    const EnergyShare start = drift_energy(0.0);
+    ledger_.start_free = start.free;
+    ledger_.start_members = start.members;
+  }
   if (settings.overlap == OverlapStrategy::adjust) adjust_overlaps();
   for (std::uint32_t a = 0; a < n; ++a)
     for (const Partner& p : partners_[a])
@@ -497,6 +518,64 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     }
   }
   if (bodies_) finish_bodies();
+  if (settings.energy_ledger) {
+    const EnergyShare end = drift_energy(settings.dt);
+    ledger_.end_free = end.free;
+    ledger_.end_members = end.members;
+    ledger_.drifts = 1;
+  }
+}
+
+// ---- The energy ledger (energy_ledger.hpp) ----
+
+EventDrift::EnergyShare EventDrift::energy_of(const std::uint32_t* set, std::size_t count,
+                                              double t) {
+  ++ledger_epoch_;
+  EnergyShare share;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t k = set[i];
+    if (ledger_stamp_[k] == ledger_epoch_) continue;
+    ledger_stamp_[k] = ledger_epoch_;
+    const Mover& m = (*movers_)[k];  // free movers as they are; members through their body
+    if (!m.is_member()) {
+      share.free += random_energy(m.mass, m.at(t), m.velocity, shear_rate());
+      continue;
+    }
+    const auto b = static_cast<std::size_t>(m.body);
+    if (ledger_body_stamp_.size() <= b) ledger_body_stamp_.resize(bodies_->bodies.size(), 0);
+    if (ledger_body_stamp_[b] == ledger_epoch_) continue;
+    ledger_body_stamp_[b] = ledger_epoch_;
+    share.members += body_energy(static_cast<std::uint32_t>(b));
+  }
+  return share;
+}
+
+double EventDrift::body_energy(std::uint32_t b) {
+  const DriftBody& d = bodies_->bodies[b];
+  if (own_inertia_.size() <= b) own_inertia_.resize(bodies_->bodies.size(), {0, 0.0});
+  std::pair<std::size_t, double>& cached = own_inertia_[b];
+  if (cached.first != d.body.members.size()) cached = {d.body.members.size(), own_inertia(d.body)};
+  return random_energy(d.body, shear_rate(), bodies_->frame_rate, cached.second);
+}
+
+void EventDrift::enter(LedgerKind kind, std::uint32_t first, const EnergyShare& before,
+                       const EnergyShare& after) {
+  if (!(*movers_)[first].local) return;  // counted by the rank of the lower id, as the events
+  const auto k = static_cast<std::size_t>(kind);
+  ++ledger_.events[k];
+  ledger_.free[k] += after.free - before.free;
+  ledger_.members[k] += after.members - before.members;
+}
+
+EventDrift::EnergyShare EventDrift::drift_energy(double t) {
+  EnergyShare share;
+  for (const Mover& m : *movers_)
+    if (m.local && !m.is_member())
+      share.free += random_energy(m.mass, m.at(t), m.velocity, shear_rate());
+  if (bodies_)
+    for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b)
+      if (bodies_->bodies[b].alive) share.members += body_energy(b);
+  return share;
 }
 
 // ---- Rigid aggregates (Perrine (2011) §2.2, §2.3.5; drift_bodies.hpp) ----
@@ -667,6 +746,12 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
       bodies.rules.impact_speed(q.velocity + shift - p.velocity, normal_speed);
   const bool bonded = p.is_member() || q.is_member();
   std::vector<std::uint32_t> touched{e.a, e.b};
+  // The energy ledger: the pair's bodies (or spheres) before; after, every mover touched.
+  const LedgerKind contact = p.is_member() && q.is_member()   ? LedgerKind::body_body
+                             : p.is_member() || q.is_member() ? LedgerKind::free_body
+                                                              : LedgerKind::free_bounce;
+  const EnergyShare energy_before =
+      s.energy_ledger ? energy_of(touched.data(), touched.size(), t) : EnergyShare{};
   std::vector<std::uint32_t> fresh;  // movers to search afresh (liberate)
   Outcome kind = e.kind;
   auto add = [&](const std::vector<std::uint32_t>& more) {
@@ -730,6 +815,11 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
       apply(q, j.dv2, j.dspin2);
     }
   }
+  if (s.energy_ledger)
+    enter(kind == Outcome::merge        ? LedgerKind::merge
+          : kind == Outcome::liberation ? LedgerKind::liberation
+                                        : contact,
+          e.a, energy_before, energy_of(touched.data(), touched.size(), t));
   // Bookkeeping of every mover whose path changed: P_y (eq. (2.2)), envelope, history, events.
   // Each mover once (a stamp per mover, in the order first touched: no sort of a body's members).
   ++touch_epoch_;

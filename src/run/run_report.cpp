@@ -23,6 +23,67 @@ std::string overlap_note(const StepStats& s) {
   return buffer;
 }
 
+// The energy ledger (collide/energy_ledger.hpp): what each kind of event did to the random kinetic
+// energy, what the drifts' straight paths did besides, and what happened between drifts.
+namespace {
+std::string energy_ledger_summary(const parallel::Communicator& comm,
+                                  const collide::EnergyLedger& l) {
+  using collide::EnergyLedger;
+  const double drifts = static_cast<double>(std::max<std::uint64_t>(comm.sum(l.drifts), 1));
+  const double start_free = comm.sum(l.start_free), start_members = comm.sum(l.start_members);
+  const double mean = (start_free + start_members) / drifts;
+  std::ostringstream out;
+  char line[320];
+  auto per_step = [&](double de) { return mean > 0 ? de / drifts / mean : 0.0; };
+  std::snprintf(line, sizeof line,
+                "energy ledger: E_rand = sum m |v - u(x)|^2 / 2, u = -1.5 Omega x e_y (patch "
+                "frame); mean at drift starts %.6e J (%.1f%% in free spheres) over %.0f drifts; "
+                "per kind, the change at the event instants (J) and per step relative to E_rand:",
+                mean, mean > 0 ? 100 * start_free / drifts / mean : 0.0, drifts);
+  out << line;
+  double all_free = 0, all_members = 0;
+  std::uint64_t all_events = 0;
+  for (std::size_t k = 0; k < EnergyLedger::kinds; ++k) {
+    const std::uint64_t n = comm.sum(l.events[k]);
+    const double f = comm.sum(l.free[k]), m = comm.sum(l.members[k]);
+    all_free += f;
+    all_members += m;
+    all_events += n;
+    std::snprintf(line, sizeof line,
+                  "\n  %-11s %10llu events  dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step",
+                  collide::ledger_name(static_cast<collide::LedgerKind>(k)),
+                  static_cast<unsigned long long>(n), f + m, f, m, per_step(f + m));
+    out << line;
+  }
+  std::snprintf(line, sizeof line,
+                "\n  %-11s %10llu events  dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step",
+                "all events", static_cast<unsigned long long>(all_events), all_free + all_members,
+                all_free, all_members, per_step(all_free + all_members));
+  out << line;
+  const double drift_free = comm.sum(l.end_free) - start_free;
+  const double drift_members = comm.sum(l.end_members) - start_members;
+  const double drift = drift_free + drift_members, paths = drift - all_free - all_members;
+  std::snprintf(line, sizeof line,
+                "\n  %-11s %10s         dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step"
+                "\n  %-11s %10s         dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step",
+                "drifts", "", drift, drift_free, drift_members, per_step(drift), "paths", "", paths,
+                drift_free - all_free, drift_members - all_members, per_step(paths));
+  out << line;
+  const double first = comm.sum(l.first_free) + comm.sum(l.first_members);
+  const double last = comm.sum(l.last_free) + comm.sum(l.last_members);
+  const double between = last - first - drift;
+  const double between_free = comm.sum(l.last_free) - comm.sum(l.first_free) - drift_free;
+  std::snprintf(line, sizeof line,
+                "\n  %-11s %10s         dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step"
+                "\n  run: E_rand %.6e J at the first drift's start, %.6e J at the last's end "
+                "(%+.4e)",
+                "between", "", between, between_free, between - between_free, per_step(between),
+                first, last, last - first);
+  out << line;
+  return out.str();
+}
+}  // namespace
+
 // What the collision module did over the run, for benchmarks and the curious.
 std::string collision_summary(const parallel::Communicator& comm,
                               const collide::CollisionTotals& t) {
@@ -37,7 +98,7 @@ std::string collision_summary(const parallel::Communicator& comm,
                 static_cast<unsigned long long>(t.collisions),
                 static_cast<unsigned long long>(t.steps), 1e3 * seconds / steps, candidates, ghosts,
                 static_cast<unsigned long long>(t.retries));
-  return buffer;
+  return std::string(buffer) + "\n" + energy_ledger_summary(comm, t.energy);
 }
 
 // What self-gravity cost over the run, and what it sent (the essential trees).

@@ -51,6 +51,7 @@ struct CollisionTotals {
   std::uint64_t last_step = 0;  // collisions in the last drift
   double seconds = 0;           // in drift() and inspect()
   double known_set_seconds = 0, events_seconds = 0, census_seconds = 0;  // parts of it
+  EnergyLedger energy;  // summed over the drifts of this rank (with aggregates: rank 0's)
 };
 
 // The module's parameters: [collisions] and output.collision_log.

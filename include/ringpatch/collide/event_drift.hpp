@@ -8,6 +8,7 @@
 
 #include "ringpatch/collide/cell_grid.hpp"
 #include "ringpatch/collide/drift_bodies.hpp"
+#include "ringpatch/collide/energy_ledger.hpp"
 #include "ringpatch/collide/known_set.hpp"
 #include "ringpatch/collide/overlaps.hpp"
 #include "ringpatch/collide/restitution.hpp"
@@ -68,6 +69,9 @@ struct DriftSettings {
   // Keep each mover's event history (history_hash): only ranks that verify each other's share of
   // the drift read it, and it costs a hash per touched mover per event (every member of a body).
   bool keep_histories = true;
+  // Keep the energy ledger (energy_ledger.hpp): read only, a few flops per event and two sums
+  // over the movers per drift.
+  bool energy_ledger = true;
 };
 
 class EventDrift {
@@ -103,6 +107,10 @@ class EventDrift {
   // The pairs that overlap at the end of the drift and involve a local mover, each once (every
   // such pair is a candidate: the swept capsules hold the final spheres).
   std::vector<OverlapPair> final_overlaps() const;
+
+  // What the events of the last run did to the random kinetic energy (events with a local first
+  // mover; the start and end sums over local free movers and every body).
+  const EnergyLedger& ledger() const { return ledger_; }
 
   // Candidate pairs examined (the search's work), for the benchmark.
   std::size_t candidate_count() const { return candidates_; }
@@ -245,6 +253,17 @@ class EventDrift {
                       const std::vector<std::uint32_t>& fresh, double t);
   void adjust_overlaps();
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
+  // The energy ledger: E_rand (free, members) of the movers `set` at drift time t, each free
+  // mover and each body once; a body's from its state (valid at t).
+  struct EnergyShare {
+    double free = 0, members = 0;
+  };
+  EnergyShare energy_of(const std::uint32_t* set, std::size_t count, double t);
+  double body_energy(std::uint32_t body);
+  double shear_rate() const { return settings_->hill ? 1.5 * settings_->omega : 0.0; }
+  void enter(LedgerKind kind, std::uint32_t first, const EnergyShare& before,
+             const EnergyShare& after);
+  EnergyShare drift_energy(double t);  // local free movers at t and every live body
 
   std::vector<Mover>* movers_ = nullptr;
   const DriftSettings* settings_ = nullptr;
@@ -298,6 +317,12 @@ class EventDrift {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> event_movers_;
   bool envelope_exceeded_ = false;
   std::size_t candidates_ = 0;
+  EnergyLedger ledger_;
+  std::vector<std::uint32_t> ledger_stamp_, ledger_body_stamp_;  // energy_of's once-per-set marks
+  std::uint32_t ledger_epoch_ = 0;
+  // Per body slot: its member count and their sum of (2/5) m R^2 (a body's members change only
+  // with its count within a drift: merges add, liberations take away).
+  std::vector<std::pair<std::size_t, double>> own_inertia_;
 };
 
 }  // namespace ringpatch::collide
