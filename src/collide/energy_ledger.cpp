@@ -7,19 +7,30 @@ void EnergyLedger::add(const EnergyLedger& o) {
   if (drifts == 0) {
     first_free = o.start_free;
     first_members = o.start_members;
+    first_internal = o.start_internal;
   }
   last_free = o.end_free;
   last_members = o.end_members;
+  last_internal = o.end_internal;
   for (std::size_t k = 0; k < kinds; ++k) {
     events[k] += o.events[k];
     free[k] += o.free[k];
     members[k] += o.members[k];
+    internal[k] += o.internal[k];
   }
   start_free += o.start_free;
   start_members += o.start_members;
   end_free += o.end_free;
   end_members += o.end_members;
+  start_internal += o.start_internal;
+  end_internal += o.end_internal;
   drifts += o.drifts;
+}
+
+[[gnu::noinline]] double random_energy(double mass, const Vec3& position, const Vec3& velocity,
+                                       double shear_rate) {
+  const Vec3 relative(velocity[0], velocity[1] + shear_rate * position[0], velocity[2]);
+  return 0.5 * mass * relative.squaredNorm();
 }
 
 double own_inertia(const aggregate::RigidBody& body) {
@@ -30,6 +41,12 @@ double own_inertia(const aggregate::RigidBody& body) {
 
 double random_energy(const aggregate::RigidBody& body, double shear_rate, double frame_rate,
                      double own) {
+  return random_energy(body.mass, body.centre, body.velocity, shear_rate) +
+         internal_random_energy(body, shear_rate, frame_rate, own);
+}
+
+double internal_random_energy(const aggregate::RigidBody& body, double shear_rate,
+                              double frame_rate, double own) {
   // Inertia about the COM: I = tr(S) 1 - S + own 1, so S = (tr S + own) 1 - I with
   // tr S = (tr I - 3 own) / 2; diagonal in the principal axes.
   const Vec3& I = body.moments;
@@ -40,8 +57,7 @@ double random_energy(const aggregate::RigidBody& body, double shear_rate, double
   Mat3 C;
   C << 0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0;
   C(1, 0) += shear_rate;
-  const double internal = 0.5 * (C * S * C.transpose()).trace();
-  return random_energy(body.mass, body.centre, body.velocity, shear_rate) + internal;
+  return 0.5 * (C * S * C.transpose()).trace();
 }
 
 }  // namespace ringpatch::collide

@@ -496,6 +496,7 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     const EnergyShare start = drift_energy(0.0);
     ledger_.start_free = start.free;
     ledger_.start_members = start.members;
+    ledger_.start_internal = start.internal;
   }
   if (settings.overlap == OverlapStrategy::adjust) adjust_overlaps();
   for (std::uint32_t a = 0; a < n; ++a)
@@ -522,6 +523,7 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     const EnergyShare end = drift_energy(settings.dt);
     ledger_.end_free = end.free;
     ledger_.end_members = end.members;
+    ledger_.end_internal = end.internal;
     ledger_.drifts = 1;
   }
 }
@@ -545,17 +547,21 @@ EventDrift::EnergyShare EventDrift::energy_of(const std::uint32_t* set, std::siz
     if (ledger_body_stamp_.size() <= b) ledger_body_stamp_.resize(bodies_->bodies.size(), 0);
     if (ledger_body_stamp_[b] == ledger_epoch_) continue;
     ledger_body_stamp_[b] = ledger_epoch_;
-    share.members += body_energy(static_cast<std::uint32_t>(b));
+    add_body_energy(static_cast<std::uint32_t>(b), share);
   }
   return share;
 }
 
-double EventDrift::body_energy(std::uint32_t b) {
+void EventDrift::add_body_energy(std::uint32_t b, EnergyShare& share) {
   const DriftBody& d = bodies_->bodies[b];
   if (own_inertia_.size() <= b) own_inertia_.resize(bodies_->bodies.size(), {0, 0.0});
   std::pair<std::size_t, double>& cached = own_inertia_[b];
   if (cached.first != d.body.members.size()) cached = {d.body.members.size(), own_inertia(d.body)};
-  return random_energy(d.body, shear_rate(), bodies_->frame_rate, cached.second);
+  const double internal =
+      internal_random_energy(d.body, shear_rate(), bodies_->frame_rate, cached.second);
+  share.internal += internal;
+  share.members +=
+      random_energy(d.body.mass, d.body.centre, d.body.velocity, shear_rate()) + internal;
 }
 
 void EventDrift::enter(LedgerKind kind, std::uint32_t first, const EnergyShare& before,
@@ -565,6 +571,7 @@ void EventDrift::enter(LedgerKind kind, std::uint32_t first, const EnergyShare& 
   ++ledger_.events[k];
   ledger_.free[k] += after.free - before.free;
   ledger_.members[k] += after.members - before.members;
+  ledger_.internal[k] += after.internal - before.internal;
 }
 
 EventDrift::EnergyShare EventDrift::drift_energy(double t) {
@@ -574,7 +581,7 @@ EventDrift::EnergyShare EventDrift::drift_energy(double t) {
       share.free += random_energy(m.mass, m.at(t), m.velocity, shear_rate());
   if (bodies_)
     for (std::uint32_t b = 0; b < bodies_->bodies.size(); ++b)
-      if (bodies_->bodies[b].alive) share.members += body_energy(b);
+      if (bodies_->bodies[b].alive) add_body_energy(b, share);
   return share;
 }
 

@@ -41,43 +41,43 @@ std::string energy_ledger_summary(const parallel::Communicator& comm,
                 "per kind, the change at the event instants (J) and per step relative to E_rand:",
                 mean, mean > 0 ? 100 * start_free / drifts / mean : 0.0, drifts);
   out << line;
-  double all_free = 0, all_members = 0;
+  // One row: the change (J), its free and members' shares, the members' motion about the COMs.
+  auto row = [&](const char* label, const std::string& events, double f, double m, double i) {
+    std::snprintf(line, sizeof line,
+                  "\n  %-11s %17s  dE %+.4e J (free %+.4e, members %+.4e of which about COMs "
+                  "%+.4e)  %+.3e per step",
+                  label, events.c_str(), f + m, f, m, i, per_step(f + m));
+    out << line;
+  };
+  double all_free = 0, all_members = 0, all_internal = 0;
   std::uint64_t all_events = 0;
   for (std::size_t k = 0; k < EnergyLedger::kinds; ++k) {
     const std::uint64_t n = comm.sum(l.events[k]);
     const double f = comm.sum(l.free[k]), m = comm.sum(l.members[k]);
+    const double i = comm.sum(l.internal[k]);
     all_free += f;
     all_members += m;
+    all_internal += i;
     all_events += n;
-    std::snprintf(line, sizeof line,
-                  "\n  %-11s %10llu events  dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step",
-                  collide::ledger_name(static_cast<collide::LedgerKind>(k)),
-                  static_cast<unsigned long long>(n), f + m, f, m, per_step(f + m));
-    out << line;
+    row(collide::ledger_name(static_cast<collide::LedgerKind>(k)), std::to_string(n) + " events", f,
+        m, i);
   }
-  std::snprintf(line, sizeof line,
-                "\n  %-11s %10llu events  dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step",
-                "all events", static_cast<unsigned long long>(all_events), all_free + all_members,
-                all_free, all_members, per_step(all_free + all_members));
-  out << line;
+  row("all events", std::to_string(all_events) + " events", all_free, all_members, all_internal);
   const double drift_free = comm.sum(l.end_free) - start_free;
   const double drift_members = comm.sum(l.end_members) - start_members;
-  const double drift = drift_free + drift_members, paths = drift - all_free - all_members;
-  std::snprintf(line, sizeof line,
-                "\n  %-11s %10s         dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step"
-                "\n  %-11s %10s         dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step",
-                "drifts", "", drift, drift_free, drift_members, per_step(drift), "paths", "", paths,
-                drift_free - all_free, drift_members - all_members, per_step(paths));
-  out << line;
+  const double drift_internal = comm.sum(l.end_internal) - comm.sum(l.start_internal);
+  const double drift = drift_free + drift_members;
+  row("drifts", "", drift_free, drift_members, drift_internal);
+  row("paths", "", drift_free - all_free, drift_members - all_members,
+      drift_internal - all_internal);
   const double first = comm.sum(l.first_free) + comm.sum(l.first_members);
   const double last = comm.sum(l.last_free) + comm.sum(l.last_members);
-  const double between = last - first - drift;
   const double between_free = comm.sum(l.last_free) - comm.sum(l.first_free) - drift_free;
+  row("between", "", between_free, last - first - drift - between_free,
+      comm.sum(l.last_internal) - comm.sum(l.first_internal) - drift_internal);
   std::snprintf(line, sizeof line,
-                "\n  %-11s %10s         dE %+.4e J (free %+.4e, members %+.4e)  %+.3e per step"
                 "\n  run: E_rand %.6e J at the first drift's start, %.6e J at the last's end "
                 "(%+.4e)",
-                "between", "", between, between_free, between - between_free, per_step(between),
                 first, last, last - first);
   out << line;
   return out.str();

@@ -48,15 +48,21 @@ TEST(EnergyLedger, RigidBodyEnergyIsTheSumOverItsMembers) {
                        where[k], flow + noise[k], Vec3(1e-4, -2e-4, omega + 3e-4)});
   }
   const aggregate::RigidBody body = aggregate::assemble(members, omega, 0);
-  double from_members = 0;
+  double from_members = 0, about_centre = 0;
   for (std::size_t k = 0; k < body.members.size(); ++k) {
     const aggregate::MemberState s = body.member_state(k, omega);
     from_members += random_energy(s.mass, s.position, s.velocity, 1.5 * omega);
+    // Relative to the COM's motion and to the flow's difference across the arm.
+    const Vec3 arm = s.position - body.centre, flow_difference(0, -1.5 * omega * arm[0], 0);
+    about_centre += 0.5 * s.mass * (s.velocity - body.velocity - flow_difference).squaredNorm();
   }
   const double formula = random_energy(body, 1.5 * omega, omega, own_inertia(body));
   std::printf("rigid body: E_rand %.12e J from its members, %.12e J from the body\n", from_members,
               formula);
   EXPECT_NEAR(formula / from_members, 1.0, 1e-10);
+  const double internal = internal_random_energy(body, 1.5 * omega, omega, own_inertia(body));
+  EXPECT_NEAR(internal / about_centre, 1.0, 1e-10);
+  EXPECT_GT(about_centre, 1e-3 * from_members);  // the test means something
 }
 
 struct Pair {

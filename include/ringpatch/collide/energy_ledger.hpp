@@ -35,24 +35,25 @@ struct EnergyLedger {
   static constexpr std::size_t kinds = static_cast<std::size_t>(LedgerKind::count);
   std::array<std::uint64_t, kinds> events{};
   std::array<double, kinds> free{}, members{};
+  std::array<double, kinds> internal{};  // of `members`: the motion about the bodies' COMs
   // E_rand of the drift's movers (local ones) at its start and end, free and members, summed over
   // drifts: the change over drifts minus the events' is what the straight paths do in the shear.
   double start_free = 0, start_members = 0, end_free = 0, end_members = 0;
+  double start_internal = 0, end_internal = 0;  // of the members' sums
   std::uint64_t drifts = 0;
   // Of the first drift's start and the last drift's end (add): their difference less the drifts'
   // is what happens between drifts (the kicks: self-gravity, Hill's terms; the aggregate module).
   double first_free = 0, first_members = 0, last_free = 0, last_members = 0;
+  double first_internal = 0, last_internal = 0;
 
   double total(std::size_t k) const { return free[k] + members[k]; }
   void add(const EnergyLedger& o);
 };
 
 // The shear of the flow: du_y/dx = -shear_rate (shear_rate = (3/2) Omega in the patch, else 0).
-inline double random_energy(double mass, const Vec3& position, const Vec3& velocity,
-                            double shear_rate) {
-  const Vec3 relative(velocity[0], velocity[1] + shear_rate * position[0], velocity[2]);
-  return 0.5 * mass * relative.squaredNorm();
-}
+// Out of line, never inlined: the ledger's arithmetic must not share subexpressions with the
+// physics it reads (with -march=native a shared product can change which sums are fused).
+double random_energy(double mass, const Vec3& position, const Vec3& velocity, double shear_rate);
 
 // E_rand of a body's members: M |V - u(X)|^2 / 2 + tr(C S C^T) / 2, C = [w]_x + shear_rate e_y
 // e_x^T (the members' velocity relative to the flow per metre of arm), S = sum m r r^T about the
@@ -60,6 +61,9 @@ inline double random_energy(double mass, const Vec3& position, const Vec3& veloc
 // their sum). frame_rate = Omega (patch spin = space spin - Omega z).
 double random_energy(const aggregate::RigidBody& body, double shear_rate, double frame_rate,
                      double own_inertia);
+// Its second term alone: the members' motion about the COM relative to the flow.
+double internal_random_energy(const aggregate::RigidBody& body, double shear_rate,
+                              double frame_rate, double own_inertia);
 // sum over members of (2/5) m R^2.
 double own_inertia(const aggregate::RigidBody& body);
 

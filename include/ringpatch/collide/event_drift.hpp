@@ -256,14 +256,15 @@ class EventDrift {
   // The energy ledger: E_rand (free, members) of the movers `set` at drift time t, each free
   // mover and each body once; a body's from its state (valid at t).
   struct EnergyShare {
-    double free = 0, members = 0;
+    double free = 0, members = 0, internal = 0;  // internal: of members, about the COMs
   };
-  EnergyShare energy_of(const std::uint32_t* set, std::size_t count, double t);
-  double body_energy(std::uint32_t body);
+  [[gnu::noinline]] EnergyShare energy_of(const std::uint32_t* set, std::size_t count, double t);
+  [[gnu::noinline]] void add_body_energy(std::uint32_t body, EnergyShare& share);
   double shear_rate() const { return settings_->hill ? 1.5 * settings_->omega : 0.0; }
-  void enter(LedgerKind kind, std::uint32_t first, const EnergyShare& before,
-             const EnergyShare& after);
-  EnergyShare drift_energy(double t);  // local free movers at t and every live body
+  [[gnu::noinline]] void enter(LedgerKind kind, std::uint32_t first, const EnergyShare& before,
+                               const EnergyShare& after);
+  [[gnu::noinline]] EnergyShare drift_energy(
+      double t);  // local free movers at t and every live body
 
   std::vector<Mover>* movers_ = nullptr;
   const DriftSettings* settings_ = nullptr;
