@@ -23,6 +23,67 @@ std::string overlap_note(const StepStats& s) {
   return buffer;
 }
 
+// The energy ledger (collide/energy_ledger.hpp): what each kind of event did to the random kinetic
+// energy, what the drifts' straight paths did besides, and what happened between drifts.
+namespace {
+std::string energy_ledger_summary(const parallel::Communicator& comm,
+                                  const collide::EnergyLedger& l) {
+  using collide::EnergyLedger;
+  const double drifts = static_cast<double>(std::max<std::uint64_t>(comm.sum(l.drifts), 1));
+  const double start_free = comm.sum(l.start_free), start_members = comm.sum(l.start_members);
+  const double mean = (start_free + start_members) / drifts;
+  std::ostringstream out;
+  char line[320];
+  auto per_step = [&](double de) { return mean > 0 ? de / drifts / mean : 0.0; };
+  std::snprintf(line, sizeof line,
+                "energy ledger: E_rand = sum m |v - u(x)|^2 / 2, u = -1.5 Omega x e_y (patch "
+                "frame); mean at drift starts %.6e J (%.1f%% in free spheres) over %.0f drifts; "
+                "per kind, the change at the event instants (J) and per step relative to E_rand:",
+                mean, mean > 0 ? 100 * start_free / drifts / mean : 0.0, drifts);
+  out << line;
+  // One row: the change (J), its free and members' shares, the members' motion about the COMs.
+  auto row = [&](const char* label, const std::string& events, double f, double m, double i) {
+    std::snprintf(line, sizeof line,
+                  "\n  %-11s %17s  dE %+.4e J (free %+.4e, members %+.4e of which about COMs "
+                  "%+.4e)  %+.3e per step",
+                  label, events.c_str(), f + m, f, m, i, per_step(f + m));
+    out << line;
+  };
+  double all_free = 0, all_members = 0, all_internal = 0;
+  std::uint64_t all_events = 0;
+  for (std::size_t k = 0; k < EnergyLedger::kinds; ++k) {
+    const std::uint64_t n = comm.sum(l.events[k]);
+    const double f = comm.sum(l.free[k]), m = comm.sum(l.members[k]);
+    const double i = comm.sum(l.internal[k]);
+    all_free += f;
+    all_members += m;
+    all_internal += i;
+    all_events += n;
+    row(collide::ledger_name(static_cast<collide::LedgerKind>(k)), std::to_string(n) + " events", f,
+        m, i);
+  }
+  row("all events", std::to_string(all_events) + " events", all_free, all_members, all_internal);
+  const double drift_free = comm.sum(l.end_free) - start_free;
+  const double drift_members = comm.sum(l.end_members) - start_members;
+  const double drift_internal = comm.sum(l.end_internal) - comm.sum(l.start_internal);
+  const double drift = drift_free + drift_members;
+  row("drifts", "", drift_free, drift_members, drift_internal);
+  row("paths", "", drift_free - all_free, drift_members - all_members,
+      drift_internal - all_internal);
+  const double first = comm.sum(l.first_free) + comm.sum(l.first_members);
+  const double last = comm.sum(l.last_free) + comm.sum(l.last_members);
+  const double between_free = comm.sum(l.last_free) - comm.sum(l.first_free) - drift_free;
+  row("between", "", between_free, last - first - drift - between_free,
+      comm.sum(l.last_internal) - comm.sum(l.first_internal) - drift_internal);
+  std::snprintf(line, sizeof line,
+                "\n  run: E_rand %.6e J at the first drift's start, %.6e J at the last's end "
+                "(%+.4e)",
+                first, last, last - first);
+  out << line;
+  return out.str();
+}
+}  // namespace
+
 // What the collision module did over the run, for benchmarks and the curious.
 std::string collision_summary(const parallel::Communicator& comm,
                               const collide::CollisionTotals& t) {
@@ -37,7 +98,7 @@ std::string collision_summary(const parallel::Communicator& comm,
                 static_cast<unsigned long long>(t.collisions),
                 static_cast<unsigned long long>(t.steps), 1e3 * seconds / steps, candidates, ghosts,
                 static_cast<unsigned long long>(t.retries));
-  return buffer;
+  return std::string(buffer) + "\n" + energy_ledger_summary(comm, t.energy);
 }
 
 // What self-gravity cost over the run, and what it sent (the essential trees).
