@@ -30,6 +30,19 @@ constexpr double sort_cell = 8.0;
 // Retries widen the envelopes quickly: after a dozen they span any patch.
 constexpr int max_attempts = 16;
 
+// The census of every rank's pairs: count, deepest, and overlapped volume over particle volume.
+void reduce_census(const ParticleStore& p, const OverlapStats& local,
+                   const parallel::Communicator& comm, StepStats& stats) {
+  double volume = 0;
+  for (double r : p.radius) volume += 4.0 / 3.0 * constants::pi * r * r * r;
+  std::vector<double> sums{static_cast<double>(local.count), local.overlapped_volume, volume};
+  comm.sum_in_place(sums);
+  stats.overlaps = static_cast<std::uint64_t>(sums[0]);
+  stats.deepest_overlap = comm.max(local.deepest);
+  stats.overlap_volume_fraction = sums[2] > 0 ? sums[1] / sums[2] : 0.0;
+  stats.has_collisions = true;
+}
+
 }  // namespace
 
 CollisionSettings CollisionSettings::from(const config::Settings& c) {
@@ -232,14 +245,7 @@ void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPai
     }
     if (b.local) contacts_.push_back({local_index(pair.b), -pair.separation, a.mass, a.radius});
   }
-  double volume = 0;
-  for (double r : p.radius) volume += 4.0 / 3.0 * constants::pi * r * r * r;
-  std::vector<double> sums{static_cast<double>(local.count), local.overlapped_volume, volume};
-  comm_.sum_in_place(sums);
-  stats.overlaps = static_cast<std::uint64_t>(sums[0]);
-  stats.deepest_overlap = comm_.max(local.deepest);
-  stats.overlap_volume_fraction = sums[2] > 0 ? sums[1] / sums[2] : 0.0;
-  stats.has_collisions = true;
+  reduce_census(p, local, comm_, stats);
 }
 
 void Collisions::census_from_drift_pairs(const ParticleStore& p, StepStats& stats) {
@@ -260,14 +266,7 @@ void Collisions::census_from_drift_pairs(const ParticleStore& p, StepStats& stat
     }
     if (b != absent) contacts_.push_back({b, -pair.separation, pair.first_mass, pair.first_radius});
   }
-  double volume = 0;
-  for (double r : p.radius) volume += 4.0 / 3.0 * constants::pi * r * r * r;
-  std::vector<double> sums{static_cast<double>(local.count), local.overlapped_volume, volume};
-  comm_.sum_in_place(sums);
-  stats.overlaps = static_cast<std::uint64_t>(sums[0]);
-  stats.deepest_overlap = comm_.max(local.deepest);
-  stats.overlap_volume_fraction = sums[2] > 0 ? sums[1] / sums[2] : 0.0;
-  stats.has_collisions = true;
+  reduce_census(p, local, comm_, stats);
 }
 
 void Collisions::inspect(ParticleStore& p, double time, StepStats& stats) {
