@@ -34,7 +34,7 @@ void Simulation::set_random_wrap(std::unique_ptr<RandomWrap> wrap) {
   random_wrap_ = std::move(wrap);
 }
 
-void Simulation::set_aggregates(std::shared_ptr<aggregate::Aggregates> module) {
+void Simulation::set_aggregates(std::shared_ptr<BodyModule> module) {
   aggregates_ = std::move(module);
   forces_current_ = false;
 }

@@ -16,13 +16,14 @@ double next_due(double previous_due, double every, double time) {
 
 OutputWriter::OutputWriter(const parallel::Communicator& comm, fs::path dir,
                            const config::Params& params, const Scene& scene,
-                           collide::Collisions* collisions)
+                           collide::Collisions* collisions, const aggregate::Aggregates* aggregates)
     : comm_(comm),
       dir_(std::move(dir)),
       params_(params),
       output_(params.settings().output),
       scene_(scene),
       collisions_(collisions),
+      aggregates_(aggregates),
       log_collisions_(collisions && output_.collision_log) {}
 
 void OutputWriter::flush_collision_log(const Simulation& sim) {
@@ -43,7 +44,7 @@ void OutputWriter::snapshot(Simulation& sim) {
   const bool accelerations = output_.accelerations;
   if (accelerations) sim.ensure_forces();  // the initial snapshot comes before any step
   sim.ensure_forces();                     // the census of the initial state (no work after a step)
-  const auto table = aggregate_table(sim);
+  const auto table = aggregate_table();
   io::write_state_file(comm_, path, header(sim), sim.particles(), params_, nullptr,
                        accelerations ? &sim.accelerations().a : nullptr, table ? &*table : nullptr);
   flush_collision_log(sim);
@@ -60,7 +61,7 @@ std::string OutputWriter::checkpoint(Simulation& sim) {
   stored.domain_rows = sim.decomposition().to_rows();
   stored.domain_ranks = comm_.size();
   ++stored.next_checkpoint_index;  // the restarted run must not overwrite this checkpoint
-  const auto table = aggregate_table(sim);
+  const auto table = aggregate_table();
   io::write_state_file(comm_, path, header(sim), sim.particles(), params_, &stored, nullptr,
                        table ? &*table : nullptr);
   // Retention only after the new checkpoint is whole and renamed, and never that one.
@@ -87,9 +88,9 @@ void OutputWriter::scheduled(Simulation& sim) {
   }
 }
 
-std::optional<aggregate::AggregateTable> OutputWriter::aggregate_table(const Simulation& sim) {
-  if (!sim.aggregates()) return std::nullopt;
-  return sim.aggregates()->table();
+std::optional<aggregate::AggregateTable> OutputWriter::aggregate_table() const {
+  if (!aggregates_) return std::nullopt;
+  return aggregates_->table();
 }
 
 io::StateHeader OutputWriter::header(const Simulation& sim) const {
@@ -100,8 +101,8 @@ io::StateHeader OutputWriter::header(const Simulation& sim) const {
     h.collisions =
         io::CollisionCensus{s.overlaps, s.deepest_overlap, s.overlap_volume_fraction,
                             collisions_->totals().last_step, collisions_->totals().collisions};
-    if (sim.aggregates()) {
-      const collide::OverlapStats frozen = sim.aggregates()->frozen();
+    if (aggregates_) {
+      const collide::OverlapStats frozen = aggregates_->frozen();
       h.collisions->aggregates = true;
       h.collisions->frozen_overlaps = frozen.count;
       h.collisions->deepest_frozen_overlap = frozen.deepest;

@@ -239,7 +239,7 @@ int run(const parallel::Communicator& comm, const RunRequest& request) {
                   "; extend it with --set run.orbits=... (or run.t_end)");
     return 0;
   }
-  OutputWriter out(comm, dir, params, scene, modules.collisions);
+  OutputWriter out(comm, dir, params, scene, modules.collisions, modules.aggregates.get());
   out.start_collision_log(sim);
   start_schedule(out, sim, settings, scene, initial);
   std::string timing;

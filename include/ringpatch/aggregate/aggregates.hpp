@@ -14,6 +14,7 @@
 #include "ringpatch/collide/known_set.hpp"
 #include "ringpatch/config/settings.hpp"
 #include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/integrate/body_module.hpp"
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
 #include "ringpatch/parallel/communicator.hpp"
@@ -72,7 +73,7 @@ struct AggregateSettings {
   static AggregateSettings from(const config::Settings& settings);
 };
 
-class Aggregates {
+class Aggregates final : public BodyModule {
  public:
   Aggregates(const Scene& scene, const parallel::Communicator& comm,
              const AggregateSettings& settings);
@@ -82,9 +83,9 @@ class Aggregates {
   // bodies (positions, velocities, spins, P_y).
   void adopt(ParticleStore& particles, double time, const AggregateTable* stored);
 
-  void after_opening_kick(ParticleStore& particles, double time);
+  void after_opening_kick(ParticleStore& particles, double time) override;
   // The drift when no collision module runs.
-  void drift(ParticleStore& particles, double time, double dt);
+  void drift(ParticleStore& particles, double time, double dt) override;
   // The collision drift's view of the bodies at the start of the drift; attaches members to the
   // movers (the first movers are the particles of `store`, in order; every member must be there).
   collide::DriftBodies begin_drift(std::vector<collide::Mover>& movers, const ParticleStore& store,
@@ -96,11 +97,12 @@ class Aggregates {
   void end_drift(collide::DriftBodies&& result, ParticleStore& particles);
   // After the particles' wrap: the COMs wrap (with `random`, a body whose guiding centre left
   // downstream re-enters with a fresh epicycle first, its members placed on it at once).
-  void after_wrap(double time, ParticleStore& particles, RandomWrap* random, std::int64_t step);
+  void after_wrap(double time, ParticleStore& particles, RandomWrap* random,
+                  std::int64_t step) override;
   // COM accelerations and torques from the accelerations at the current positions.
-  void take_loads(const ParticleStore& particles, const AccelerationField& accelerations);
+  void take_loads(const ParticleStore& particles, const AccelerationField& accelerations) override;
   void after_closing_kick(ParticleStore& particles, const AccelerationField& accelerations,
-                          double time, StepStats& stats);
+                          double time, StepStats& stats) override;
 
   const std::vector<RigidBody>& bodies() const { return bodies_; }
   AggregateTable table() const { return {bodies_, next_id_}; }

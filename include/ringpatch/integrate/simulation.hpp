@@ -1,16 +1,16 @@
 // ringpatch/integrate/simulation.hpp — the state of a run on one rank (its particles, step, time)
 // and the step pipeline of the enabled modules:
 //   opening kick -> drift (with collisions) -> boundaries (wrap, shear) -> migrate
-//   -> inspection (overlaps) -> forces -> closing kick; aggregates hook in after each kick, into
-//   the drift and after the wrap (aggregate/aggregates.hpp).
+//   -> inspection (overlaps) -> forces -> closing kick; a BodyModule (the aggregates) hooks in
+//   after each kick, into the drift and after the wrap (integrate/body_module.hpp).
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
-#include "ringpatch/aggregate/aggregates.hpp"
 #include "ringpatch/core/particle_store.hpp"
+#include "ringpatch/integrate/body_module.hpp"
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/force_module.hpp"
 #include "ringpatch/parallel/communicator.hpp"
@@ -30,13 +30,13 @@ class Simulation {
   void add_force(std::unique_ptr<ForceModule> module);
   // Replaces the plain drift (at most one such module: collisions).
   void set_drift(std::unique_ptr<DriftModule> module);
-  // Rigid aggregates (Perrine (2011) §2.3): kicks and drift of their COMs and spins around the
-  // particles' own. The module must already have adopted the particles' bodies.
-  void set_aggregates(std::shared_ptr<aggregate::Aggregates> module);
+  // Rigid aggregates (Perrine (2011) §2.3, aggregate::Aggregates): kicks and drift of their COMs
+  // and spins around the particles' own. The module must already have adopted the particles'
+  // bodies; whoever needs its concrete type keeps its own pointer.
+  void set_aggregates(std::shared_ptr<BodyModule> module);
   // The random-wrap azimuthal boundary (Perrine (2011) §5.1.1); without it, periodic.
   void set_random_wrap(std::unique_ptr<RandomWrap> wrap);
   const RandomWrap* random_wrap() const { return random_wrap_.get(); }
-  const aggregate::Aggregates* aggregates() const { return aggregates_.get(); }
 
   // Rebuilds the domain decomposition and sends particles to their owners (collective).
   void rebalance();
@@ -83,7 +83,7 @@ class Simulation {
   parallel::OrbDecomposition domains_;
   std::vector<std::unique_ptr<ForceModule>> forces_;
   std::unique_ptr<DriftModule> drift_;
-  std::shared_ptr<aggregate::Aggregates> aggregates_;
+  std::shared_ptr<BodyModule> aggregates_;
   std::unique_ptr<RandomWrap> random_wrap_;
   StepStats current_stats_;
   AccelerationField accelerations_;

@@ -25,7 +25,8 @@ double next_due(double previous_due, double every, double time);
 class OutputWriter {
  public:
   OutputWriter(const parallel::Communicator& comm, std::filesystem::path dir,
-               const config::Params& params, const Scene& scene, collide::Collisions* collisions);
+               const config::Params& params, const Scene& scene, collide::Collisions* collisions,
+               const aggregate::Aggregates* aggregates);
 
   io::RunProgress progress;
 
@@ -42,7 +43,7 @@ class OutputWriter {
   std::int64_t last_checkpoint_step() const { return last_checkpoint_step_; }
 
  private:
-  static std::optional<aggregate::AggregateTable> aggregate_table(const Simulation& sim);
+  std::optional<aggregate::AggregateTable> aggregate_table() const;
   io::StateHeader header(const Simulation& sim) const;
 
   const parallel::Communicator& comm_;
@@ -51,6 +52,7 @@ class OutputWriter {
   const config::Settings::output_keys& output_;
   const Scene& scene_;
   collide::Collisions* collisions_;
+  const aggregate::Aggregates* aggregates_;  // null without aggregates
   bool log_collisions_;
   std::int64_t log_step_ = 0;
   double log_time_ = 0;
