@@ -32,7 +32,6 @@ add_library(ringpatch
   config/aggregate_model.cpp
   config/params.cpp
   config/schema.cpp
-  scene/perturber.cpp
   scene/random_ring.cpp
   scene/random_wrap.cpp
   scene/scene.cpp
@@ -41,6 +40,7 @@ add_library(ringpatch
   gravity/essential_tree.cpp
   gravity/float_walk.cpp
   gravity/kd_tree.cpp
+  gravity/perturber.cpp
   gravity/replicas.cpp
   gravity/self_gravity.cpp
   gravity/tree_walk.cpp

@@ -9,9 +9,9 @@
 #include "ringpatch/analysis/ring_structure.hpp"
 #include "ringpatch/collide/overlap_repulsion.hpp"
 #include "ringpatch/core/error.hpp"
+#include "ringpatch/gravity/perturber.hpp"
 #include "ringpatch/io/state_file.hpp"
 #include "ringpatch/run/run_report.hpp"
-#include "ringpatch/scene/perturber.hpp"
 #include "ringpatch/scene/random_wrap.hpp"
 
 namespace ringpatch::run {
@@ -60,7 +60,8 @@ Modules assemble_modules(Simulation& sim, const Scene& scene, const parallel::Co
     sim.add_force(std::move(module));
   }
   if (scene.enabled.perturber)
-    sim.add_force(std::make_unique<Perturber>(scene, PerturberOrbit::from(settings)));
+    sim.add_force(
+        std::make_unique<gravity::Perturber>(scene, gravity::PerturberOrbit::from(settings)));
   if (settings.patch.azimuthal_wrap == config::AzimuthalWrap::random)
     sim.set_random_wrap(std::make_unique<RandomWrap>(scene, random_wrap_settings(comm, params)));
   if (scene.enabled.collisions) {

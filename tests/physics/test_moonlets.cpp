@@ -17,9 +17,9 @@
 #include "ringpatch/config/params.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/random.hpp"
+#include "ringpatch/gravity/perturber.hpp"
 #include "ringpatch/integrate/simulation.hpp"
 #include "ringpatch/parallel/communicator.hpp"
-#include "ringpatch/scene/perturber.hpp"
 #include "ringpatch/scene/random_wrap.hpp"
 #include "tools/sphere_record.hpp"
 
@@ -67,14 +67,14 @@ WrapRun one_orbit_with_random_wrap(const Scene& scene, const RandomWrapSettings&
 TEST(Perturber, EccentricInclinedOrbitSolvesHillsEquations) {
   config::Params params = config::Params::defaults();
   const Scene scene = Scene::from(params);
-  PerturberOrbit orbit;
+  gravity::PerturberOrbit orbit;
   orbit.mass = 1e15;
   orbit.x = 300;
   orbit.y = -50;
   orbit.eccentricity = 3.5e-5;  // Daphnis (Jacobson et al. 2008), a e = 4.8 km
   orbit.inclination = 1e-5;
   orbit.phase = 0.7;
-  const Perturber p(scene, orbit);
+  const gravity::Perturber p(scene, orbit);
   const double w = scene.omega, h = 1.0;  // s, for finite differences of the velocity
   double worst = 0, scale = scene.orbit_radius * orbit.eccentricity * w * w;
   for (double t = 0; t < 2 * scene.orbital_period(); t += 997) {
@@ -105,7 +105,7 @@ TEST(Perturber, PassingParticlesGetTheImpulseApproximationsEccentricity) {
   const double omega = scene.omega, a = scene.orbit_radius;
   const double planet = scene.central_gm / constants::gravitational_constant;
   const double hill = 100.0;  // m: the perturber's Hill radius a (m / 3M)^(1/3)
-  PerturberOrbit orbit;
+  gravity::PerturberOrbit orbit;
   orbit.mass = 3 * planet * std::pow(hill / a, 3);
   // Test particles at Delta a = 10 ... 30 Hill radii on both sides, 20 Delta a upstream, on
   // circular orbits (the local shear).
@@ -125,7 +125,7 @@ TEST(Perturber, PassingParticlesGetTheImpulseApproximationsEccentricity) {
     all.append(r);
   }
   Simulation sim(scene, world(), world().is_root() ? all : ParticleStore{}, all.size(), 0.0, 0);
-  sim.add_force(std::make_unique<Perturber>(scene, orbit));
+  sim.add_force(std::make_unique<gravity::Perturber>(scene, orbit));
   sim.rebalance();
   // 40 Delta a at the shear speed (3/2) Omega Delta a: 26.7 / Omega, the same for every particle.
   const int steps = static_cast<int>(std::ceil(40.0 / 1.5 / omega / scene.dt));

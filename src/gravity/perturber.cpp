@@ -1,13 +1,13 @@
-// src/scene/perturber.cpp — the external perturber's orbit in the patch and its gravity on the
+// src/gravity/perturber.cpp — the external perturber's orbit in the patch and its gravity on the
 // particles (Perrine (2011) §5.1.1).
-#include "ringpatch/scene/perturber.hpp"
+#include "ringpatch/gravity/perturber.hpp"
 
 #include <cmath>
 
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
 
-namespace ringpatch {
+namespace ringpatch::gravity {
 
 PerturberOrbit PerturberOrbit::from(const config::Settings& settings) {
   const config::Settings::perturber_keys& c = settings.perturber;
@@ -57,4 +57,4 @@ void Perturber::add_accelerations(const ParticleStore& p, double time, Accelerat
   }
 }
 
-}  // namespace ringpatch
+}  // namespace ringpatch::gravity

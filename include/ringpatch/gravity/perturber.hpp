@@ -1,4 +1,4 @@
-// ringpatch/scene/perturber.hpp — an external perturber (Perrine (2011) §5.1.1): a point mass on
+// ringpatch/gravity/perturber.hpp — an external perturber (Perrine (2011) §5.1.1): a point mass on
 // its own orbit about the planet, moving through the patch on the epicycle of Hill's equations,
 // acting on the particles through its gravity only. It is not a particle: not replicated, no
 // collisions, no back-reaction (Newton's third law is given up, an error of order the particles'
@@ -12,7 +12,7 @@
 #include "ringpatch/integrate/force_module.hpp"
 #include "ringpatch/scene/scene.hpp"
 
-namespace ringpatch {
+namespace ringpatch::gravity {
 
 struct PerturberOrbit {
   double mass = 0;          // kg
@@ -42,4 +42,4 @@ class Perturber final : public ForceModule {
   PerturberOrbit orbit_;
 };
 
-}  // namespace ringpatch
+}  // namespace ringpatch::gravity
