@@ -20,6 +20,7 @@
 #include "ringpatch/scene/random_ring.hpp"
 #include "ringpatch/scene/scene.hpp"
 // The step pipeline and the interfaces of the modules plugged into it.
+#include "ringpatch/integrate/body_module.hpp"
 #include "ringpatch/integrate/drift_module.hpp"
 #include "ringpatch/integrate/force_module.hpp"
 #include "ringpatch/integrate/simulation.hpp"
