@@ -54,6 +54,9 @@ ringpatch_script(convert_cli "regression")
 ringpatch_script(install_examples "regression;mpi")
 set_property(TEST install_examples APPEND PROPERTY ENVIRONMENT "RINGPATCH_BUILD_DIR=${PROJECT_BINARY_DIR}")
 ringpatch_script(damaged_checkpoint "regression;mpi")
+# Source folders include only earlier ones in the order of the step (no cycle); no binary needed.
+add_test(NAME folder_graph COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_folder_graph.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(folder_graph PROPERTIES LABELS "unit")
 
 # Kernel benchmarks (not tests): build/release/bin/bench_leapfrog.
 if(RINGPATCH_BUILD_BENCHMARKS)
