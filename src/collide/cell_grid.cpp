@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "ringpatch/core/error.hpp"
 
 namespace ringpatch::collide {
 
@@ -25,13 +28,17 @@ void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& b
   nz_ = n[2];
   const std::size_t cells =
       static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) * static_cast<std::size_t>(nz_);
+  if (boxes.size() > item_bits)
+    throw Error(ExitCode::internal, "the collision search grid holds at most " +
+                                        std::to_string(item_bits) + " boxes, not " +
+                                        std::to_string(boxes.size()));
   // Counting sort: sizes, offsets, then the items in place.
   start_.assign(cells + 1, 0);
-  std::vector<std::array<int, 6>> ranges(boxes.size());
+  ranges_.resize(boxes.size());
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     int lo[3], hi[3];
     cell_range(boxes[k], lo, hi);
-    ranges[k] = {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]};
+    ranges_[k] = {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]};
     for (int l = lo[2]; l <= hi[2]; ++l)
       for (int j = lo[1]; j <= hi[1]; ++j)
         for (int i = lo[0]; i <= hi[0]; ++i) ++start_[index(i, j, l) + 1];
@@ -40,12 +47,16 @@ void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& b
   items_.resize(start_[cells]);
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const auto& r = ranges[k];
+    const auto& r = ranges_[k];
+    const auto item = static_cast<std::uint32_t>(k);
     for (int l = r[2]; l <= r[5]; ++l)
       for (int j = r[1]; j <= r[4]; ++j)
         for (int i = r[0]; i <= r[3]; ++i)
-          items_[fill[index(i, j, l)]++] = static_cast<std::uint32_t>(k);
+          items_[fill[index(i, j, l)]++] = item | (i == r[0] ? first_x : 0u) |
+                                           (j == r[1] ? first_y : 0u) | (l == r[2] ? first_z : 0u);
   }
+  inserted_.assign(boxes.size(), 0);
+  overflow_of_.assign(cells, 0);
   overflow_.clear();
   seen_.assign(std::max(seen_.size(), boxes.size()), 0);
   stamp_ = 0;
@@ -62,8 +73,24 @@ void CellGrid::cell_range(const Box3& box, int lo[3], int hi[3]) const {
   }
 }
 
+void CellGrid::stamp_bulk(std::uint32_t item) {
+  const auto& r = ranges_[item];
+  for (int l = r[2]; l <= r[5]; ++l)
+    for (int j = r[1]; j <= r[4]; ++j)
+      for (int i = r[0]; i <= r[3]; ++i) {
+        const std::size_t c = index(i, j, l);
+        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k)
+          if ((items_[k] & item_bits) == item) items_[k] |= stamped;
+      }
+}
+
 void CellGrid::insert(std::uint32_t item, const Box3& box) {
   if (item >= seen_.size()) seen_.resize(item + 1, 0);
+  if (item >= inserted_.size()) inserted_.resize(item + 1, 0);
+  if (!inserted_[item]) {
+    inserted_[item] = 1;
+    if (item < ranges_.size()) stamp_bulk(item);
+  }
   int lo[3], hi[3];
   cell_range(box, lo, hi);
   for (int l = lo[2]; l <= hi[2]; ++l)
@@ -72,8 +99,13 @@ void CellGrid::insert(std::uint32_t item, const Box3& box) {
         // Only where it is not listed yet: a moonlet hit many times covers the same cells.
         const std::size_t c = index(i, j, l);
         const auto first = items_.begin() + start_[c], last = items_.begin() + start_[c + 1];
-        if (std::find(first, last, item) != last) continue;
-        std::vector<std::uint32_t>& more = overflow_[c];
+        if (std::any_of(first, last, [&](std::uint32_t e) { return (e & item_bits) == item; }))
+          continue;
+        if (overflow_of_[c] == 0) {
+          overflow_.emplace_back();
+          overflow_of_[c] = static_cast<std::uint32_t>(overflow_.size());
+        }
+        std::vector<std::uint32_t>& more = overflow_[overflow_of_[c] - 1];
         if (std::find(more.begin(), more.end(), item) == more.end()) more.push_back(item);
       }
 }

@@ -1,14 +1,18 @@
 // tests/unit/test_collide.cpp — the first pieces of the collision module: restitution
 // laws against hand values, the Richardson (1994) bounce against analytic post-collision states
 // and conservation laws, the straight-line contact time, and the in-place merge of a particle or a
-// body into an aggregate against a from-scratch assembly of the merged members.
+// body into an aggregate against a from-scratch assembly of the merged members, and the candidate
+// grid against a scan of every box.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "ringpatch/aggregate/rigid_body.hpp"
 #include "ringpatch/collide/brute_force.hpp"
+#include "ringpatch/collide/cell_grid.hpp"
 #include "ringpatch/collide/hard_sphere.hpp"
 #include "ringpatch/collide/restitution.hpp"
 #include "ringpatch/scene/sheared_boundary.hpp"
@@ -190,6 +194,85 @@ TEST(BruteForce, NoContactWithoutTheShear) {
   const ParticleStore p = two({47.0, 10.0, 0.0}, {0.005, 0.0, 0.0},
                               {-47.0, std::remainder(10.0 + s, 300.0), 0.0}, {-0.005, 0.0, 0.0});
   EXPECT_TRUE(brute_force_contacts(p, scene, time, 500.0).empty());
+}
+
+// ---- CellGrid against a scan of every box ----
+
+// Swept boxes of 1 m spheres in a slab 60 x 40 x 8 m (the drift's capsules), a few much larger
+// (a moonlet's), and some outside the grid's region (clamped to its border cells).
+std::vector<Box3> scattered_boxes(std::size_t count, unsigned seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> x(0, 60), y(0, 40), z(-4, 4), step(-1.5, 1.5);
+  std::vector<Box3> boxes;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Vec3 a(x(random), y(random), z(random));
+    const double radius = k % 97 == 0 ? 6.0 : 1.0;
+    boxes.push_back(
+        Box3::swept(a, a + Vec3(step(random), step(random), 0.2 * step(random)), radius));
+  }
+  boxes.push_back(Box3::swept(Vec3(-20, 50, 9), Vec3(-18, 52, 9), 1.0));  // beyond the region
+  return boxes;
+}
+
+std::vector<std::uint32_t> near_items(CellGrid& grid, const Box3& box) {
+  std::vector<std::uint32_t> out;
+  grid.for_each_near(box, [&](std::uint32_t item) { out.push_back(item); });
+  return out;
+}
+
+// Every box the query overlaps is reported, and nothing twice.
+void expect_covers(const std::vector<std::uint32_t>& found, const std::vector<Box3>& boxes,
+                   const Box3& query) {
+  std::vector<int> times(boxes.size(), 0);
+  for (std::uint32_t item : found) {
+    ASSERT_LT(item, boxes.size());
+    ++times[item];
+  }
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    EXPECT_LE(times[k], 1) << "item " << k;
+    if (boxes[k].overlaps(query)) {
+      EXPECT_EQ(times[k], 1) << "item " << k;
+    }
+  }
+}
+
+TEST(CellGrid, ReportsEveryOverlappingBoxOnceBeforeAndAfterInsertions) {
+  std::vector<Box3> boxes = scattered_boxes(3000, 11);
+  Box3 region;
+  for (std::size_t k = 0; k + 1 < boxes.size(); ++k) region.include(boxes[k]);
+  CellGrid grid;
+  grid.build(region, 2.5, boxes);
+  for (std::size_t k = 0; k < boxes.size(); k += 7)
+    expect_covers(near_items(grid, boxes[k]), boxes, boxes[k]);
+  // Boxes moved and grown during the drift (a collision), some far out, and new items.
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> shift(-3, 3);
+  for (std::size_t k = 0; k < boxes.size(); k += 5) {
+    boxes[k] = boxes[k].shifted(Vec3(shift(random), shift(random), shift(random))).grown(0.5);
+    grid.insert(static_cast<std::uint32_t>(k), boxes[k]);
+  }
+  boxes.push_back(Box3::swept(Vec3(30, 20, 0), Vec3(31, 20, 0), 8.0));
+  grid.insert(static_cast<std::uint32_t>(boxes.size() - 1), boxes.back());
+  for (std::size_t k = 0; k < boxes.size(); k += 3)
+    expect_covers(near_items(grid, boxes[k]), boxes, boxes[k]);
+}
+
+TEST(CellGrid, ReportsInTheSameOrderWhateverWasInsertedAgainInPlace) {
+  // Items inserted again with the boxes they were built with occupy the same cells (they are told
+  // apart by stamps instead of by where their cells begin): every query reports the same items in
+  // the same order, which the drift's pair lists (and so its results) depend on.
+  const std::vector<Box3> boxes = scattered_boxes(2000, 3);
+  Box3 region;
+  for (const Box3& b : boxes) region.include(b);
+  CellGrid plain, stamped;
+  plain.build(region, 2.0, boxes);
+  stamped.build(region, 2.0, boxes);
+  for (std::size_t k = 0; k < boxes.size(); k += 2)
+    stamped.insert(static_cast<std::uint32_t>(k), boxes[k]);
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const Box3 query = boxes[k].grown(k % 3 == 0 ? 4.0 : 0.0);
+    ASSERT_EQ(near_items(plain, query), near_items(stamped, query)) << "query " << k;
+  }
 }
 
 // ---- aggregate::absorb against aggregate::assemble ----

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "ringpatch/core/vector.hpp"
@@ -55,25 +54,46 @@ class CellGrid {
   // Lists `item` in every cell `box` overlaps (items may be listed again; queries report once).
   void insert(std::uint32_t item, const Box3& box);
   // Calls f(item) once for every item listed in a cell that `box` overlaps. The caller tests the
-  // boxes themselves.
+  // boxes themselves; f must not change the grid.
   template <class F>
   void for_each_near(const Box3& box, F&& f) {
     ++stamp_;
     int lo[3], hi[3];
     cell_range(box, lo, hi);
+    const std::uint32_t* start = start_.data();
+    const std::uint32_t* items = items_.data();
+    const bool any_overflow = !overflow_.empty();
     for (int l = lo[2]; l <= hi[2]; ++l)
-      for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        const std::uint32_t row = (l != lo[2] ? first_z : 0u) | (j != lo[1] ? first_y : 0u);
         for (int i = lo[0]; i <= hi[0]; ++i) {
+          // A bulk item is met first (cells in z, y, x order) in the lowest cell it shares with
+          // the box: along each axis the box's first cell or the item's own. So a cell past the
+          // box's first along an axis reports only items that begin there along it — the same
+          // calls, in the same order, as stamping every item, without reading the stamps.
+          const std::uint32_t need = row | (i != lo[0] ? first_x : 0u);
           const std::size_t c = index(i, j, l);
-          for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) visit(items_[k], f);
-          if (overflow_.empty()) continue;
-          const auto more = overflow_.find(c);
-          if (more != overflow_.end())
-            for (std::uint32_t item : more->second) visit(item, f);
+          for (std::uint32_t k = start[c], end = start[c + 1]; k < end; ++k) {
+            const std::uint32_t entry = items[k];
+            if (entry & stamped)
+              visit(entry & item_bits, f);
+            else if ((entry & need) == need)
+              f(entry & item_bits);
+          }
+          if (!any_overflow) continue;
+          const std::uint32_t more = overflow_of_[c];
+          if (more != 0)
+            for (std::uint32_t item : overflow_[more - 1]) visit(item, f);
         }
+      }
   }
 
  private:
+  // A bulk entry: the item in the low bits; flags saying the cell is the item's first along x, y
+  // or z; `stamped` once the item was inserted again (its cells are then no longer a box, and
+  // its visits are told apart by stamps, like those of the overflow lists).
+  static constexpr std::uint32_t first_x = 1u << 28, first_y = 1u << 29, first_z = 1u << 30,
+                                 stamped = 1u << 31, item_bits = first_x - 1;
   template <class F>
   void visit(std::uint32_t item, F& f) {
     if (seen_[item] == stamp_) return;
@@ -87,12 +107,18 @@ class CellGrid {
                static_cast<std::size_t>(nx_) +
            static_cast<std::size_t>(i);
   }
+  // The bulk entries of `item` switch to stamps (it is about to be listed in more cells).
+  void stamp_bulk(std::uint32_t item);
   double origin_[3] = {0, 0, 0};
   double inverse_cell_[3] = {1, 1, 1};
   int nx_ = 1, ny_ = 1, nz_ = 1;
-  std::vector<std::uint32_t> start_{0, 0};  // items of cell c: items_[start_[c], start_[c + 1])
+  std::vector<std::uint32_t> start_{0, 0};  // entries of cell c: items_[start_[c], start_[c + 1])
   std::vector<std::uint32_t> items_;
-  std::unordered_map<std::size_t, std::vector<std::uint32_t>> overflow_;  // by cell
+  std::vector<std::array<int, 6>> ranges_;  // bulk item k's cells: lo x, y, z, hi x, y, z
+  std::vector<std::uint8_t> inserted_;      // by item: listed again since the build
+  // Later insertions: overflow_of_[c] is 1 + the index of cell c's list in overflow_, or 0.
+  std::vector<std::uint32_t> overflow_of_{0};
+  std::vector<std::vector<std::uint32_t>> overflow_;
   std::vector<std::uint32_t> seen_;
   std::uint32_t stamp_ = 0;
 };
