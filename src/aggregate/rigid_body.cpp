@@ -4,9 +4,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/error.hpp"
@@ -232,6 +233,90 @@ void for_each_touching_pair(const std::vector<Member>& members, double reach_fac
 }
 }  // namespace
 
+namespace {
+// Members (a subset, by index) binned in cubic cells no narrower than `width`, the longest
+// distance at which two of them touch: touching members then sit in the same or adjacent cells,
+// so each looks at its 27 cells (a few dozen members in a packed body) instead of a slab across
+// the whole body. Built by counting sort, O(members).
+class TouchCells {
+ public:
+  TouchCells(const std::vector<Member>& members, const std::vector<std::size_t>& subset,
+             double width) {
+    const std::size_t count = subset.size();
+    Vec3 low = members[subset[0]].offset, high = low;
+    for (std::size_t k : subset) {
+      low = low.cwiseMin(members[k].offset);
+      high = high.cwiseMax(members[k].offset);
+    }
+    // Never more than ~8 cells per member (a sparse or elongated set).
+    const Vec3 extent = high - low;
+    const double budget = 8.0 * static_cast<double>(count) + 64.0;
+    width = std::max(
+        width, std::cbrt((extent[0] + width) * (extent[1] + width) * (extent[2] + width) / budget));
+    if (!(width > 0)) width = 1;  // members of no size in one point
+    width *= 1 + 1e-9;            // round-off never puts touching members two cells apart
+    for (int a = 0; a < 3; ++a) {
+      low_[a] = low[a];
+      inverse_[a] = 1.0 / width;
+      n_[a] = static_cast<int>(extent[a] * inverse_[a]) + 1;
+    }
+    cell_.resize(count);
+    start_.assign(static_cast<std::size_t>(n_[0]) * static_cast<std::size_t>(n_[1]) *
+                          static_cast<std::size_t>(n_[2]) +
+                      1,
+                  0);
+    for (std::size_t u = 0; u < count; ++u) {
+      const Vec3& o = members[subset[u]].offset;
+      for (int a = 0; a < 3; ++a)
+        cell_[u][a] = std::min(n_[a] - 1, static_cast<int>((o[a] - low_[a]) * inverse_[a]));
+      ++start_[index(cell_[u][0], cell_[u][1], cell_[u][2]) + 1];
+    }
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    order_.resize(count);
+    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t u = 0; u < count; ++u)
+      order_[fill[index(cell_[u][0], cell_[u][1], cell_[u][2])]++] = u;
+  }
+  // Calls f(w) for every w (a position in the subset) in u's cell and the 26 around it,
+  // u itself included.
+  template <class F>
+  void for_each_near(std::size_t u, F&& f) const {
+    const std::array<int, 3>& c = cell_[u];
+    for (int z = std::max(c[2] - 1, 0); z <= std::min(c[2] + 1, n_[2] - 1); ++z)
+      for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, n_[1] - 1); ++y) {
+        const std::size_t first = index(std::max(c[0] - 1, 0), y, z);
+        const std::size_t last = index(std::min(c[0] + 1, n_[0] - 1), y, z);
+        for (std::size_t k = start_[first]; k < start_[last + 1]; ++k) f(order_[k]);
+      }
+  }
+
+ private:
+  std::size_t index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z) * static_cast<std::size_t>(n_[1]) +
+            static_cast<std::size_t>(y)) *
+               static_cast<std::size_t>(n_[0]) +
+           static_cast<std::size_t>(x);
+  }
+  double low_[3] = {0, 0, 0}, inverse_[3] = {1, 1, 1};
+  int n_[3] = {1, 1, 1};
+  std::vector<std::array<int, 3>> cell_;  // by position in the subset
+  std::vector<std::size_t> start_;        // cell c holds order_[start_[c], start_[c + 1])
+  std::vector<std::size_t> order_;        // positions in the subset, by cell
+};
+
+// Members this close in size share the cells of the largest reach; a much larger member (a
+// moonlet) would make every cell hold it and its surroundings: the sweep of intervals then.
+bool similar_radii(const std::vector<Member>& members, double& largest) {
+  double smallest = std::numeric_limits<double>::infinity();
+  largest = 0;
+  for (const Member& m : members) {
+    smallest = std::min(smallest, m.radius);
+    largest = std::max(largest, m.radius);
+  }
+  return largest <= 2 * smallest;
+}
+}  // namespace
+
 std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
                                                            double tolerance) {
   const std::size_t n = body.members.size();
@@ -244,49 +329,59 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
   };
   // The groups (each in member order, in order of their first member) depend only on which
   // pairs touch, not on the order they are joined in.
-  for_each_touching_pair(body.members, 1 + tolerance,
-                         [&](std::size_t j, std::size_t k) { parent[root(k)] = root(j); });
+  const double reach_factor = 1 + tolerance;
+  double largest = 0;
+  if (n >= 2 && similar_radii(body.members, largest)) {
+    std::vector<std::size_t> all(n);
+    std::iota(all.begin(), all.end(), 0);
+    const TouchCells cells(body.members, all, 2 * largest * reach_factor);
+    for (std::size_t j = 0; j < n; ++j)
+      cells.for_each_near(j, [&](std::size_t k) {
+        if (k > j && closer_than(body.members[j], body.members[k], reach_factor))
+          parent[root(k)] = root(j);
+      });
+  } else {
+    for_each_touching_pair(body.members, reach_factor,
+                           [&](std::size_t j, std::size_t k) { parent[root(k)] = root(j); });
+  }
   std::vector<std::vector<std::size_t>> groups;
-  std::unordered_map<std::size_t, std::size_t> group_of_root;
+  constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> group_of_root(n, none);
   for (std::size_t k = 0; k < n; ++k) {
-    const auto [it, fresh] = group_of_root.emplace(root(k), groups.size());
-    if (fresh) groups.emplace_back();
-    groups[it->second].push_back(k);
+    std::size_t& group = group_of_root[root(k)];
+    if (group == none) {
+      group = groups.size();
+      groups.emplace_back();
+    }
+    groups[group].push_back(k);
   }
   return groups;
 }
 
 namespace {
 // Whether every one of `ends` (indices into `near`) is reached from the first through touching
-// members of `near` (touching: closer_than with reach_factor; no touching pair is `slab` or more
-// apart). Breadth-first, each member compared only with those within the slab along x (sorted):
-// the same graph as comparing every pair, at a fraction of the O(near^2) cost.
+// members of `near` (touching: closer_than with reach_factor, never `width` or more apart).
+// Breadth-first, each member compared only with those in its cell and the adjacent ones
+// (TouchCells): the same graph as comparing every pair, at a fraction of the O(near^2) cost.
 bool all_reached(const std::vector<Member>& members, const std::vector<std::size_t>& near,
-                 const std::vector<std::size_t>& ends, double slab, double reach_factor) {
-  std::vector<std::pair<double, std::size_t>> order(near.size());  // (x, index in near)
-  for (std::size_t u = 0; u < near.size(); ++u) order[u] = {members[near[u]].offset[0], u};
-  std::sort(order.begin(), order.end());
-  std::vector<std::size_t> place(near.size());
-  for (std::size_t i = 0; i < order.size(); ++i) place[order[i].second] = i;
-  slab *= 1 + 1e-9;  // never narrower than a touching pair's |dx| after round-off
-  std::vector<bool> reached(near.size(), false);
+                 const std::vector<std::size_t>& ends, double width, double reach_factor) {
+  const TouchCells cells(members, near, width);
+  std::vector<std::uint8_t> reached(near.size(), 0);
   std::vector<std::size_t> queue{ends[0]};
-  reached[ends[0]] = true;
-  auto visit = [&](const Member& from, std::size_t i) {
-    const std::size_t u = order[i].second;
-    if (!reached[u] && closer_than(from, members[near[u]], reach_factor)) {
-      reached[u] = true;
-      queue.push_back(u);
-    }
-  };
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::size_t i = place[queue[head]];
+  reached[ends[0]] = 1;
+  std::size_t ends_left = ends.size() - 1;
+  std::vector<std::uint8_t> is_end(near.size(), 0);
+  for (std::size_t u : ends) is_end[u] = 1;
+  for (std::size_t head = 0; head < queue.size() && ends_left > 0; ++head) {
     const Member& from = members[near[queue[head]]];
-    const double x = order[i].first;
-    for (std::size_t w = i + 1; w < order.size() && order[w].first - x < slab; ++w) visit(from, w);
-    for (std::size_t w = i; w-- > 0 && x - order[w].first < slab;) visit(from, w);
+    cells.for_each_near(queue[head], [&](std::size_t u) {
+      if (reached[u] || !closer_than(from, members[near[u]], reach_factor)) return;
+      reached[u] = 1;
+      if (is_end[u]) --ends_left;
+      queue.push_back(u);
+    });
   }
-  return std::all_of(ends.begin(), ends.end(), [&](std::size_t u) { return reached[u]; });
+  return ends_left == 0;
 }
 }  // namespace
 
@@ -407,6 +502,7 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
             space_spin};
   };
   std::vector<std::size_t> rest_from;  // the remaining members' indices in the body
+  rest_from.reserve(body.members.size());
   for (std::size_t k = 0; k < body.members.size(); ++k) {
     if (leaves[k]) {
       out.freed.push_back(state_of(k));
