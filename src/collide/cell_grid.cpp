@@ -46,15 +46,23 @@ void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& b
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
   items_.resize(start_[cells]);
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  entry_start_.resize(boxes.size() + 1);
+  entry_of_.resize(items_.size());
+  std::uint32_t entries = 0;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     const auto& r = ranges_[k];
     const auto item = static_cast<std::uint32_t>(k);
+    entry_start_[k] = entries;
     for (int l = r[2]; l <= r[5]; ++l)
       for (int j = r[1]; j <= r[4]; ++j)
-        for (int i = r[0]; i <= r[3]; ++i)
-          items_[fill[index(i, j, l)]++] = item | (i == r[0] ? first_x : 0u) |
-                                           (j == r[1] ? first_y : 0u) | (l == r[2] ? first_z : 0u);
+        for (int i = r[0]; i <= r[3]; ++i) {
+          const std::uint32_t at = fill[index(i, j, l)]++;
+          items_[at] = item | (i == r[0] ? first_x : 0u) | (j == r[1] ? first_y : 0u) |
+                       (l == r[2] ? first_z : 0u);
+          entry_of_[entries++] = at;
+        }
   }
+  entry_start_[boxes.size()] = entries;
   inserted_.assign(boxes.size(), 0);
   overflow_of_.assign(cells, 0);
   overflow_.clear();
@@ -74,33 +82,29 @@ void CellGrid::cell_range(const Box3& box, int lo[3], int hi[3]) const {
 }
 
 void CellGrid::stamp_bulk(std::uint32_t item) {
-  const auto& r = ranges_[item];
-  for (int l = r[2]; l <= r[5]; ++l)
-    for (int j = r[1]; j <= r[4]; ++j)
-      for (int i = r[0]; i <= r[3]; ++i) {
-        const std::size_t c = index(i, j, l);
-        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k)
-          if ((items_[k] & item_bits) == item) items_[k] |= stamped;
-      }
+  for (std::uint32_t n = entry_start_[item]; n < entry_start_[item + 1]; ++n)
+    items_[entry_of_[n]] |= stamped;
 }
 
 void CellGrid::insert(std::uint32_t item, const Box3& box) {
   if (item >= seen_.size()) seen_.resize(item + 1, 0);
   if (item >= inserted_.size()) inserted_.resize(item + 1, 0);
+  const bool bulk = item < ranges_.size();
   if (!inserted_[item]) {
     inserted_[item] = 1;
-    if (item < ranges_.size()) stamp_bulk(item);
+    if (bulk) stamp_bulk(item);
   }
+  const std::array<int, 6> r = bulk ? ranges_[item] : std::array<int, 6>{};
   int lo[3], hi[3];
   cell_range(box, lo, hi);
   for (int l = lo[2]; l <= hi[2]; ++l)
     for (int j = lo[1]; j <= hi[1]; ++j)
       for (int i = lo[0]; i <= hi[0]; ++i) {
         // Only where it is not listed yet: a moonlet hit many times covers the same cells.
-        const std::size_t c = index(i, j, l);
-        const auto first = items_.begin() + start_[c], last = items_.begin() + start_[c + 1];
-        if (std::any_of(first, last, [&](std::uint32_t e) { return (e & item_bits) == item; }))
+        // A bulk item's cells are the box of its range.
+        if (bulk && r[0] <= i && i <= r[3] && r[1] <= j && j <= r[4] && r[2] <= l && l <= r[5])
           continue;
+        const std::size_t c = index(i, j, l);
         if (overflow_of_[c] == 0) {
           overflow_.emplace_back();
           overflow_of_[c] = static_cast<std::uint32_t>(overflow_.size());

@@ -115,7 +115,9 @@ class CellGrid {
   std::vector<std::uint32_t> start_{0, 0};  // entries of cell c: items_[start_[c], start_[c + 1])
   std::vector<std::uint32_t> items_;
   std::vector<std::array<int, 6>> ranges_;  // bulk item k's cells: lo x, y, z, hi x, y, z
-  std::vector<std::uint8_t> inserted_;      // by item: listed again since the build
+  // Where bulk item k's entries are: items_[entry_of_[n]] for n in [entry_start_[k], [k + 1]).
+  std::vector<std::uint32_t> entry_start_, entry_of_;
+  std::vector<std::uint8_t> inserted_;  // by item: listed again since the build
   // Later insertions: overflow_of_[c] is 1 + the index of cell c's list in overflow_, or 0.
   std::vector<std::uint32_t> overflow_of_{0};
   std::vector<std::vector<std::uint32_t>> overflow_;
