@@ -488,6 +488,56 @@ RigidBody without_members(const RigidBody& body, const std::vector<bool>& leaves
 
 }  // namespace
 
+namespace {
+// assemble() of the members `from` of `body` in the states break_up gives them (the body's rigid
+// motion: position C + Lambda o, velocity V + patch spin x Lambda o, the body's inertial spin),
+// computed term for term as assemble computes it — the same sums in the same order, so the same
+// bits — without building the states (a fifth of the memory traffic of a large body's split).
+RigidBody assemble_moving(const RigidBody& body, const std::vector<std::size_t>& from,
+                          const Vec3& patch_spin, const Vec3& space_spin, double frame_rate,
+                          std::int64_t id) {
+  RigidBody b;
+  b.id = id;
+  std::vector<Vec3> positions(from.size()), velocities(from.size());
+  Vec3 weighted_position = Vec3::Zero(), momentum = Vec3::Zero();
+  for (std::size_t u = 0; u < from.size(); ++u) {
+    const Member& m = body.members[from[u]];
+    const Vec3 d = body.arm(from[u]);
+    positions[u] = body.centre + d;
+    velocities[u] = body.velocity + patch_spin.cross(d);
+    b.mass += m.mass;
+    weighted_position += m.mass * positions[u];
+    momentum += m.mass * velocities[u];
+  }
+  b.centre = weighted_position / b.mass;
+  b.velocity = momentum / b.mass;
+  const Vec3 frame(0, 0, frame_rate);
+  Mat3 inertia = Mat3::Zero();
+  Vec3 angular = Vec3::Zero();
+  for (std::size_t u = 0; u < from.size(); ++u) {
+    const Member& m = body.members[from[u]];
+    const Vec3 d = positions[u] - b.centre;
+    const double own = 0.4 * m.mass * m.radius * m.radius;  // (2/5) m R^2 of a uniform sphere
+    inertia +=
+        own * Mat3::Identity() + m.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+    angular += m.mass * d.cross(velocities[u] - b.velocity + frame.cross(d)) + own * space_spin;
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> solver(inertia);
+  b.moments = solver.eigenvalues();
+  b.orientation = solver.eigenvectors();
+  if (b.orientation.determinant() < 0) b.orientation.col(2) *= -1;  // right-handed body axes
+  b.set_angular_momentum(angular);
+  b.members.reserve(from.size());
+  for (std::size_t u = 0; u < from.size(); ++u) {
+    const Member& m = body.members[from[u]];
+    const Vec3 d = positions[u] - b.centre;
+    b.members.push_back({m.id, b.orientation.transpose() * d, m.mass, m.radius});
+    b.enclosing_radius = std::max(b.enclosing_radius, d.norm() + m.radius);
+  }
+  return b;
+}
+}  // namespace
+
 Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving, double frame_rate,
                  std::int64_t& next_id, config::Remainder remainder) {
   Breakup out;
@@ -527,15 +577,16 @@ Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving,
     out.parts_from.push_back(std::move(rest_from));
     return out;
   }
-  const std::vector<MemberState> rest = rest_states();
   // Most liberations leave the rest in one piece, and a look at the members around the leaving
   // ones shows it; otherwise the rest is split into its touching groups (bodies are connected:
   // built by merges at contact and split into connected parts).
-  if (stays_connected_without(body, leaving)) {  // one part: the states as they are, no copy
-    out.parts.push_back(assemble(rest, frame_rate, body.id));
+  if (stays_connected_without(body, leaving)) {  // one part: assemble() of the rest's states
+    out.parts.push_back(
+        assemble_moving(body, rest_from, patch_spin, space_spin, frame_rate, body.id));
     out.parts_from.push_back(std::move(rest_from));
     return out;
   }
+  const std::vector<MemberState> rest = rest_states();
   RigidBody shape;  // the remaining members' offsets are all the split needs
   for (std::size_t k = 0; k < body.members.size(); ++k)
     if (!leaves[k]) shape.members.push_back(body.members[k]);
