@@ -10,6 +10,8 @@
 #include <immintrin.h>
 #endif
 
+#include "ringpatch/gravity/cell_expansion.hpp"
+
 namespace ringpatch::gravity {
 namespace {
 
@@ -107,65 +109,41 @@ void particles(const FloatLists& f, float tx, float ty, float tz, float eps2, Su
   s.flush_all();
 }
 
-// Particle-cell through multipole Order (the expansion of interactions.hpp), cells in the lanes.
+// The moments of one block of 8 cells (value v of lane k at c[v * 8 + k]) as cell_field reads
+// them, with the contractions above.
+struct LaneMoments {
+  const float* c;
+  v8f at(std::size_t v) const { return load(c + v * lanes); }
+  v8f mass() const { return at(3); }
+  v8f quadrupole(std::size_t k) const { return at(4 + k); }
+  v8f octupole_trace(std::size_t k) const { return at(20 + k); }
+  v8f hexadecapole_trace(std::size_t k) const { return at(38 + k); }
+  v8f hexadecapole_trace2() const { return at(44); }
+  void octupole(v8f x, v8f y, v8f z, v8f& s, v8f v[3]) const {
+    v8f o[10];
+    for (std::size_t k = 0; k < 10; ++k) o[k] = at(10 + k);
+    gravity::octupole(o, x, y, z, s, v);
+  }
+  void hexadecapole(v8f x, v8f y, v8f z, v8f& s, v8f v[3]) const {
+    v8f h[15];
+    for (std::size_t k = 0; k < 15; ++k) h[k] = at(23 + k);
+    gravity::hexadecapole(h, x, y, z, s, v);
+  }
+};
+
+// Particle-cell through multipole Order (cell_expansion.hpp), cells in the lanes.
 template <int Order>
 void cells(const FloatLists& f, float tx, float ty, float tz, float eps2, Sums& s) {
   for (std::size_t j = 0, block = 0; j < f.n_cells; j += lanes, ++block) {
-    const float* c = &f.cells[block * values * lanes];
-    auto at = [c](std::size_t v) { return load(c + v * lanes); };
-    const v8f mass = at(3);
-    const v8f rx = tx - at(0), ry = ty - at(1), rz = tz - at(2);
+    const LaneMoments m{&f.cells[block * values * lanes]};
+    const v8f rx = tx - m.at(0), ry = ty - m.at(1), rz = tz - m.at(2);
     const v8f r2 = rx * rx + ry * ry + rz * rz;
-    const v8f inv = rsqrt(r2 + eps2), inv2 = inv * inv;
-    const v8f inv3 = inv * inv2, inv5 = inv3 * inv2, inv7 = inv5 * inv2;
-    const v8f q[6] = {at(4), at(5), at(6), at(7), at(8), at(9)};
-    const v8f qrx = q[0] * rx + q[1] * ry + q[2] * rz;
-    const v8f qry = q[1] * rx + q[3] * ry + q[4] * rz;
-    const v8f qrz = q[2] * rx + q[4] * ry + q[5] * rz;
-    const v8f rqr = rx * qrx + ry * qry + rz * qrz;
-    v8f radial = -mass * inv3 - 2.5f * rqr * inv7;
-    v8f ax = qrx * inv5, ay = qry * inv5, az = qrz * inv5;
-    v8f phi = mass * inv + 0.5f * rqr * inv5;
-    if constexpr (Order >= 3) {
-      const v8f inv9 = inv7 * inv2;
-      v8f o[10];
-      for (std::size_t k = 0; k < 10; ++k) o[k] = at(10 + k);
-      const v8f t3[3] = {at(20), at(21), at(22)};
-      v8f s3, v3[3];
-      octupole(o, rx, ry, rz, s3, v3);
-      const v8f rt = t3[0] * rx + t3[1] * ry + t3[2] * rz;
-      const v8f p3 = s3 - 0.6f * r2 * rt;
-      radial -= 17.5f * p3 * inv9;
-      ax += 7.5f * (v3[0] - 0.2f * (2.0f * rx * rt + r2 * t3[0])) * inv7;
-      ay += 7.5f * (v3[1] - 0.2f * (2.0f * ry * rt + r2 * t3[1])) * inv7;
-      az += 7.5f * (v3[2] - 0.2f * (2.0f * rz * rt + r2 * t3[2])) * inv7;
-      phi += 2.5f * p3 * inv7;
-    }
-    if constexpr (Order >= 4) {
-      const v8f inv9 = inv7 * inv2, inv11 = inv9 * inv2;
-      v8f h[15];
-      for (std::size_t k = 0; k < 15; ++k) h[k] = at(23 + k);
-      const v8f t4[6] = {at(38), at(39), at(40), at(41), at(42), at(43)};
-      const v8f s4 = at(44);
-      v8f s4r, v4[3];
-      hexadecapole(h, rx, ry, rz, s4r, v4);
-      const v8f trx = t4[0] * rx + t4[1] * ry + t4[2] * rz;
-      const v8f try_ = t4[1] * rx + t4[3] * ry + t4[4] * rz;
-      const v8f trz = t4[2] * rx + t4[4] * ry + t4[5] * rz;
-      const v8f rtr = rx * trx + ry * try_ + rz * trz;
-      const v8f p4 = s4r - (6.0f / 7.0f) * r2 * rtr + (3.0f / 35.0f) * s4 * r2 * r2;
-      const v8f common = -(3.0f / 7.0f) * rtr + (3.0f / 35.0f) * s4 * r2;
-      radial -= 39.375f * p4 * inv11;
-      ax += 17.5f * (v4[0] + common * rx - (3.0f / 7.0f) * r2 * trx) * inv9;
-      ay += 17.5f * (v4[1] + common * ry - (3.0f / 7.0f) * r2 * try_) * inv9;
-      az += 17.5f * (v4[2] + common * rz - (3.0f / 7.0f) * r2 * trz) * inv9;
-      phi += 4.375f * p4 * inv9;
-    }
-    const v8i real = mass > 0.0f;  // padding lanes (massless, far away) contribute nothing
-    s.x += select(real, ax + radial * rx);
-    s.y += select(real, ay + radial * ry);
-    s.z += select(real, az + radial * rz);
-    s.phi -= select(real, phi);
+    const CellField<v8f> field = cell_field<Order, float>(m, rx, ry, rz, r2, rsqrt(r2 + eps2));
+    const v8i real = m.mass() > 0.0f;  // padding lanes (massless, far away) contribute nothing
+    s.x += select(real, field.x);
+    s.y += select(real, field.y);
+    s.z += select(real, field.z);
+    s.phi -= select(real, field.phi);
     if (block % flush_every == flush_every - 1) s.flush_all();
   }
   s.flush_all();

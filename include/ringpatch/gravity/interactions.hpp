@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "ringpatch/gravity/cell_expansion.hpp"
 #include "ringpatch/gravity/kd_tree.hpp"
 #include "ringpatch/gravity/multipole_terms.hpp"
 
@@ -14,15 +15,8 @@
 //   particle-particle with Plummer softening, a = G m d / (|d|^2 + eps^2)^(3/2), d = source -
 //   target,
 //     vectorised over the sources of one target;
-//   particle-cell to hexadecapole order, vectorised over the targets of one bucket (the cell's
-//     moments are then loop constants). With symmetric trace-free moments Q_n the expansion is
-//       phi = -G sum_n c_n Q_n[r^n] / r^(2n+1),  c_n = (2n-1)!!/n!  (1, 1, 3/2, 5/2, 35/8),
-//       a = G sum_n c_n [n Q_n[r^(n-1)] / r^(2n+1) - (2n+1) Q_n[r^n] r / r^(2n+3)],
-//     r = target - centre of mass (the Legendre expansion of 1/|r - d|; no dipole about the centre
-//     of mass). The trace-free contractions follow from the raw moments and their traces:
-//       Q_2[r^2] = (1/3) r.Q.r with Q = sum m (3 d d - d^2 I),
-//       Q_3[r^3] = M_3[r^3] - (3/5) r^2 (t_3 . r),
-//       Q_4[r^4] = M_4[r^4] - (6/7) r^2 T_4[r^2] + (3/35) s_4 r^4.
+//   particle-cell to hexadecapole order (the expansion of cell_expansion.hpp), vectorised over the
+//     targets of one bucket (the cell's moments are then loop constants).
 // A source at exactly the target's position (the target itself) contributes nothing.
 namespace ringpatch::gravity {
 
@@ -60,15 +54,28 @@ struct TargetBlock {
   acc.potential += phi;
 }
 
+// A Multipole as cell_field reads it: scalars, the contractions of multipole_terms.hpp.
+struct MultipoleMoments {
+  const Multipole& m;
+  double mass() const { return m.mass; }
+  double quadrupole(std::size_t k) const { return m.quadrupole[k]; }
+  double octupole_trace(std::size_t k) const { return m.octupole_trace[k]; }
+  double hexadecapole_trace(std::size_t k) const { return m.hexadecapole_trace[k]; }
+  double hexadecapole_trace2() const { return m.hexadecapole_trace2; }
+  void octupole(double x, double y, double z, double& s, double v[3]) const {
+    contract_octupole(m.octupole, x, y, z, s, v);
+  }
+  void hexadecapole(double x, double y, double z, double& s, double v[3]) const {
+    contract_hexadecapole(m.hexadecapole, x, y, z, s, v);
+  }
+};
+
 // The field of one cell (centre already displaced by its replica offset) on every target of a
 // block, through multipole Order (2, 3 or 4; a template so that the loop has no branches).
 template <int Order>
 [[gnu::always_inline]] inline void add_cell(const TargetBlock& t, const Multipole& m, double cx,
                                             double cy, double cz, double g, double softening2) {
-  const double* q = m.quadrupole;
-  const double* t3 = m.octupole_trace;
-  const double* t4 = m.hexadecapole_trace;
-  const double s4 = m.hexadecapole_trace2;
+  const MultipoleMoments moments{m};
   const double* __restrict tx = t.x;
   const double* __restrict ty = t.y;
   const double* __restrict tz = t.z;
@@ -80,47 +87,12 @@ template <int Order>
   for (std::size_t i = 0; i < n; ++i) {
     const double rx = tx[i] - cx, ry = ty[i] - cy, rz = tz[i] - cz;
     const double r2 = rx * rx + ry * ry + rz * rz;
-    const double inv = 1.0 / std::sqrt(r2 + softening2), inv2 = inv * inv;
-    const double inv3 = inv * inv2, inv5 = inv3 * inv2, inv7 = inv5 * inv2, inv9 = inv7 * inv2,
-                 inv11 = inv9 * inv2;
-    // Monopole and quadrupole.
-    const double qrx = q[0] * rx + q[1] * ry + q[2] * rz;
-    const double qry = q[1] * rx + q[3] * ry + q[4] * rz;
-    const double qrz = q[2] * rx + q[4] * ry + q[5] * rz;
-    const double rqr = rx * qrx + ry * qry + rz * qrz;
-    double radial = -m.mass * inv3 - 2.5 * rqr * inv7;
-    double ax = qrx * inv5, ay = qry * inv5, az = qrz * inv5;
-    double phi = m.mass * inv + 0.5 * rqr * inv5;
-    if constexpr (Order >= 3) {
-      double s3, v3[3];
-      contract_octupole(m.octupole, rx, ry, rz, s3, v3);
-      const double rt = t3[0] * rx + t3[1] * ry + t3[2] * rz;
-      const double p3 = s3 - 0.6 * r2 * rt;
-      radial -= 17.5 * p3 * inv9;
-      ax += 7.5 * (v3[0] - 0.2 * (2 * rx * rt + r2 * t3[0])) * inv7;
-      ay += 7.5 * (v3[1] - 0.2 * (2 * ry * rt + r2 * t3[1])) * inv7;
-      az += 7.5 * (v3[2] - 0.2 * (2 * rz * rt + r2 * t3[2])) * inv7;
-      phi += 2.5 * p3 * inv7;
-    }
-    if constexpr (Order >= 4) {
-      double s, v4[3];
-      contract_hexadecapole(m.hexadecapole, rx, ry, rz, s, v4);
-      const double trx = t4[0] * rx + t4[1] * ry + t4[2] * rz;
-      const double try_ = t4[1] * rx + t4[3] * ry + t4[4] * rz;
-      const double trz = t4[2] * rx + t4[4] * ry + t4[5] * rz;
-      const double rtr = rx * trx + ry * try_ + rz * trz;
-      const double p4 = s - (6.0 / 7.0) * r2 * rtr + (3.0 / 35.0) * s4 * r2 * r2;
-      const double common = -(3.0 / 7.0) * rtr + (3.0 / 35.0) * s4 * r2;
-      radial -= 39.375 * p4 * inv11;
-      ax += 17.5 * (v4[0] + common * rx - (3.0 / 7.0) * r2 * trx) * inv9;
-      ay += 17.5 * (v4[1] + common * ry - (3.0 / 7.0) * r2 * try_) * inv9;
-      az += 17.5 * (v4[2] + common * rz - (3.0 / 7.0) * r2 * trz) * inv9;
-      phi += 4.375 * p4 * inv9;
-    }
-    out_x[i] += g * (ax + radial * rx);
-    out_y[i] += g * (ay + radial * ry);
-    out_z[i] += g * (az + radial * rz);
-    out_phi[i] -= g * phi;
+    const double inv = 1.0 / std::sqrt(r2 + softening2);
+    const CellField<double> f = cell_field<Order, double>(moments, rx, ry, rz, r2, inv);
+    out_x[i] += g * f.x;
+    out_y[i] += g * f.y;
+    out_z[i] += g * f.z;
+    out_phi[i] -= g * f.phi;
   }
 }
 
