@@ -98,6 +98,9 @@ struct ErrorTest {
   int order = 4;
 };
 
+// Out of line: inlined into the walk it makes the double kernels' loops there ~1.7x slower
+// (bench_gravity compare on the 2.85-orbit state, theta 0.5 double: 550-850 ms per force
+// evaluation out of line, 1140-1430 ms inlined; the float rows are unchanged).
 [[gnu::noinline]] void collect(const Source& source, const Cell& bucket, const Vec3& offset,
                                std::int32_t o, double theta, const ErrorTest& e, Refs& r,
                                WalkStats& stats) {
@@ -161,8 +164,8 @@ struct Lists {
 };
 
 // The float lists, relative to the bucket's centre (ox, oy, oz); a point cell is a particle.
-[[gnu::noinline]] void fill_float(const Source& s, const Refs& r, const std::vector<Vec3>& offsets,
-                                  double ox, double oy, double oz, FloatLists& f) {
+void fill_float(const Source& s, const Refs& r, const std::vector<Vec3>& offsets, double ox,
+                double oy, double oz, FloatLists& f) {
   std::size_t points = 0;
   for (const Ref& cell : r.cells) points += s.nodes[static_cast<std::size_t>(cell.index)].point;
   f.reset(r.n_particles + points, r.cells.size() - points);
