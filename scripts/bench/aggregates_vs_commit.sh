@@ -2,7 +2,8 @@
 # scripts/bench/aggregates_vs_commit.sh BASE_BIN_DIR [STATE] [STEPS] — the collision and aggregate
 # machinery of this tree against another build (BASE_BIN_DIR/ringpatch), side by side: the A ring
 # with aggregates continued STEPS steps (20) from STATE without self-gravity, on one core and one
-# rank, the two binaries alternately for ROUNDS rounds (3); one row per run, the medians, the ratio.
+# rank, the two binaries alternately for ROUNDS rounds (3; which goes first alternates); one row per
+# run, the medians, the ratio.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 base_dir=${1:?usage: scripts/bench/aggregates_vs_commit.sh BASE_BIN_DIR [STATE.h5] [STEPS]}
@@ -11,13 +12,9 @@ steps=${3:-20}
 rounds=${ROUNDS:-3}
 new_exe=${NEW_EXE:-$root/build/release/bin/ringpatch}
 base_exe=$base_dir/ringpatch
-for exe in "$base_exe" "$new_exe"; do
-  [ -x "$exe" ] || { echo "no executable $exe (build it first)" >&2; exit 2; }
-done
-[ -r "$state" ] || { echo "cannot read state $state" >&2; exit 2; }
-export OMP_NUM_THREADS=1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$root/scripts/bench/side_by_side.sh"
+side_by_side_require aggregates_vs_commit "$state" "$base_exe" "$new_exe"
+side_by_side_start
 dt=5.0
 t0=$(h5dump -a /Header/Time "$state" | sed -n 's/ *(0): //p')
 t_end=$(awk -v s="$steps" -v dt=$dt -v t0="$t0" 'BEGIN {printf "%.6f", t0 + s * dt}')
@@ -55,17 +52,16 @@ echo "new  $new_exe"
 printf '%-6s %5s %12s %12s %10s %7s %7s %7s %6s %6s %8s\n' binary round "coll ms/st" "agg ms/st" \
   "step ms" merges libers jammed missed revis "mean ov"
 : > "$work/rows"
-for round in $(seq 1 "$rounds"); do
-  for which in base new; do
-    exe=$base_exe
-    [ $which = new ] && exe=$new_exe
-    row=$(run_one $which "$exe")
-    echo "$row" >> "$work/rows"
-    set -- $row
-    printf '%-6s %5s %12s %12s %10s %7s %7s %7s %6s %6s %8s\n' "$1" "$round" "$2" "$3" "$4" "$5" \
-      "$6" "$7" "$8" "$9" "${10}"
-  done
-done
+print_run() {
+  local round=$1 which=$2 exe=$base_exe row
+  [ "$which" = new ] && exe=$new_exe
+  row=$(run_one "$which" "$exe")
+  echo "$row" >> "$work/rows"
+  set -- $row
+  printf '%-6s %5s %12s %12s %10s %7s %7s %7s %6s %6s %8s\n' "$1" "$round" "$2" "$3" "$4" "$5" \
+    "$6" "$7" "$8" "$9" "${10}"
+}
+side_by_side_rounds "$rounds" print_run
 # Medians over the rounds, and the ratio base / new of the collision + aggregate machinery.
 awk '
   function median(list, count,   i, j, t, a) {

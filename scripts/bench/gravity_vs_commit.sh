@@ -14,32 +14,27 @@ base=${1:?usage: gravity_vs_commit.sh BASE_BIN_DIR [STATE] [ROUNDS]}
 state=${2:-$(bash "$root/scripts/bench/late_state.sh")}
 rounds=${3:-3}
 new=$root/build/release/bin
-for b in "$base/bench_gravity" "$new/bench_gravity" "$new/bench_gravity_kernels"; do
-  [ -x "$b" ] || { echo "gravity_vs_commit: no executable $b (build it first)" >&2; exit 1; }
-done
-[ -f "$state" ] || { echo "gravity_vs_commit: no state file $state" >&2; exit 1; }
-export OMP_NUM_THREADS=1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$root/scripts/bench/side_by_side.sh"
+side_by_side_require gravity_vs_commit "$state" "$base/bench_gravity" "$new/bench_gravity" \
+  "$new/bench_gravity_kernels"
+side_by_side_start
 
 echo "## kernel peaks (bench_gravity_kernels, one core)"
 "$new/bench_gravity_kernels" --benchmark_min_time=0.3 --benchmark_format=csv 2> /dev/null |
   grep '^"BM_' > "$work/kernels.csv"
 cut -d, -f1,7 "$work/kernels.csv" | tr -d '"' | sed 's/,/  items\/s = /'
 
+evaluate() {
+  local r=$1 who=$2
+  if [ "$who" = base ]; then
+    "$base/bench_gravity" order "${args[@]}" > "$work/$scene.base.$r"
+  else
+    "$new/bench_gravity" compare "${args[@]}" > "$work/$scene.new.$r"
+  fi
+}
 for scene in late start; do
   args=(); [ "$scene" = late ] && args=("$state")
-  for r in $(seq 1 "$rounds"); do
-    # Alternate which binary goes first, so that a change of load hits both alike.
-    if [ $((r % 2)) = 1 ]; then order="base new"; else order="new base"; fi
-    for who in $order; do
-      if [ "$who" = base ]; then
-        "$base/bench_gravity" order "${args[@]}" > "$work/$scene.base.$r"
-      else
-        "$new/bench_gravity" compare "${args[@]}" > "$work/$scene.new.$r"
-      fi
-    done
-  done
+  side_by_side_rounds "$rounds" evaluate
 done
 
 python3 - "$work" "$rounds" << 'EOF'
