@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <tuple>
 
 #include "ringpatch/collide/brute_force.hpp"
@@ -97,11 +98,13 @@ std::vector<LoggedCollision> gather(const std::vector<LoggedCollision>& mine) {
   return all;
 }
 
-config::Params params_for(const std::string& extra) {
+// A patch lx x ly (m) in steps of dt (s), collisions on and logged, the [collisions] keys `extra`.
+config::Params params_for(const std::string& extra, double lx = 40.0, double ly = 40.0,
+                          double dt = 4.0) {
   return config::Params::parse(
-      "[patch]\nlx = 40.0\nly = 40.0\n[run]\ndt = 4.0\n[output]\ncollision_log = true\n"
-      "[collisions]\nenabled = true\n" +
-          extra,
+      "[patch]\nlx = " + std::to_string(lx) + "\nly = " + std::to_string(ly) +
+          "\n[run]\ndt = " + std::to_string(dt) +
+          "\n[output]\ncollision_log = true\n[collisions]\nenabled = true\n" + extra,
       "test");
 }
 
@@ -131,11 +134,8 @@ void expect_drift_matches_reference(const config::Params& params, const Particle
                                     std::size_t minimum_events) {
   const Scene scene = Scene::from(params);
   const double start = 1234.5;  // a non-zero shear offset
-  const Drifted drifted = drift_on_slabs(params, all, start);
-  const std::vector<LoggedCollision>& events = drifted.events;
-  const ParticleStore& result = drifted.particles;
-  const StepStats& stats = drifted.stats;
-  EXPECT_EQ(world().sum(std::uint64_t{drifted.local}), all.size());
+  const auto [events, result, stats, local] = drift_on_slabs(params, all, start);
+  EXPECT_EQ(world().sum(std::uint64_t{local}), all.size());
   if (!world().is_root()) return;  // the reference runs once, on rank 0
   ParticleStore reference = all;
   const std::vector<CollisionEvent> expected = brute_force_drift(
@@ -195,10 +195,8 @@ TEST(EventDrift, MoonletAmongMetreSizeParticlesMatchesTheReference) {
   // A 100 m moonlet at the centre of a 300 m patch, 1 m particles around it falling onto it
   // (size ratio 100). Spaced so that few hit each other first: chains of collisions among small
   // spheres amplify round-off like any hard-sphere gas, and the comparison is meant to be exact.
-  const config::Params params = config::Params::parse(
-      "[patch]\nlx = 300.0\nly = 300.0\n[run]\ndt = 5.0\n[collisions]\nenabled = true\n"
-      "restitution = \"constant\"\neps_n = 0.8\n[output]\ncollision_log = true\n",
-      "test");
+  const config::Params params =
+      params_for("restitution = \"constant\"\neps_n = 0.8\n", 300.0, 300.0, 5.0);
   const Scene scene = Scene::from(params);
   ParticleStore all;
   all.append(sphere(0, 100.0, 900.0, Vec3::Zero(), Vec3::Zero()));
@@ -221,20 +219,15 @@ TEST(EventDrift, PairMeetsAcrossTheShearedRadialBoundary) {
   // image in box (+1, 0) approaches A head-on at 0.1 m/s: B's own azimuthal velocity is the shear
   // speed (3/2) Omega lx that its image loses. Equal masses, eps_n = 0.5: afterwards A moves at
   // -(1 + eps)/2 * 0.1 and B's image at -0.1 + (1 + eps)/2 * 0.1; contact after 0.4 m / 0.1 m/s.
-  const config::Params params = config::Params::parse(
-      "[patch]\nlx = 100.0\nly = 300.0\n[run]\ndt = 10.0\n[collisions]\nenabled = true\n"
-      "restitution = \"constant\"\neps_n = 0.5\n[output]\ncollision_log = true\n",
-      "test");
+  const config::Params params =
+      params_for("restitution = \"constant\"\neps_n = 0.5\n", 100.0, 300.0, 10.0);
   const Scene scene = Scene::from(params);
   const ShearedBoundary boundary(scene);
   const double start = 777.0, s = boundary.shear_offset(start), shear = boundary.shear_speed();
   ParticleStore all;
   all.append(sphere(0, 1.0, 900.0, Vec3(0.5 * scene.lx - 1.2, 0, 0), Vec3::Zero()));
   all.append(sphere(1, 1.0, 900.0, Vec3(-0.5 * scene.lx + 1.2, s, 0), Vec3(-0.1, shear, 0)));
-  const Drifted drifted = drift_on_slabs(params, all, start);
-  const std::vector<LoggedCollision>& events = drifted.events;
-  const ParticleStore& out = drifted.particles;
-  const StepStats& stats = drifted.stats;
+  const auto [events, out, stats, local] = drift_on_slabs(params, all, start);
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(stats.collisions, 1u);
   EXPECT_NEAR(events[0].time - start, 4.0, 1e-9);
