@@ -19,12 +19,8 @@ h5dump -a /Collisions/FrozenOverlapCount "$work/full/$last" > /dev/null 2>&1 &&
   pass "frozen overlaps counted in /Collisions" || fail "no FrozenOverlapCount in $last"
 
 # Half the run, a restart, the other half: bitwise the run in one go, bodies included.
-rp 0 run "$scene" "${args[@]}" --set run.orbits=0.05 --output "$work/half" > "$work/half.log" 2>&1 ||
-  fail "half run"
-rp 0 run "$scene" "${args[@]}" --output "$work/half" --restart auto > "$work/rest.log" 2>&1 ||
-  { fail "restart"; cat "$work/rest.log"; }
-resumed=$(ls "$work/half" | grep snapshot_ | sort | tail -1)  # the final state, as $last is
-same_particles "$work/full/$last" "$work/half/$resumed" "aggregates: restart continues bit for bit"
+restart_continues 0 "$work/full/$last" "aggregates: restart continues bit for bit" 0.05 \
+  "$scene" "${args[@]}"
 h5diff -q "$work/full/$last" "$work/half/$resumed" /Aggregates /Aggregates &&
   pass "aggregates: /Aggregates after the restart equal" || fail "aggregates: /Aggregates differ after restart"
 

@@ -36,10 +36,6 @@ for np in 1 3; do
 done
 
 # Half the run, a restart, the other half: bitwise the run in one go.
-rp 2 run "$tiny" "${coll[@]}" --set run.orbits=0.15 --output "$work/half" > "$work/half.log" 2>&1 ||
-  fail "half run"
-rp 2 run "$tiny" "${coll[@]}" --output "$work/half" --restart auto > "$work/rest.log" 2>&1 ||
-  { fail "restart"; cat "$work/rest.log"; }
-resumed=$(ls "$work/half" | grep snapshot_ | sort | tail -1)  # the final state, as $last is
-same_particles "$work/np2/$last" "$work/half/$resumed" "collisions: restart continues bit for bit"
+restart_continues 2 "$work/np2/$last" "collisions: restart continues bit for bit" 0.15 \
+  "$tiny" "${coll[@]}"
 finish

@@ -34,6 +34,20 @@ same_particles() {
   if [ "$ta" = "$tb" ]; then pass "$what"; else fail "$what: header times differ ($ta vs $tb)"; fi
 }
 
+# restart_continues NP FULL_FINAL WHAT HALF_ORBITS RUN_ARGS...: `run RUN_ARGS` for HALF_ORBITS into
+# $work/half, restarted there with RUN_ARGS alone (the whole run); its final state ($resumed, the
+# name of the last snapshot in $work/half) must equal FULL_FINAL bit for bit (same_particles).
+restart_continues() {
+  local np=$1 full_final=$2 what=$3 half_orbits=$4
+  shift 4
+  rp "$np" run "$@" --set run.orbits="$half_orbits" --output "$work/half" > "$work/half.log" 2>&1 ||
+    fail "half run"
+  rp "$np" run "$@" --output "$work/half" --restart auto > "$work/rest.log" 2>&1 ||
+    { fail "restart"; cat "$work/rest.log"; }
+  resumed=$(ls "$work/half" | grep snapshot_ | sort | tail -1)
+  same_particles "$full_final" "$work/half/$resumed" "$what"
+}
+
 finish() {
   if [ "$failures" -eq 0 ]; then echo "all checks passed"; exit 0; fi
   echo "$failures check(s) failed"
