@@ -346,19 +346,17 @@ OverlapCase overlapping_pair(const std::string& strategy, double vx = 0.05) {
   return c;
 }
 
-ParticleStore drift_once(const OverlapCase& c, std::vector<LoggedCollision>* log = nullptr) {
-  Drifted drifted = drift_on_slabs(c.params, c.all, 0.0);
-  if (log) *log = std::move(drifted.events);
-  return std::move(drifted.particles);
+// One drift of overlapping_pair(strategy, vx) from t = 0.
+Drifted drift_pair(const std::string& strategy, double vx = 0.05) {
+  const OverlapCase c = overlapping_pair(strategy, vx);
+  return drift_on_slabs(c.params, c.all, 0.0);
 }
 
 TEST(Overlaps, BackstepBouncesAtTheContactInThePastAndMovesOn) {
   // Moving back at the relative speed 0.1 m/s the pair touched 2 s before the drift began; the
   // bounce there (eps 0.5) leaves each sphere at -/+0.025 m/s, and after 12 s from the contact
   // each is 1 m + 0.025 * 12 m from the centre.
-  const OverlapCase c = overlapping_pair("backstep");
-  std::vector<LoggedCollision> log;
-  const ParticleStore out = drift_once(c, &log);
+  const auto [log, out, stats, local] = drift_pair("backstep");
   ASSERT_EQ(log.size(), 1u);
   EXPECT_EQ(log[0].outcome, static_cast<std::int32_t>(Outcome::backstep));
   EXPECT_NEAR(log[0].time, -2.0, 1e-12);
@@ -370,9 +368,7 @@ TEST(Overlaps, BackstepBouncesAtTheContactInThePastAndMovesOn) {
 
 TEST(Overlaps, AdjustMovesThePairApartAlongTheLineOfCentres) {
   // Moved apart to touching (x = -/+1, centre of mass kept), then the approach bounces at once.
-  const OverlapCase c = overlapping_pair("adjust");
-  std::vector<LoggedCollision> log;
-  const ParticleStore out = drift_once(c, &log);
+  const auto [log, out, stats, local] = drift_pair("adjust");
   ASSERT_EQ(log.size(), 2u);
   EXPECT_EQ(log[0].outcome, static_cast<std::int32_t>(Outcome::adjust));
   EXPECT_NEAR(log[1].time, 0.0, 1e-12);
@@ -384,16 +380,14 @@ TEST(Overlaps, AdjustMovesThePairApartAlongTheLineOfCentres) {
 TEST(Overlaps, RepelBouncesTheApproachAndLeavesTheOverlapToTheForce) {
   // "repel" resolves nothing instantly except the approach (nothing passes through anything): the
   // pair bounces at t = 0 where it stands and separates at 0.05 m/s relative.
-  const OverlapCase c = overlapping_pair("repel");
-  std::vector<LoggedCollision> log;
-  const ParticleStore out = drift_once(c, &log);
+  const auto [log, out, stats, local] = drift_pair("repel");
   ASSERT_EQ(log.size(), 1u);
   EXPECT_EQ(log[0].outcome, static_cast<std::int32_t>(Outcome::overlap_bounce));
   EXPECT_NEAR(out.position[0][0], -0.9 - 0.025 * 10.0, 1e-12);
   // Receding while overlapping: no event at all.
-  const ParticleStore apart = drift_once(overlapping_pair("repel", -0.05), &log);
-  EXPECT_TRUE(log.empty());
-  EXPECT_NEAR(apart.position[0][0], -0.9 - 0.05 * 10.0, 1e-12);
+  const Drifted apart = drift_pair("repel", -0.05);
+  EXPECT_TRUE(apart.events.empty());
+  EXPECT_NEAR(apart.particles.position[0][0], -0.9 - 0.05 * 10.0, 1e-12);
 }
 
 TEST(Overlaps, CensusAndRepulsionThroughTheWholeStep) {
