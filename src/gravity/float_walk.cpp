@@ -17,6 +17,7 @@ namespace {
 
 using v8f = float __attribute__((vector_size(32)));
 using v8i = int __attribute__((vector_size(32)));
+using v4d = double __attribute__((vector_size(32)));
 constexpr std::size_t lanes = FloatLists::lanes;
 constexpr std::size_t values = FloatLists::cell_values;
 static_assert(sizeof(v8f) == lanes * sizeof(float));
@@ -43,12 +44,6 @@ inline v8f rsqrt(v8f x) {
 
 inline v8f select(v8i mask, v8f a) {
   return mask ? a : v8f{};
-}
-
-// Lane sums in double, in a fixed order (results do not depend on anything but the lists).
-inline void flush(v8f& v, double& sum) {
-  for (std::size_t k = 0; k < lanes; ++k) sum += static_cast<double>(v[k]);
-  v = v8f{};
 }
 
 // The contractions of multipole_terms.hpp for 8 cells at once, with fewer operations than the
@@ -78,16 +73,18 @@ inline void hexadecapole(const v8f* m, v8f x, v8f y, v8f z, v8f& s, v8f v[3]) {
   s = x * v[0] + y * v[1] + z * v[2];
 }
 
-// Partial sums of one target, flushed into double every `flush_every` blocks.
+// Partial sums of one target, flushed into double every `flush_every` blocks: lane by lane in a
+// fixed order (results do not depend on anything but the lists), the four sums side by side in
+// one vector of doubles (written out, not left to the vectoriser, which does not always pair them).
 constexpr std::size_t flush_every = 16;
 struct Sums {
   v8f x{}, y{}, z{}, phi{};
-  double dx = 0, dy = 0, dz = 0, dphi = 0;
+  v4d d{};  // x, y, z, phi
   void flush_all() {
-    flush(x, dx);
-    flush(y, dy);
-    flush(z, dz);
-    flush(phi, dphi);
+    for (std::size_t k = 0; k < lanes; ++k)
+      d += v4d{static_cast<double>(x[k]), static_cast<double>(y[k]), static_cast<double>(z[k]),
+               static_cast<double>(phi[k])};
+    x = y = z = phi = v8f{};
   }
 };
 
@@ -197,10 +194,10 @@ void evaluate_float(const SourceParticles& tp, std::size_t first, std::size_t n,
         cells<4>(f, tx, ty, tz, e2, s);
         break;
     }
-    out[i].x += g * s.dx;
-    out[i].y += g * s.dy;
-    out[i].z += g * s.dz;
-    out[i].potential += g * s.dphi;
+    out[i].x += g * s.d[0];
+    out[i].y += g * s.d[1];
+    out[i].z += g * s.d[2];
+    out[i].potential += g * s.d[3];
   }
 }
 
