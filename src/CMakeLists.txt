@@ -1,10 +1,13 @@
 # The ringpatch library: one folder per concept (docs/ARCHITECTURE.md).
 add_library(ringpatch
   aggregate/aggregates.cpp
+  aggregate/body_energy.cpp
+  aggregate/drift_bodies.cpp
   aggregate/loads.cpp
   aggregate/rigid_body.cpp
   aggregate/rigid_impact.cpp
   aggregate/rotation.cpp
+  aggregate/sticking_rules.cpp
   analysis/body_sizes.cpp
   analysis/gap_profile.cpp
   analysis/patch_grid.cpp
@@ -21,7 +24,6 @@ add_library(ringpatch
   collide/brute_force.cpp
   collide/cell_grid.cpp
   collide/collisions.cpp
-  collide/drift_bodies.cpp
   collide/energy_ledger.cpp
   collide/event_drift.cpp
   collide/hard_sphere.cpp

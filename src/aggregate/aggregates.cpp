@@ -22,7 +22,7 @@ AggregateSettings AggregateSettings::from(const config::Settings& settings) {
   const config::Settings::aggregates_keys& c = settings.aggregates;
   AggregateSettings s;
   s.strength = {c.strength_tensile, c.strength_shear, c.strength_exponent};
-  s.rules = collide::StickingRules::from(settings);
+  s.rules = StickingRules::from(settings);
   s.refine_contacts = c.refine_contacts;
   s.quartic = c.prediction == config::Prediction::quartic;
   s.rotation_tolerance = c.rotation_tolerance;
@@ -240,21 +240,22 @@ void Aggregates::drift(ParticleStore& p, double time, double dt) {
   place_members(p, time + dt, true);
 }
 
-collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers,
-                                             const ParticleStore& store, double time, double dt) {
+collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers,
+                                            const ParticleStore& store, double time, double dt) {
   index_particles(store);
-  collide::DriftBodies view;
+  drifting_ = DriftBodies{};
+  DriftBodies& view = drifting_;
   view.frame_rate = frame_rate_;
   view.dt = dt;
   view.next_id = next_id_;
   view.rules = rules_;
   view.refine = refine_;
-  view.quartic = quartic_;
+  view.quartic_ = quartic_;
   view.verify_listings = verify_listings_;
   view.rotation = rotation_.get();
   view.bodies.reserve(bodies_.size());
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    collide::DriftBody d;
+    DriftBody d;
     d.body = bodies_[b];
     const Vec3 w = d.body.patch_spin(frame_rate_);
     for (std::size_t k = 0; k < d.body.members.size(); ++k) {
@@ -282,8 +283,8 @@ collide::DriftBodies Aggregates::begin_drift(std::vector<collide::Mover>& movers
 
 const std::vector<double>& Aggregates::extra_reach(const ParticleStore& p, double dt) {
   // A member leaves its straight drift path (at its own rigid velocity) by the turn of its arm
-  // twice over: once as DriftBodies::stray, once for its rotational velocity (3 turns, at most
-  // across the arm's sphere and back).
+  // twice over: once as the drift's stray (DriftBodies::turn), once for its rotational velocity (3
+  // turns, at most across the arm's sphere and back).
   index_particles(p);
   extra_reach_.assign(p.size(), 0.0);
   for (const RigidBody& b : bodies_) {
@@ -295,19 +296,22 @@ const std::vector<double>& Aggregates::extra_reach(const ParticleStore& p, doubl
   return extra_reach_;
 }
 
-void Aggregates::end_drift(collide::DriftBodies&& result, ParticleStore& p) {
-  const bool changed = result.merges > 0 || result.liberations > 0;
-  totals_.merges += result.merges;
-  totals_.liberations += result.liberations;
-  totals_.refinements += result.refinements;
-  totals_.misses += result.misses;
-  totals_.jammed += result.jammed;
-  totals_.listings_kept += result.listings_kept;
-  totals_.listing_violations += result.listing_violations;
+void Aggregates::end_drift(ParticleStore& p) {
+  DriftBodies& result = drifting_;
+  const collide::BodyCounters& counted = result.counters;
+  const bool changed = counted.merges > 0 || counted.liberations > 0;
+  totals_.merges += counted.merges;
+  totals_.liberations += counted.liberations;
+  totals_.refinements += counted.refinements;
+  totals_.misses += counted.misses;
+  totals_.jammed += counted.jammed;
+  totals_.listings_kept += counted.listings_kept;
+  totals_.listing_violations += counted.listing_violations;
   next_id_ = result.next_id;
   bodies_.clear();
-  for (collide::DriftBody& d : result.bodies)
+  for (DriftBody& d : result.bodies)
     if (d.alive) bodies_.push_back(std::move(d.body));
+  result = DriftBodies{};
   if (!changed) return;
   std::fill(p.aggregate_id.begin(), p.aggregate_id.end(), -1);
   index_particles(p);

@@ -106,7 +106,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   // With aggregates on several ranks every rank runs the whole drift on all particles: an event
   // moves a whole body, wherever its members are, and the bodies are the same on every rank.
   // (Correct and rank-count independent; the collision work is then not divided.)
-  const bool replicated = aggregates_ && comm_.size() > 1;
+  const bool replicated = bodies_ && comm_.size() > 1;
   ParticleStore everyone;
   std::vector<std::int32_t> owner_of;  // in `everyone`
   std::vector<std::size_t> mover_of_local(p.size());
@@ -136,9 +136,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   settings_.keep_histories = comm_.size() > 1 && !replicated;  // read by histories_agree only
   double margin = search_margin_;
   KnownSet known;
-  DriftBodies bodies;
-  const std::vector<double>* extra_reach =
-      aggregates_ ? &aggregates_->extra_reach(drifting, dt) : nullptr;
+  const std::vector<double>* extra_reach = bodies_ ? &bodies_->extra_reach(drifting, dt) : nullptr;
   for (int attempt = 0;; ++attempt) {
     if (attempt == max_attempts)
       throw Error(ExitCode::internal, "collisions: the drift did not verify after " +
@@ -148,10 +146,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
         search, drifting, scene_,
         {time, dt, margin, settings_.overlap == OverlapStrategy::backstep, extra_reach});
     settings_.images = known.images;
-    if (aggregates_) {
-      bodies = aggregates_->begin_drift(known.movers, drifting, time, dt);
-      settings_.bodies = &bodies;
-    }
+    if (bodies_) settings_.bodies = &bodies_->begin_drift(known.movers, drifting, time, dt);
     const auto events_start = std::chrono::steady_clock::now();
     totals_.known_set_seconds += seconds_since(gather_start);
     engine_.run(known.movers, known.appearances, settings_);
@@ -166,7 +161,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   if (settings_.energy_ledger && (!replicated || comm_.is_root()))
     totals_.energy.add(engine_.ledger());
   drift_pairs_.reset();
-  if (aggregates_) {  // every mover is local here: the pairs of all ranks
+  if (bodies_) {  // every mover is local here: the pairs of all ranks
     std::vector<EndPair> pairs;
     for (const OverlapPair& pair : engine_.final_overlaps()) {
       const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
@@ -196,7 +191,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     }
     p.momentum_y[i] = m.momentum_y;
   }
-  if (aggregates_) aggregates_->end_drift(std::move(bodies), p);
+  if (bodies_) bodies_->end_drift(p);
   settings_.bodies = nullptr;
   std::vector<std::int64_t> local_of_mover(known.movers.size(), -1);
   for (std::size_t i = 0; i < p.size(); ++i)

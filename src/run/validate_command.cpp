@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "ringpatch/collide/drift_bodies.hpp"
+#include "ringpatch/aggregate/sticking_rules.hpp"
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/units.hpp"
 #include "ringpatch/run/commands.hpp"
@@ -18,7 +18,7 @@ namespace {
 std::string aggregate_scales(const config::Settings& settings, double radius, double density,
                              double v_esc) {
   const config::Settings::aggregates_keys& a = settings.aggregates;
-  const collide::StickingRules rules = collide::StickingRules::from(settings);
+  const aggregate::StickingRules rules = aggregate::StickingRules::from(settings);
   const double unit = rules.in_escape_speeds ? v_esc : rules.fixed_unit;
   const double frag = a.frag_limit * unit;
   const double strength = a.strength_tensile;

@@ -142,7 +142,7 @@ TEST(AggregateModel, ModelSetsEveryGovernedKeyAndExplicitKeysOverrideIt) {
 
 TEST(AggregateModel, FixedUnitIsTheEscapeSpeedOfTheFiducialParticle) {
   const auto params = config::Params::parse("[aggregates]\nmodel = \"perrine2011\"\n", "f");
-  const collide::StickingRules rules = collide::StickingRules::from(params.settings());
+  const aggregate::StickingRules rules = aggregate::StickingRules::from(params.settings());
   EXPECT_FALSE(rules.in_escape_speeds);
   EXPECT_TRUE(rules.every_contact);
   EXPECT_TRUE(rules.one_body);

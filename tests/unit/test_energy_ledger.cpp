@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ringpatch/aggregate/aggregates.hpp"
+#include "ringpatch/aggregate/body_energy.hpp"
 #include "ringpatch/aggregate/rigid_body.hpp"
 #include "ringpatch/collide/collisions.hpp"
 #include "ringpatch/collide/energy_ledger.hpp"

@@ -7,10 +7,12 @@
 #include <memory>
 #include <vector>
 
+#include "ringpatch/aggregate/drift_bodies.hpp"
 #include "ringpatch/aggregate/loads.hpp"
 #include "ringpatch/aggregate/rigid_body.hpp"
 #include "ringpatch/aggregate/rotation.hpp"
-#include "ringpatch/collide/drift_bodies.hpp"
+#include "ringpatch/aggregate/sticking_rules.hpp"
+#include "ringpatch/collide/body_model.hpp"
 #include "ringpatch/collide/known_set.hpp"
 #include "ringpatch/config/settings.hpp"
 #include "ringpatch/core/particle_store.hpp"
@@ -56,7 +58,7 @@ struct AggregateTable {
 struct AggregateTotals {
   std::uint64_t merges = 0, liberations = 0, stress_liberations = 0, refinements = 0, misses = 0,
                 jammed = 0;
-  // Events after which a body's listed members needed no search (collide::DriftBodies), and the
+  // Events after which a body's listed members needed no search (DriftBodies), and the
   // members wrongly spared so, counted only with verify_listings (tests).
   std::uint64_t listings_kept = 0, listing_violations = 0;
   double seconds = 0;
@@ -65,14 +67,14 @@ struct AggregateTotals {
 // The module's parameters ([aggregates]).
 struct AggregateSettings {
   Strength strength;
-  collide::StickingRules rules;
+  StickingRules rules;
   bool refine_contacts = true;
   bool quartic = false;  // aggregates.prediction = "quartic"
   double rotation_tolerance = 1e-10;
   static AggregateSettings from(const config::Settings& settings);
 };
 
-class Aggregates {
+class Aggregates : public collide::BodyOwner {
  public:
   Aggregates(const Scene& scene, const parallel::Communicator& comm,
              const AggregateSettings& settings);
@@ -87,13 +89,13 @@ class Aggregates {
   void drift(ParticleStore& particles, double time, double dt);
   // The collision drift's view of the bodies at the start of the drift; attaches members to the
   // movers (the first movers are the particles of `store`, in order; every member must be there).
-  collide::DriftBodies begin_drift(std::vector<collide::Mover>& movers, const ParticleStore& store,
-                                   double time, double dt);
+  collide::BodyModel& begin_drift(std::vector<collide::Mover>& movers, const ParticleStore& store,
+                                  double time, double dt) override;
   // How far each particle of `store` may stray from its straight drift path (members: their arm's
   // turn).
-  const std::vector<double>& extra_reach(const ParticleStore& store, double dt);
+  const std::vector<double>& extra_reach(const ParticleStore& store, double dt) override;
   // Takes back the bodies after the drift and writes the members' aggregate ids.
-  void end_drift(collide::DriftBodies&& result, ParticleStore& particles);
+  void end_drift(ParticleStore& particles) override;
   // After the particles' wrap: the COMs wrap (with `random`, a body whose guiding centre left
   // downstream re-enters with a fresh epicycle first, its members placed on it at once).
   void after_wrap(double time, ParticleStore& particles, RandomWrap* random, std::int64_t step);
@@ -144,7 +146,7 @@ class Aggregates {
   double frame_rate_;
   TidalField tides_;
   Strength strength_;
-  collide::StickingRules rules_;
+  StickingRules rules_;
   bool refine_, quartic_;
   bool verify_listings_ = false;
   std::unique_ptr<RotationIntegrator> rotation_;
@@ -157,6 +159,7 @@ class Aggregates {
   std::int64_t next_id_ = 0;
   std::vector<std::size_t> index_of_id_;
   std::vector<double> extra_reach_;
+  DriftBodies drifting_;  // the bodies during a collision drift (begin_drift .. end_drift)
   AggregateTotals totals_;
 };
 

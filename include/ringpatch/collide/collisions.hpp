@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ringpatch/aggregate/aggregates.hpp"
+#include "ringpatch/collide/body_model.hpp"
 #include "ringpatch/collide/cell_grid.hpp"
 #include "ringpatch/collide/event_drift.hpp"
 #include "ringpatch/collide/overlaps.hpp"
@@ -75,10 +75,9 @@ class Collisions : public DriftModule {
   void inspect(ParticleStore& particles, double time, StepStats& stats) override;
   static constexpr int sort_interval = 8;
 
-  // Rigid aggregates take part in the drift (their members are movers of their bodies).
-  void attach(std::shared_ptr<aggregate::Aggregates> aggregates) {
-    aggregates_ = std::move(aggregates);
-  }
+  // Rigid aggregates take part in the drift (their members are movers of their bodies): their
+  // owner (the aggregate module) hands the drift a BodyModel.
+  void attach(std::shared_ptr<BodyOwner> bodies) { bodies_ = std::move(bodies); }
 
   const std::vector<OverlapContact>& overlap_contacts() const { return contacts_; }
   // The collisions this rank logged since the last call (when the log is enabled).
@@ -102,7 +101,7 @@ class Collisions : public DriftModule {
   double search_margin_;
   bool keep_log_;
   EventDrift engine_;
-  std::shared_ptr<aggregate::Aggregates> aggregates_;
+  std::shared_ptr<BodyOwner> bodies_;
   CellGrid overlap_grid_;
   std::vector<OverlapContact> contacts_;
   std::vector<LoggedCollision> log_;

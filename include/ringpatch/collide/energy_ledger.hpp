@@ -6,13 +6,12 @@
 #include <array>
 #include <cstdint>
 
-#include "ringpatch/aggregate/rigid_body.hpp"
 #include "ringpatch/core/vector.hpp"
 
 // E_rand = sum_i m_i |v_i - u(x_i)|^2 / 2 with u(x) = -(3/2) Omega x e_y (translation only: the
 // spheres' own spins are not in it). Members move rigidly with their body (v_i = V + w x r_i, w
 // the spin seen in the patch), so a body's share follows from its mass, COM state, patch spin and
-// the members' second moments (random_energy below), without a sum over its members.
+// the members' second moments (aggregate/body_energy.hpp), without a sum over its members.
 namespace ringpatch::collide {
 
 enum class LedgerKind : std::uint8_t {
@@ -54,17 +53,5 @@ struct EnergyLedger {
 // Out of line, never inlined: the ledger's arithmetic must not share subexpressions with the
 // physics it reads (with -march=native a shared product can change which sums are fused).
 double random_energy(double mass, const Vec3& position, const Vec3& velocity, double shear_rate);
-
-// E_rand of a body's members: M |V - u(X)|^2 / 2 + tr(C S C^T) / 2, C = [w]_x + shear_rate e_y
-// e_x^T (the members' velocity relative to the flow per metre of arm), S = sum m r r^T about the
-// COM (patch axes) from the principal moments less the spheres' own (2/5) m R^2 (`own_inertia`,
-// their sum). frame_rate = Omega (patch spin = space spin - Omega z).
-double random_energy(const aggregate::RigidBody& body, double shear_rate, double frame_rate,
-                     double own_inertia);
-// Its second term alone: the members' motion about the COM relative to the flow.
-double internal_random_energy(const aggregate::RigidBody& body, double shear_rate,
-                              double frame_rate, double own_inertia);
-// sum over members of (2/5) m R^2.
-double own_inertia(const aggregate::RigidBody& body);
 
 }  // namespace ringpatch::collide

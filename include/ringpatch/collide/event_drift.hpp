@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "ringpatch/collide/body_model.hpp"
 #include "ringpatch/collide/cell_grid.hpp"
-#include "ringpatch/collide/drift_bodies.hpp"
 #include "ringpatch/collide/energy_ledger.hpp"
 #include "ringpatch/collide/known_set.hpp"
 #include "ringpatch/collide/overlaps.hpp"
@@ -63,9 +63,9 @@ struct DriftSettings {
   OverlapStrategy overlap = OverlapStrategy::repel;
   bool hill = false;  // patch frame: P_y by eq. (2.2) and spins relative to Omega z at contacts
   double omega = 0;
-  // Rigid aggregates (nullptr: none, and the drift is exactly the hard-sphere one). The engine
-  // moves and changes them in place; members' movers must carry body, member and box.
-  DriftBodies* bodies = nullptr;
+  // Rigid aggregates (nullptr: none, and the drift is exactly the hard-sphere one), as the
+  // drift sees them (body_model.hpp); members' movers must carry body, member and box.
+  BodyModel* bodies = nullptr;
   // Keep each mover's event history (history_hash): only ranks that verify each other's share of
   // the drift read it, and it costs a hash per touched mover per event (every member of a body).
   bool keep_histories = true;
@@ -74,7 +74,7 @@ struct DriftSettings {
   bool energy_ledger = true;
 };
 
-class EventDrift {
+class EventDrift final : private DriftAccess {
  public:
   // Moves `movers` through the drift, resolving every contact among the `appearances`.
   void run(std::vector<Mover>& movers, const std::vector<Appearance>& appearances,
@@ -189,10 +189,10 @@ class EventDrift {
 
   void add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy);
   // `renew`: list the capsule even if the old one holds it (the mover's body changed).
-  void search(std::uint32_t mover, double from, bool renew = false);
+  void search(std::uint32_t mover, double from) { search(mover, from, false); }
   void predict(std::uint32_t a, const Partner& p, std::uint32_t revisions = 0);
   void resolve(const Pending& e);
-  // Rigid aggregates (drift_bodies.hpp).
+  // Rigid aggregates (body_model.hpp).
   static bool same_image_of_body(const Mover& a, const Mover& b, int ix, int iy);
   Vec3 image_at(int ix, int iy, double t) const {
     return settings_->images.offset(ix, iy) + settings_->images.velocity_shift(ix) * t;
@@ -200,53 +200,53 @@ class EventDrift {
   // Members' movers follow their body lazily, so that an event on a large body does not rewrite
   // all its members: body_changed marks the body's state new, current(k) brings mover k to its
   // body's state (position, velocity, spin at the body's time) when it is read.
-  void body_changed(std::uint32_t body);
-  const Mover& current(std::uint32_t mover) const;
-  void place(Mover& member, const DriftBody& body) const;  // its state from the body's
-  Mover& current(std::uint32_t mover) {
-    return const_cast<Mover&>(static_cast<const EventDrift&>(*this).current(mover));
+  // The synced state (synced_, member_curvature_) is mutable: reading a mover may sync it.
+  void body_changed(std::uint32_t body) override;
+  void sync(std::uint32_t mover) const;
+  const Mover& current(std::uint32_t mover) const {
+    sync(mover);
+    return (*movers_)[mover];
+  }
+  Mover& current(std::uint32_t mover) override {
+    sync(mover);
+    return (*movers_)[mover];
   }
   void move_to(std::uint32_t mover, double t);
   double exact_gap(const Pending& e, double t) const;
+  // An event with bodies (or with the sticking rules on), in named steps: the jammed-pair guard,
+  // the contact time revised on the exact paths (false: predicted again instead), the reaction
+  // (merge, liberation, bounce), then the bookkeeping of every mover whose path changed.
+  struct BodyEvent {
+    std::vector<std::uint32_t> touched;       // movers whose paths changed (repeats allowed)
+    std::vector<std::uint32_t> fresh;         // movers to search afresh (liberations)
+    std::vector<std::uint32_t> moved_bodies;  // bodies whose motion changed
+    Outcome kind;
+  };
   void resolve_with_bodies(const Pending& e);
+  bool jam(const Pending& e, Partner* pair);
+  bool refine_contact(const Pending& e, double& t);
+  void react(const Pending& e, Partner* pair, const Assessment& assessed, Mover& p, Mover& q,
+             const Vec3& n, const Vec3& shift, double t, BodyEvent& event);
+  void finish_event(const Pending& e, double t, double normal_speed, BodyEvent& event);
+  // The bodies an event changed (each once), their P_y, turn and whether their listing holds.
+  std::vector<std::uint32_t> bodies_changed_by(const BodyEvent& event, double t);
+  // Appends to `touched` the members of the moved bodies the event touches (each once).
+  void touch_members(const std::vector<std::uint32_t>& changed_bodies,
+                     std::vector<std::uint32_t>& touched);
+  // A touched mover's P_y, envelope test, version and history.
+  void settle_touched(std::uint32_t mover, const Pending& e, double t, Outcome kind);
   Partner* pair_of(const Pending& e);  // the pair's entry on its lower id's side
   double restitution_of(Partner* pair, double normal_speed, double collapsed = 1.0);
-  // Returns the body slot of the merged body.
-  std::uint32_t merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t);
-  // Frees `mover` from its body and splits the rest; returns the movers whose paths changed and
-  // adds to `fresh` those with pairs that were never partners.
-  std::vector<std::uint32_t> liberate(std::uint32_t mover, double t,
-                                      std::vector<std::uint32_t>& fresh);
   void finish_bodies();
-  // A body whose members were all listed together, at one drift time and from one state of the
-  // body. After an event on it, one bound (still_listed) shows that every such member's new
-  // capsule lies inside its listed one, so the body needs no search: an event on a large body
-  // costs O(1) searches instead of O(members) holds tests. The pose is kept in
-  // today's body axes across re-assemblies (merge, liberation), so the bound survives them.
-  struct Listing {
-    std::uint64_t epoch = 0;  // 0: none; the members listed with it carry the same number
-    double time = 0;          // drift time of the listing
-    Vec3 centre = Vec3::Zero(), velocity = Vec3::Zero();  // COM and its velocity then
-    Mat3 orientation = Mat3::Identity();                  // Lambda then, for today's offsets
-    Vec3 listed_centre = Vec3::Zero();  // the COM the listed arms were measured from
-    double turn = 0;                    // DriftBodies::turn then
-    double smallest_pad = 0;            // of the members listed
-    bool within_envelopes = false;      // every local member's listed capsule in its envelope
-  };
-  // Lists (renews) every member of `body` at drift time t, its members synced at t; or only
-  // records that they are listed so (start of the drift).
-  void list_body(std::uint32_t body, double t);
-  void start_listing(std::uint32_t body, double t);
-  // Whether every member listed with the body's listing still lies inside its listed capsules
-  // (the body at drift time t). Sufficient, never necessary: false asks for the exact tests.
-  bool still_listed(std::uint32_t body, double t) const;
-  // The round-off of member positions and capsules of body d: the slack of both listing tests.
-  double position_round_off(const DriftBody& d) const;
-  // The listing of a body carried onto `after`, re-assembled at drift time t from a body with
-  // this centre and orientation at t, whose members sit `frame` boxes further in `after`'s frame.
-  Listing carried(const Listing& listing, const Vec3& centre_before, const Mat3& orientation_before,
-                  const aggregate::RigidBody& after, int frame_x, int frame_y, double t) const;
-  Listing& listing_of(std::uint32_t body);
+  // DriftAccess: what the bodies' side asks of the drift.
+  const DriftSettings& settings() const override { return *settings_; }
+  std::vector<Mover>& movers() override { return *movers_; }
+  bool is_current(std::uint32_t mover) const override;
+  Vec3& curvature(std::uint32_t mover) override { return member_curvature_[mover]; }
+  bool has_partners(std::uint32_t mover) const override { return !partners_.empty(mover); }
+  void search(std::uint32_t mover, double t, bool renew) override;
+  bool listed_inside_envelope(std::uint32_t mover, double slack) const override;
+  std::uint64_t outside_listed(std::uint32_t mover, double t) const override;
   // The searches after an event: the free movers of `touched` each, `bodies` by their listing.
   void search_touched(const std::vector<std::uint32_t>& touched,
                       const std::vector<std::uint32_t>& bodies,
@@ -268,7 +268,7 @@ class EventDrift {
 
   std::vector<Mover>* movers_ = nullptr;
   const DriftSettings* settings_ = nullptr;
-  DriftBodies* bodies_ = nullptr;
+  BodyModel* bodies_ = nullptr;
   std::vector<Appearance> appearances_;
   // Appearances of mover m: appearance_list_[appearance_start_[m] .. appearance_start_[m + 1]).
   std::vector<std::uint32_t> appearance_start_, appearance_list_;
@@ -287,28 +287,17 @@ class EventDrift {
   static bool meet(const Capsule& a, const Capsule& b);
   static bool holds(const Capsule& outer, const Capsule& inner);
   std::vector<Capsule> listed_;
-  std::vector<Listing> listings_;            // per body slot
-  std::vector<std::uint64_t> listed_epoch_;  // per mover: the listing its capsules belong to
-  // Per body slot: its members with partners (the only ones with predictions), and those that may
-  // be outside its listing (listed_epoch_ differs; a superset, each once by in_loose_). With them
-  // an event on a body whose listing holds touches its surface, not all its members.
-  std::vector<std::vector<std::uint32_t>> partnered_, loose_;
-  std::vector<std::uint8_t> in_loose_;  // per mover
-  std::vector<std::uint32_t>& partnered_of(std::uint32_t body);
-  std::vector<std::uint32_t>& loose_of(std::uint32_t body);
-  void mark_loose(std::uint32_t mover, std::uint32_t body);
-  void joined(std::uint32_t mover, std::uint32_t body);  // a mover that joined `body` in a merge
-  std::uint64_t next_epoch_ = 1;
   mutable std::vector<std::uint64_t> synced_;  // per mover: the body state it shows
   // Per member's mover: the centripetal acceleration w x (w x arm) of its body's rotation when it
   // was placed, for the curved prediction (motion_at) without the body's matrices.
   mutable std::vector<Vec3> member_curvature_;
   std::vector<std::uint64_t> body_state_;  // per body slot
   std::uint64_t next_state_ = 0;
-  std::vector<std::uint32_t> body_stamp_;  // resolve_with_bodies' once-per-event mark of bodies
-  std::vector<double> body_turn_;          // and their DriftBodies::turn at the event
-  std::vector<std::uint32_t> body_kept_;   // stamp: the body's listing holds after the event
-  std::vector<std::uint32_t> body_moved_;  // stamp: the body's motion changed in the event
+  std::vector<std::uint32_t> body_stamp_;      // resolve_with_bodies' once-per-event mark of bodies
+  std::vector<double> body_turn_;              // and their BodyModel::turn at the event
+  std::vector<std::uint32_t> body_kept_;       // stamp: the body's listing holds after the event
+  std::vector<std::uint32_t> body_moved_;      // stamp: the body's motion changed in the event
+  std::vector<std::uint32_t> member_scratch_;  // touch_members' list of one body
   CellGrid grid_;
   std::vector<CollisionEvent> events_;
   std::vector<std::uint32_t> touch_stamp_;  // resolve_with_bodies' once-per-event mark
@@ -321,9 +310,6 @@ class EventDrift {
   EnergyLedger ledger_;
   std::vector<std::uint32_t> ledger_stamp_, ledger_body_stamp_;  // energy_of's once-per-set marks
   std::uint32_t ledger_epoch_ = 0;
-  // Per body slot: its member count and their sum of (2/5) m R^2 (a body's members change only
-  // with its count within a drift: merges add, liberations take away).
-  std::vector<std::pair<std::size_t, double>> own_inertia_;
 };
 
 }  // namespace ringpatch::collide

@@ -29,7 +29,7 @@ struct Mover {
   bool local = true;       // owned by this rank (ghosts are copies)
   std::int32_t owner = 0;  // the rank that owns it
   Box3 envelope;           // where it may go during the drift; leaving it asks for a wider search
-  // Members of rigid aggregates (drift_bodies.hpp): the body (index in the drift's DriftBodies),
+  // Members of rigid aggregates (body_model.hpp): the body (its slot in the drift's BodyModel),
   // the member's index in it and the periodic box it sits in relative to the body's COM. A
   // member's `position` and `velocity` are exact at `since` (its body's time); between events it
   // moves on a curved path, which `at` only approximates to first order.

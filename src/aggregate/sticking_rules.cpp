@@ -1,13 +1,10 @@
-// src/collide/drift_bodies.cpp — forward integration of aggregates during the drift and the
-// impact rules of Perrine (2011) §2.2.
-#include "ringpatch/collide/drift_bodies.hpp"
-
-#include <cmath>
+// src/aggregate/sticking_rules.cpp — the impact rules of Perrine (2011) §2.2 from the settings.
+#include "ringpatch/aggregate/sticking_rules.hpp"
 
 #include "ringpatch/core/constants.hpp"
 #include "ringpatch/core/units.hpp"
 
-namespace ringpatch::collide {
+namespace ringpatch::aggregate {
 
 double StickingRules::scale(double m1, double r1, double m2, double r2) const {
   if (!in_escape_speeds) return fixed_unit;
@@ -34,13 +31,4 @@ StickingRules StickingRules::from(const config::Settings& settings) {
   return r;
 }
 
-void DriftBodies::advance(std::uint32_t b, double t) {
-  DriftBody& d = bodies[b];
-  const double span = t - d.since;
-  if (span <= 0) return;
-  d.body.centre += d.body.velocity * span;
-  rotation->advance(d.body, span, Vec3::Zero(), frame_rate);
-  d.since = t;
-}
-
-}  // namespace ringpatch::collide
+}  // namespace ringpatch::aggregate
