@@ -250,7 +250,7 @@ collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers,
   view.next_id = next_id_;
   view.rules = rules_;
   view.refine = refine_;
-  view.quartic_ = quartic_;
+  view.quartic_prediction = quartic_;
   view.verify_listings = verify_listings_;
   view.rotation = rotation_.get();
   view.bodies.reserve(bodies_.size());

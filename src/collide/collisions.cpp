@@ -111,27 +111,64 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   std::vector<std::int32_t> owner_of;  // in `everyone`
   std::vector<std::size_t> mover_of_local(p.size());
   if (replicated) {
-    struct Owned {
-      ParticleRecord particle;
-      std::int32_t owner;
-    };
-    std::vector<Owned> mine(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) mine[i] = {p.record(i), comm_.rank()};
-    std::vector<Owned> all = comm_.all_gather(mine);
-    std::sort(all.begin(), all.end(),
-              [](const Owned& a, const Owned& b) { return a.particle.id < b.particle.id; });
-    everyone.reserve(all.size());
-    std::vector<std::size_t> index_of_id(all.size());  // ids are 0..N-1
-    for (const Owned& o : all) {
-      index_of_id[o.particle.id] = everyone.size();
-      everyone.append(o.particle);
-      owner_of.push_back(o.owner);
-    }
-    for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = index_of_id[p.id[i]];
+    gather_everyone(p, everyone, owner_of, mover_of_local);
   } else {
     for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = i;
   }
-  const ParticleStore& drifting = replicated ? everyone : p;
+  KnownSet known = run_verified(replicated ? everyone : p, time, dt, replicated);
+  // A replicated drift is the same on every rank: its ledger is rank 0's alone.
+  if (settings_.energy_ledger && (!replicated || comm_.is_root()))
+    totals_.energy.add(engine_.ledger());
+  drift_pairs_.reset();
+  if (bodies_) keep_drift_pairs(known);
+  if (replicated)  // from here on each rank speaks for its own particles (counts, log, census)
+    for (std::size_t m = 0; m < known.movers.size(); ++m) {
+      known.movers[m].local = owner_of[m] == comm_.rank();
+      known.movers[m].owner = owner_of[m];
+    }
+  write_back(known, mover_of_local, dt, p);
+  if (bodies_) bodies_->end_drift(p);
+  settings_.bodies = nullptr;
+  std::vector<std::int64_t> local_of_mover(known.movers.size(), -1);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    local_of_mover[mover_of_local[i]] = static_cast<std::int64_t>(i);
+  stats.collisions = comm_.sum(count_events(known, time));
+  StepStats census;
+  const std::vector<OverlapPair> final_pairs = engine_.final_overlaps();
+  take_census(known, final_pairs, p, census, &local_of_mover);
+  drift_census_ = census;
+  ++totals_.steps;
+  totals_.last_step = stats.collisions;
+  totals_.collisions += stats.collisions;
+  totals_.ghosts += known.movers.size() - p.size();
+  totals_.candidates += engine_.candidate_count();
+  totals_.seconds += seconds_since(start);
+}
+
+void Collisions::gather_everyone(const ParticleStore& p, ParticleStore& everyone,
+                                 std::vector<std::int32_t>& owner_of,
+                                 std::vector<std::size_t>& mover_of_local) const {
+  struct Owned {
+    ParticleRecord particle;
+    std::int32_t owner;
+  };
+  std::vector<Owned> mine(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) mine[i] = {p.record(i), comm_.rank()};
+  std::vector<Owned> all = comm_.all_gather(mine);
+  std::sort(all.begin(), all.end(),
+            [](const Owned& a, const Owned& b) { return a.particle.id < b.particle.id; });
+  everyone.reserve(all.size());
+  std::vector<std::size_t> index_of_id(all.size());  // ids are 0..N-1
+  for (const Owned& o : all) {
+    index_of_id[o.particle.id] = everyone.size();
+    everyone.append(o.particle);
+    owner_of.push_back(o.owner);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = index_of_id[p.id[i]];
+}
+
+KnownSet Collisions::run_verified(const ParticleStore& drifting, double time, double dt,
+                                  bool replicated) {
   const parallel::Communicator& search = replicated ? self_ : comm_;
   settings_.keep_histories = comm_.size() > 1 && !replicated;  // read by histories_agree only
   double margin = search_margin_;
@@ -153,34 +190,30 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     totals_.events_seconds += seconds_since(events_start);
     bool redo = engine_.envelope_exceeded();
     if (comm_.size() > 1 && !replicated) redo = !histories_agree(known) || redo;
-    if (!comm_.any(redo)) break;
+    if (!comm_.any(redo)) return known;
     ++totals_.retries;
     margin = 2 * margin + 2;
   }
-  // A replicated drift is the same on every rank: its ledger is rank 0's alone.
-  if (settings_.energy_ledger && (!replicated || comm_.is_root()))
-    totals_.energy.add(engine_.ledger());
-  drift_pairs_.reset();
-  if (bodies_) {  // every mover is local here: the pairs of all ranks
-    std::vector<EndPair> pairs;
-    for (const OverlapPair& pair : engine_.final_overlaps()) {
-      const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
-      if (a.aggregate >= 0 && a.aggregate == b.aggregate) continue;  // frozen (see take_census)
-      pairs.push_back({a.id, b.id, pair.image_x, pair.image_y, pair.separation, a.mass, a.radius,
-                       b.mass, b.radius});
-    }
-    std::sort(pairs.begin(), pairs.end(), [](const EndPair& x, const EndPair& y) {
-      return std::tie(x.first, x.second, x.image_x, x.image_y) <
-             std::tie(y.first, y.second, y.image_x, y.image_y);
-    });
-    drift_pairs_ = std::move(pairs);
+}
+
+void Collisions::keep_drift_pairs(const KnownSet& known) {
+  // Every mover is local here: the pairs of all ranks.
+  std::vector<EndPair> pairs;
+  for (const OverlapPair& pair : engine_.final_overlaps()) {
+    const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
+    if (a.aggregate >= 0 && a.aggregate == b.aggregate) continue;  // frozen (see take_census)
+    pairs.push_back({a.id, b.id, pair.image_x, pair.image_y, pair.separation, a.mass, a.radius,
+                     b.mass, b.radius});
   }
-  if (replicated)  // from here on each rank speaks for its own particles (counts, log, census)
-    for (std::size_t m = 0; m < known.movers.size(); ++m) {
-      known.movers[m].local = owner_of[m] == comm_.rank();
-      known.movers[m].owner = owner_of[m];
-    }
-  // Write back this rank's particles.
+  std::sort(pairs.begin(), pairs.end(), [](const EndPair& x, const EndPair& y) {
+    return std::tie(x.first, x.second, x.image_x, x.image_y) <
+           std::tie(y.first, y.second, y.image_x, y.image_y);
+  });
+  drift_pairs_ = std::move(pairs);
+}
+
+void Collisions::write_back(const KnownSet& known, const std::vector<std::size_t>& mover_of_local,
+                            double dt, ParticleStore& p) const {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Mover& m = known.movers[mover_of_local[i]];
     const Vec3 end = m.at(dt);
@@ -191,11 +224,9 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
     }
     p.momentum_y[i] = m.momentum_y;
   }
-  if (bodies_) bodies_->end_drift(p);
-  settings_.bodies = nullptr;
-  std::vector<std::int64_t> local_of_mover(known.movers.size(), -1);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    local_of_mover[mover_of_local[i]] = static_cast<std::int64_t>(i);
+}
+
+std::uint64_t Collisions::count_events(const KnownSet& known, double time) {
   std::uint64_t resolved = 0;
   const auto& events = engine_.events();
   const auto& event_movers = engine_.event_movers();
@@ -208,17 +239,7 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
       log_.push_back({time + e.time, e.first, e.second, e.normal_speed,
                       static_cast<std::int32_t>(e.outcome), e.image_x});
   }
-  stats.collisions = comm_.sum(resolved);
-  StepStats census;
-  const std::vector<OverlapPair> final_pairs = engine_.final_overlaps();
-  take_census(known, final_pairs, p, census, &local_of_mover);
-  drift_census_ = census;
-  ++totals_.steps;
-  totals_.last_step = stats.collisions;
-  totals_.collisions += stats.collisions;
-  totals_.ghosts += known.movers.size() - p.size();
-  totals_.candidates += engine_.candidate_count();
-  totals_.seconds += seconds_since(start);
+  return resolved;
 }
 
 void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,

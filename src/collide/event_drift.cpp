@@ -48,7 +48,7 @@ double typical_extent(const std::vector<Box3>& boxes) {
 // positions are in the frames of their boxes relative to the COM: the body's own image of b is
 // box_b - box_a), rather than a periodic image of the body.
 bool EventDrift::same_image_of_body(const Mover& a, const Mover& b, int ix, int iy) {
-  return a.body >= 0 && a.body == b.body && ix == b.box_x - a.box_x && iy == b.box_y - a.box_y;
+  return BodyPlace::of(a, 0, 0).same_body_image(BodyPlace::of(b, ix, iy));
 }
 
 bool EventDrift::Later::operator()(const Pending& x, const Pending& y) const {
@@ -177,19 +177,8 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
   const double t0 = std::max(p.since, q.since);
   const Vec3 shift = g.velocity_shift(ix);
   const bool curved = p.is_member() || q.is_member();
-  if (curved && p.body == q.body) {
-    // The same rigid body through a periodic image: it has grown across the patch.
-    const Vec3 r = (q.position - p.position) + g.offset(ix, iy) + shift * t0;
-    if (r.norm() < p.radius + q.radius) {
-      throw Error(ExitCode::config, "aggregate " + std::to_string(p.aggregate) +
-                                        bodies_->describe(static_cast<std::uint32_t>(p.body)) +
-                                        " touches its own periodic image (members " +
-                                        std::to_string(p.id) + " and " + std::to_string(q.id) +
-                                        " through image (" +
-                                        std::to_string(ix - q.box_x + p.box_x) + ", " +
-                                        std::to_string(iy - q.box_y + p.box_y) +
-                                        ")): it spans the patch; enlarge patch.lx and patch.ly");
-    }
+  if (curved && p.body == q.body) {  // the same rigid body through a periodic image
+    check_own_image(p, q, ix, iy, t0);
     return;
   }
   const Motion mp = motion_at(p, t0), mq = motion_at(q, t0);
@@ -252,6 +241,22 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
   queue_.push_back({t, p.id, q.id, a, b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy),
                     versions_[a], versions_[b], kind, revisions});
   std::push_heap(queue_.begin(), queue_.end(), Later{});
+}
+
+void EventDrift::check_own_image(const Mover& p, const Mover& q, int ix, int iy, double t0) const {
+  // The same rigid body through a periodic image: it has grown across the patch.
+  const ImageGeometry& g = settings_->images;
+  const Vec3 shift = g.velocity_shift(ix);
+  const Vec3 r = (q.position - p.position) + g.offset(ix, iy) + shift * t0;
+  if (r.norm() < p.radius + q.radius) {
+    throw Error(ExitCode::config, "aggregate " + std::to_string(p.aggregate) +
+                                      bodies_->describe(static_cast<std::uint32_t>(p.body)) +
+                                      " touches its own periodic image (members " +
+                                      std::to_string(p.id) + " and " + std::to_string(q.id) +
+                                      " through image (" + std::to_string(ix - q.box_x + p.box_x) +
+                                      ", " + std::to_string(iy - q.box_y + p.box_y) +
+                                      ")): it spans the patch; enlarge patch.lx and patch.ly");
+  }
 }
 
 void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind) {
@@ -394,6 +399,35 @@ void EventDrift::adjust_overlaps() {
 
 void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& appearances,
                      const DriftSettings& settings) {
+  start(movers, appearances, settings);
+  Box3 region;
+  const std::vector<Box3> boxes = list_capsules(region);
+  start_bodies();
+  grid_.build(region, typical_extent(boxes), boxes);
+  find_pairs(boxes);
+  if (settings.energy_ledger) {
+    const EnergyShare start_share = drift_energy(0.0);
+    ledger_.start_free = start_share.free;
+    ledger_.start_members = start_share.members;
+    ledger_.start_internal = start_share.internal;
+  }
+  if (settings.overlap == OverlapStrategy::adjust) adjust_overlaps();
+  for (std::uint32_t a = 0; a < movers.size(); ++a)
+    for (const Partner& p : partners_[a])
+      if (movers[a].id < movers[p.mover].id) predict(a, p);
+  process_events();
+  if (bodies_) finish_bodies();
+  if (settings.energy_ledger) {
+    const EnergyShare end = drift_energy(settings.dt);
+    ledger_.end_free = end.free;
+    ledger_.end_members = end.members;
+    ledger_.end_internal = end.internal;
+    ledger_.drifts = 1;
+  }
+}
+
+void EventDrift::start(std::vector<Mover>& movers, const std::vector<Appearance>& appearances,
+                       const DriftSettings& settings) {
   movers_ = &movers;
   settings_ = &settings;
   bodies_ = settings.bodies;
@@ -430,19 +464,25 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   ledger_stamp_.assign(n, 0);
   ledger_body_stamp_.assign(body_count, 0);
   ledger_epoch_ = 0;
+}
 
+std::vector<Box3> EventDrift::list_capsules(Box3& region) {
   std::vector<Box3> boxes(appearances_.size());
   listed_.resize(appearances_.size());
-  Box3 region;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    // Members with the pad of a search: their bodies start listed (Listing), so that even the
-    // first event on a body needs no search of its members.
-    const Mover& m = movers[appearances_[k].mover];
+    // Members with the pad of a search: their bodies start listed (BodyModel::start_listing), so
+    // that even the first event on a body needs no search of its members.
+    const Mover& m = (*movers_)[appearances_[k].mover];
     listed_[k] = capsule_of(appearances_[k], 0, m.is_member() ? search_pad * m.radius : 0.0);
     boxes[k] = listed_[k].box();
     region.include(boxes[k]);
   }
-  member_curvature_.assign(n, Vec3::Zero());
+  return boxes;
+}
+
+void EventDrift::start_bodies() {
+  member_curvature_.assign(movers_->size(), Vec3::Zero());
+  const std::uint32_t body_count = bodies_ ? bodies_->body_count() : 0;
   for (std::uint32_t b = 0; b < body_count; ++b) {
     if (!bodies_->alive(b)) continue;
     bodies_->start_listing(b, 0.0);
@@ -450,47 +490,40 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
     for (std::size_t k = 0; k < members.size(); ++k)
       member_curvature_[members[k]] = bodies_->curvature(b, k);
   }
-  grid_.build(region, typical_extent(boxes), boxes);
-  // Each pair of boxes from the lower id's side; ids and each appearance's place in its body (the
-  // body and its image box there) copied so the loop stays in cache. Members of one body in its
-  // own image are most of a member's neighbours: they are passed over before the capsule test.
-  struct Place {
+}
+
+void EventDrift::find_pairs(const std::vector<Box3>& boxes) {
+  // Each pair of boxes from the lower id's side; ids and each appearance's place in its body
+  // copied so the loop stays in cache. Members of one body in its own image are most of a
+  // member's neighbours: they are passed over before the capsule test.
+  struct Candidate {
     std::uint64_t id;
-    std::int32_t body;
-    std::int32_t box_x, box_y;
+    BodyPlace place;
   };
-  std::vector<Place> places(boxes.size());
+  std::vector<Candidate> candidates(boxes.size());
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     const Appearance& a = appearances_[k];
-    const Mover& m = movers[a.mover];
-    places[k] = {m.id, m.body, m.box_x - a.image_x, m.box_y - a.image_y};
+    const Mover& m = (*movers_)[a.mover];
+    candidates[k] = {m.id, BodyPlace::of(m, a.image_x, a.image_y)};
   }
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     const Box3 box = boxes[k];
-    const Place self_place = places[k];
+    const Candidate self_candidate = candidates[k];
     grid_.for_each_near(box, [&](std::uint32_t f) {
-      const Place& other_place = places[f];
-      // same_image_of_body: b - a = box_b - box_a, with each appearance's image taken out.
-      if (other_place.id <= self_place.id ||
-          (self_place.body >= 0 && other_place.body == self_place.body &&
-           other_place.box_x == self_place.box_x && other_place.box_y == self_place.box_y) ||
-          !box.overlaps(boxes[f]) || !meet(listed_[k], listed_[f]))
+      const Candidate& other_candidate = candidates[f];
+      if (other_candidate.id <= self_candidate.id ||
+          self_candidate.place.same_body_image(other_candidate.place) || !box.overlaps(boxes[f]) ||
+          !meet(listed_[k], listed_[f]))
         return;
       const Appearance &self = appearances_[k], &other = appearances_[f];
       const int ix = other.image_x - self.image_x, iy = other.image_y - self.image_y;
       add_partner(self.mover, other.mover, ix, iy);
     });
   }
-  if (settings.energy_ledger) {
-    const EnergyShare start = drift_energy(0.0);
-    ledger_.start_free = start.free;
-    ledger_.start_members = start.members;
-    ledger_.start_internal = start.internal;
-  }
-  if (settings.overlap == OverlapStrategy::adjust) adjust_overlaps();
-  for (std::uint32_t a = 0; a < n; ++a)
-    for (const Partner& p : partners_[a])
-      if (movers[a].id < movers[p.mover].id) predict(a, p);
+}
+
+void EventDrift::process_events() {
+  const std::size_t n = movers_->size();
   while (!queue_.empty()) {
     std::pop_heap(queue_.begin(), queue_.end(), Later{});
     const Pending e = queue_.back();
@@ -506,14 +539,6 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
               std::to_string(last.first) + " and " + std::to_string(last.second) +
               " at drift time " + std::to_string(last.time) + " s); please report this state");
     }
-  }
-  if (bodies_) finish_bodies();
-  if (settings.energy_ledger) {
-    const EnergyShare end = drift_energy(settings.dt);
-    ledger_.end_free = end.free;
-    ledger_.end_members = end.members;
-    ledger_.end_internal = end.internal;
-    ledger_.drifts = 1;
   }
 }
 

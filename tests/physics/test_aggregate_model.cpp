@@ -393,7 +393,7 @@ TEST(AggregateModel, StressFailureRemovesTheFailingMembersAndLeavesOneBodyWithHo
   }
 }
 
-// The listing bound of the event drift (EventDrift::Listing: after an event a body's members are
+// The listing bound of the event drift (DriftBodies::Listing: after an event a body's members are
 // spared a search when one bound shows them inside their listed capsules) carried onto holed
 // bodies: a 6 x 6 x 2 block in the patch frame (spinning at 4 Omega) in a rain of 60 spheres
 // fast enough to liberate, in the middle and across the radial boundary; the exact capsule test,

@@ -570,7 +570,7 @@ ParticleStore block_in_rain(double omega, double x) {
 
 TEST(Aggregates, SearchesSparedByABodysListingAreNeverNeeded) {
   // After an event on a body the drift searches none of the members listed with the body when
-  // one bound shows their new capsules inside the listed ones (EventDrift::Listing:
+  // one bound shows their new capsules inside the listed ones (DriftBodies::Listing:
   // the cost of an event not proportional to the members). The exact test, member by
   // member, must agree every time — through bounces, merges (the listing carried onto the merged
   // body, across the boundary too) and liberations (carried onto the part that keeps the id).

@@ -32,8 +32,8 @@ class DriftBodies final : public collide::BodyModel {
   double dt = 0;             // length of the drift (for eq. (2.2) of new COMs)
   std::int64_t next_id = 0;  // the id a new aggregate takes
   StickingRules rules;
-  bool refine = true;     // iterate predicted contact times on the exact paths (§2.3.6 fn. 5)
-  bool quartic_ = false;  // full quartic prediction instead of the quadratic
+  bool refine = true;  // iterate predicted contact times on the exact paths (§2.3.6 fn. 5)
+  bool quartic_prediction = false;  // full quartic prediction instead of the quadratic
   RotationIntegrator* rotation = nullptr;
   // Tests: check every member spared a search by its body's listing against the exact capsule
   // test, counting the members the bound wrongly spared (none, if the bound is right).
@@ -56,7 +56,7 @@ class DriftBodies final : public collide::BodyModel {
   }
   std::string describe(std::uint32_t b) const override;
   bool refines() const override { return refine; }
-  bool quartic() const override { return quartic_; }
+  bool quartic() const override { return quartic_prediction; }
   bool sticking() const override { return rules.enabled; }
   Vec3 velocity(std::uint32_t b) const override { return bodies[b].body.velocity; }
   double arm_length(const collide::Mover& member) const override;

@@ -89,6 +89,17 @@ class Collisions : public DriftModule {
 
  private:
   bool histories_agree(const KnownSet& known) const;
+  // The steps of drift: every rank's particles in id order (the replicated drift of aggregates);
+  // the event drift on widening envelopes until it verifies; the end-of-drift overlapping pairs
+  // kept for the inspection; this rank's particles written back; the events counted and logged.
+  void gather_everyone(const ParticleStore& particles, ParticleStore& everyone,
+                       std::vector<std::int32_t>& owner_of,
+                       std::vector<std::size_t>& mover_of_local) const;
+  KnownSet run_verified(const ParticleStore& drifting, double time, double dt, bool replicated);
+  void keep_drift_pairs(const KnownSet& known);
+  void write_back(const KnownSet& known, const std::vector<std::size_t>& mover_of_local, double dt,
+                  ParticleStore& particles) const;
+  std::uint64_t count_events(const KnownSet& known, double time);
   // The census (and, for repulsion, the contacts) from overlapping pairs of a known set.
   void take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
                    const ParticleStore& particles, StepStats& stats,

@@ -192,8 +192,33 @@ class EventDrift final : private DriftAccess {
   void search(std::uint32_t mover, double from) { search(mover, from, false); }
   void predict(std::uint32_t a, const Partner& p, std::uint32_t revisions = 0);
   void resolve(const Pending& e);
-  // Rigid aggregates (body_model.hpp).
+  // The steps of run: the per-drift state, every appearance's capsule listed (their bounding
+  // boxes returned, `region` grown to hold them), the bodies' listings and curvatures, the
+  // candidate pairs, the queue until it is empty.
+  void start(std::vector<Mover>& movers, const std::vector<Appearance>& appearances,
+             const DriftSettings& settings);
+  std::vector<Box3> list_capsules(Box3& region);
+  void start_bodies();
+  void find_pairs(const std::vector<Box3>& boxes);
+  void process_events();
+  // Rigid aggregates (body_model.hpp). A mover's place in its body seen through an image (its
+  // member box less the image): two members of one body at one place are the body's own image
+  // of each other, never a pair; at different places they meet through a periodic image of the
+  // body, which predict reports as an error when they touch (the body spans the patch).
+  struct BodyPlace {
+    std::int32_t body;
+    std::int32_t box_x, box_y;
+    static BodyPlace of(const Mover& m, int image_x, int image_y) {
+      return {m.body, m.box_x - image_x, m.box_y - image_y};
+    }
+    bool same_body_image(const BodyPlace& o) const {
+      return body >= 0 && body == o.body && box_x == o.box_x && box_y == o.box_y;
+    }
+  };
+  // Whether b's appearance in image (ix, iy) relative to a is b's place in a's own body.
   static bool same_image_of_body(const Mover& a, const Mover& b, int ix, int iy);
+  // Members of one body through a periodic image that touch: the error of a body across the patch.
+  void check_own_image(const Mover& p, const Mover& q, int ix, int iy, double t0) const;
   Vec3 image_at(int ix, int iy, double t) const {
     return settings_->images.offset(ix, iy) + settings_->images.velocity_shift(ix) * t;
   }
