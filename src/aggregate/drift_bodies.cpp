@@ -40,6 +40,11 @@ double DriftBodies::arm_length(const Mover& m) const {
       .norm();
 }
 
+collide::MemberReach DriftBodies::reach(const Mover& m, double from) const {
+  const DriftBody& d = bodies[static_cast<std::size_t>(m.body)];
+  return {d.body.velocity, d.body.arm(static_cast<std::size_t>(m.member)).norm(), turn(d, from)};
+}
+
 Vec3 DriftBodies::image_at(int ix, int iy, double t) const {
   const collide::ImageGeometry& g = drift_->settings().images;
   return g.offset(ix, iy) + g.velocity_shift(ix) * t;
@@ -151,29 +156,24 @@ void DriftBodies::forget_lists(std::uint32_t body) {
   partnered_of(body).clear();
 }
 
-void DriftBodies::listed_alone(std::uint32_t mover) {
+void DriftBodies::listed_alone(std::uint32_t mover, std::uint32_t b) {
   listed_epoch_[mover] = 0;  // listed on its own: no longer with its body's listing
-  mark_loose(mover, static_cast<std::uint32_t>(drift_->movers()[mover].body));
+  mark_loose(mover, b);
 }
 
-void DriftBodies::partnered(std::uint32_t mover) {
-  partnered_of(static_cast<std::uint32_t>(drift_->movers()[mover].body)).push_back(mover);
+void DriftBodies::partnered(std::uint32_t mover, std::uint32_t b) {
+  partnered_of(b).push_back(mover);
 }
 
 bool DriftBodies::listing_within_envelopes(std::uint32_t b) const {
   return listings_[b].within_envelopes;
 }
 
-bool DriftBodies::listed_with_body(std::uint32_t mover) const {
-  const auto b = static_cast<std::size_t>(drift_->movers()[mover].body);
+bool DriftBodies::listed_with_body(std::uint32_t mover, std::uint32_t b) const {
   return listings_[b].within_envelopes && listed_epoch_[mover] == listings_[b].epoch;
 }
 
-void DriftBodies::members_to_touch(std::uint32_t b, bool all, std::vector<std::uint32_t>& out) {
-  if (all) {
-    out.insert(out.end(), bodies[b].movers.begin(), bodies[b].movers.end());
-    return;
-  }
+void DriftBodies::members_to_touch(std::uint32_t b, std::vector<std::uint32_t>& out) {
   const std::vector<std::uint32_t>& partnered = partnered_of(b);
   out.insert(out.end(), partnered.begin(), partnered.end());
   for (std::uint32_t k : loose_of(b))

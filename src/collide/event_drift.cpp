@@ -98,11 +98,10 @@ EventDrift::Capsule EventDrift::capsule_of(const Appearance& a, double from, dou
     // A member moves with its body's COM and turns about it: the straight line at the COM's
     // velocity from where it is now, grown by how far the turn can take it (its arm times the
     // body's turn).
-    const auto b = static_cast<std::uint32_t>(m.body);
+    const MemberReach reach = bodies_->reach(m, from);
     const Vec3 start = m.position + offset + shift * from;
-    const Vec3 velocity = bodies_->velocity(b) - g.velocity_shift(m.box_x) + shift;
-    const double arm = bodies_->arm_length(m), turn = bodies_->turn(b, from);
-    return {start, start + velocity * (dt - from), m.radius + arm * turn + pad};
+    const Vec3 velocity = reach.velocity - g.velocity_shift(m.box_x) + shift;
+    return {start, start + velocity * (dt - from), m.radius + reach.arm * reach.turn + pad};
   }
   return {m.at(from) + offset + shift * from, m.at(dt) + offset + shift * dt, m.radius + pad};
 }
@@ -126,7 +125,8 @@ void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
     if (p.mover == b && p.image_x == ix && p.image_y == iy) return;
   for (std::uint32_t k : {a, b}) {
     const Mover& m = (*movers_)[k];
-    if (m.is_member() && partners_.empty(k)) bodies_->partnered(k);
+    if (m.is_member() && partners_.empty(k))
+      bodies_->partnered(k, static_cast<std::uint32_t>(m.body));
   }
   partners_.push(a, {b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0, false});
   partners_.push(b, {a, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0, false});
@@ -144,7 +144,8 @@ void EventDrift::search(std::uint32_t m, double from, bool renew) {
     if (!renew && holds(listed_[k], capsule_of(self, from, 0.0))) continue;
     const Capsule padded = capsule_of(self, from, pad);
     listed_[k] = padded;
-    if (body >= 0) bodies_->listed_alone(m);  // no longer with its body's listing
+    if (body >= 0)  // no longer with its body's listing
+      bodies_->listed_alone(m, static_cast<std::uint32_t>(body));
     const Box3 box = padded.box();
     grid_.insert(k, box);
     grid_.for_each_near(box, [&](std::uint32_t f) {
@@ -196,7 +197,7 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
     const double a2 = v2 + r.dot(curvature), horizon = settings_->dt - t0;
     if (!closing && a2 >= 0) return;  // receding and not curving back
     double tau = std::numeric_limits<double>::infinity();
-    if (bodies_->quartic()) {
+    if (quartic_) {
       const double c[5] = {gap, 2 * rv, a2, v.dot(curvature), 0.25 * curvature.squaredNorm()};
       double z[8];
       gsl_poly_complex_workspace* w = gsl_poly_complex_workspace_alloc(5);
@@ -290,7 +291,7 @@ double EventDrift::restitution_of(Partner* pair, double normal_speed, double col
 void EventDrift::resolve(const Pending& e) {
   std::vector<Mover>& movers = *movers_;
   const DriftSettings& s = *settings_;
-  if (bodies_ && (bodies_->sticking() || movers[e.a].is_member() || movers[e.b].is_member())) {
+  if (bodies_ && (sticking_ || movers[e.a].is_member() || movers[e.b].is_member())) {
     resolve_with_bodies(e);
     return;
   }
@@ -453,6 +454,9 @@ void EventDrift::start(std::vector<Mover>& movers, const std::vector<Appearance>
   body_stamp_.clear();
   body_kept_.clear();
   if (bodies_) bodies_->begin(*this);
+  quartic_ = bodies_ && bodies_->quartic();
+  refines_ = bodies_ && bodies_->refines();
+  sticking_ = bodies_ && bodies_->sticking();
   last_record_.assign(n, -1);
   records_.clear();
   events_.clear();
@@ -707,7 +711,7 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   if (jam(e, pair)) return;
   double t = e.time;
   const bool curved = (*movers_)[e.a].is_member() || (*movers_)[e.b].is_member();
-  if (curved && bodies_->refines() && e.kind == Outcome::bounce && !refine_contact(e, t)) return;
+  if (curved && refines_ && e.kind == Outcome::bounce && !refine_contact(e, t)) return;
   move_to(e.a, t);
   move_to(e.b, t);
   Mover &p = current(e.a), &q = current(e.b);
@@ -847,13 +851,18 @@ void EventDrift::touch_members(const std::vector<std::uint32_t>& changed_bodies,
     if (body_moved_[b] != touch_epoch_) continue;
     const bool listed =
         !histories && body_kept_[b] == touch_epoch_ && bodies_->listing_within_envelopes(b);
-    member_scratch_.clear();
-    bodies_->members_to_touch(b, !listed, member_scratch_);
-    for (std::uint32_t k : member_scratch_) {
-      if (touch_stamp_[k] == touch_epoch_) continue;
+    auto take = [&](std::uint32_t k) {
+      if (touch_stamp_[k] == touch_epoch_) return;
       touch_stamp_[k] = touch_epoch_;
       touched.push_back(k);
+    };
+    if (!listed) {
+      for (std::uint32_t k : bodies_->movers_of(b)) take(k);
+      continue;
     }
+    member_scratch_.clear();
+    bodies_->members_to_touch(b, member_scratch_);
+    for (std::uint32_t k : member_scratch_) take(k);
   }
 }
 
@@ -865,7 +874,8 @@ void EventDrift::settle_touched(std::uint32_t k, const Pending& e, double t, Out
     // lies in its envelope (the listing is within the envelopes); members' P_y is unused (their
     // body's is). Only its predictions are out of date: O(1), without reading its state.
     const auto b = static_cast<std::size_t>(as_listed.body);
-    if (body_kept_[b] == touch_epoch_ && bodies_->listed_with_body(k)) {
+    if (body_kept_[b] == touch_epoch_ &&
+        bodies_->listed_with_body(k, static_cast<std::uint32_t>(b))) {
       ++versions_[k];
       return;
     }

@@ -61,6 +61,7 @@ class DriftBodies final : public collide::BodyModel {
   Vec3 velocity(std::uint32_t b) const override { return bodies[b].body.velocity; }
   double arm_length(const collide::Mover& member) const override;
   double turn(std::uint32_t b, double from) const override { return turn(bodies[b], from); }
+  collide::MemberReach reach(const collide::Mover& member, double from) const override;
   void place(collide::Mover& member, Vec3& curvature) const override;
   Vec3 curvature(std::uint32_t b, std::size_t member) const override;
   // Integrates body b forward to drift time t: COM on its straight drift path, rotation by
@@ -70,10 +71,10 @@ class DriftBodies final : public collide::BodyModel {
   void start_listing(std::uint32_t b, double t) override;
   bool still_listed(std::uint32_t b, double t) const override;
   bool listing_within_envelopes(std::uint32_t b) const override;
-  bool listed_with_body(std::uint32_t mover) const override;
-  void listed_alone(std::uint32_t mover) override;
-  void partnered(std::uint32_t mover) override;
-  void members_to_touch(std::uint32_t b, bool all, std::vector<std::uint32_t>& out) override;
+  bool listed_with_body(std::uint32_t mover, std::uint32_t b) const override;
+  void listed_alone(std::uint32_t mover, std::uint32_t b) override;
+  void partnered(std::uint32_t mover, std::uint32_t b) override;
+  void members_to_touch(std::uint32_t b, std::vector<std::uint32_t>& out) override;
   void search_after_event(std::uint32_t b, bool kept, const std::vector<std::uint32_t>& fresh,
                           double t) override;
   collide::Assessment assess(const collide::Mover& a, const collide::Mover& b, const Vec3& n,

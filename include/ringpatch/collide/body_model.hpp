@@ -64,6 +64,13 @@ struct Assessment {
   Decision decision = Decision::bounce;
 };
 
+// What the capsule of a member needs: its body's COM velocity (frame of box (0, 0)), the
+// member's arm length and the stray per metre of arm until the end of the drift.
+struct MemberReach {
+  Vec3 velocity;
+  double arm = 0, turn = 0;
+};
+
 // The share of E_rand of a body (energy_ledger.hpp): its members' total and, of it, the motion
 // about the COM.
 struct BodyEnergy {
@@ -91,10 +98,12 @@ class BodyModel {
 
   // ---- Motion ----
   // The COM's velocity (frame of box (0, 0)), a member's arm length, and the stray per metre of
-  // arm between drift time `from` and the end of the drift (DriftBodies::turn).
+  // arm between drift time `from` and the end of the drift (a bound on the arm's turn); all
+  // three for a member's capsule at once.
   virtual Vec3 velocity(std::uint32_t body) const = 0;
   virtual double arm_length(const Mover& member) const = 0;
   virtual double turn(std::uint32_t body, double from) const = 0;
+  virtual MemberReach reach(const Mover& member, double from) const = 0;
   // The member's mover at its body's state, and its centripetal acceleration w x (w x arm).
   virtual void place(Mover& member, Vec3& curvature) const = 0;
   virtual Vec3 curvature(std::uint32_t body, std::size_t member) const = 0;
@@ -108,14 +117,15 @@ class BodyModel {
   virtual bool still_listed(std::uint32_t body, double t) const = 0;
   // Whether every local member's listed capsule lies in its envelope.
   virtual bool listing_within_envelopes(std::uint32_t body) const = 0;
-  // Whether a member is listed with its body's listing (and the listing within the envelopes).
-  virtual bool listed_with_body(std::uint32_t mover) const = 0;
-  // A member was searched on its own; a member got its first partner.
-  virtual void listed_alone(std::uint32_t mover) = 0;
-  virtual void partnered(std::uint32_t mover) = 0;
-  // The members of a moved body an event touches: all (`all`), else those with partners and
+  // Whether member `mover` of `body` is listed with its body's listing (and the listing within
+  // the envelopes).
+  virtual bool listed_with_body(std::uint32_t mover, std::uint32_t body) const = 0;
+  // A member of `body` was searched on its own; got its first partner.
+  virtual void listed_alone(std::uint32_t mover, std::uint32_t body) = 0;
+  virtual void partnered(std::uint32_t mover, std::uint32_t body) = 0;
+  // The members of a body whose listing holds that an event touches: those with partners and
   // those outside the listing (O(surface)); appended to `out`.
-  virtual void members_to_touch(std::uint32_t body, bool all, std::vector<std::uint32_t>& out) = 0;
+  virtual void members_to_touch(std::uint32_t body, std::vector<std::uint32_t>& out) = 0;
   // The searches of a body after an event: its loose members, or the whole body listed again
   // when its listing failed (`kept` false) or too many are loose. `fresh`: sorted movers whose
   // pairs were never partners.

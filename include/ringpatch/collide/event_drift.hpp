@@ -294,6 +294,7 @@ class EventDrift final : private DriftAccess {
   std::vector<Mover>* movers_ = nullptr;
   const DriftSettings* settings_ = nullptr;
   BodyModel* bodies_ = nullptr;
+  bool quartic_ = false, refines_ = false, sticking_ = false;  // the bodies' options, per run
   std::vector<Appearance> appearances_;
   // Appearances of mover m: appearance_list_[appearance_start_[m] .. appearance_start_[m + 1]).
   std::vector<std::uint32_t> appearance_start_, appearance_list_;
