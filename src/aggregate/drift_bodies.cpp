@@ -18,6 +18,7 @@ using collide::Mover;
 
 void DriftBodies::begin(collide::DriftAccess& drift) {
   drift_ = &drift;
+  images_ = &drift.settings().images;
   const std::size_t n = drift.movers().size();
   listed_epoch_.assign(n, 0);
   listings_.assign(bodies.size(), Listing{});
@@ -45,11 +46,6 @@ collide::MemberReach DriftBodies::reach(const Mover& m, double from) const {
   return {d.body.velocity, d.body.arm(static_cast<std::size_t>(m.member)).norm(), turn(d, from)};
 }
 
-Vec3 DriftBodies::image_at(int ix, int iy, double t) const {
-  const collide::ImageGeometry& g = drift_->settings().images;
-  return g.offset(ix, iy) + g.velocity_shift(ix) * t;
-}
-
 void DriftBodies::place(Mover& m, Vec3& curvature) const {
   place(m, bodies[static_cast<std::size_t>(m.body)], curvature);
 }
@@ -59,8 +55,7 @@ void DriftBodies::place(Mover& m, const DriftBody& d, Vec3& curvature) const {
   const Vec3 space_spin = d.body.space_spin();
   const Vec3 patch_spin = space_spin - Vec3(0, 0, frame_rate);
   m.position = d.body.centre + arm - image_at(m.box_x, m.box_y, d.since);
-  m.velocity =
-      d.body.velocity + patch_spin.cross(arm) - drift_->settings().images.velocity_shift(m.box_x);
+  m.velocity = d.body.velocity + patch_spin.cross(arm) - images_->velocity_shift(m.box_x);
   m.spin = space_spin;
   m.since = d.since;
   curvature = patch_spin.cross(patch_spin.cross(arm));

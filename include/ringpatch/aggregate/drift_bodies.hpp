@@ -113,7 +113,9 @@ class DriftBodies final : public collide::BodyModel {
   // Lists (renews) every member of the body at drift time t, then starts its listing.
   void list_body(std::uint32_t body, double t);
   void place(collide::Mover& member, const DriftBody& d, Vec3& curvature) const;
-  Vec3 image_at(int ix, int iy, double t) const;
+  Vec3 image_at(int ix, int iy, double t) const {
+    return images_->offset(ix, iy) + images_->velocity_shift(ix) * t;
+  }
   std::vector<std::uint32_t>& partnered_of(std::uint32_t body);
   std::vector<std::uint32_t>& loose_of(std::uint32_t body);
   void mark_loose(std::uint32_t mover, std::uint32_t body);
@@ -121,8 +123,9 @@ class DriftBodies final : public collide::BodyModel {
   void forget_lists(std::uint32_t body);                 // its partnered and loose lists emptied
 
   collide::DriftAccess* drift_ = nullptr;
-  std::vector<Listing> listings_;            // per body slot
-  std::vector<std::uint64_t> listed_epoch_;  // per mover: the listing its capsules belong to
+  const collide::ImageGeometry* images_ = nullptr;  // the drift's, read by every placement
+  std::vector<Listing> listings_;                   // per body slot
+  std::vector<std::uint64_t> listed_epoch_;         // per mover: the listing its capsules belong to
   std::uint64_t next_epoch_ = 1;
   // Per body slot: its members with partners (the only ones with predictions), and those that may
   // be outside its listing (listed_epoch_ differs; a superset, each once by in_loose_). With them

@@ -227,14 +227,20 @@ class EventDrift final : private DriftAccess {
   // body's state (position, velocity, spin at the body's time) when it is read.
   // The synced state (synced_, member_curvature_) is mutable: reading a mover may sync it.
   void body_changed(std::uint32_t body) override;
+  // sync places a member whose body changed; the test for it stays inline (free movers and
+  // synced members cost no call).
   void sync(std::uint32_t mover) const;
   const Mover& current(std::uint32_t mover) const {
-    sync(mover);
-    return (*movers_)[mover];
+    const Mover& m = (*movers_)[mover];
+    if (m.is_member() && synced_[mover] != body_state_[static_cast<std::size_t>(m.body)])
+      sync(mover);
+    return m;
   }
   Mover& current(std::uint32_t mover) override {
-    sync(mover);
-    return (*movers_)[mover];
+    Mover& m = (*movers_)[mover];
+    if (m.is_member() && synced_[mover] != body_state_[static_cast<std::size_t>(m.body)])
+      sync(mover);
+    return m;
   }
   void move_to(std::uint32_t mover, double t);
   double exact_gap(const Pending& e, double t) const;
