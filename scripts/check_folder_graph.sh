@@ -6,9 +6,8 @@ set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
 
 order=(core config parallel scene integrate gravity collide aggregate io analysis run)
-# Known backward edges "from->to", tolerated until they are removed. collide->aggregate goes when
-# the collision drift reaches the aggregates through an interface of its own (collide/).
-allowed=(collide-\>aggregate)
+# Known backward edges "from->to", tolerated until they are removed (none today).
+allowed=()
 
 declare -A rank
 for i in "${!order[@]}"; do rank[${order[$i]}]=$i; done

@@ -142,7 +142,7 @@ TEST(AggregateModel, ModelSetsEveryGovernedKeyAndExplicitKeysOverrideIt) {
 
 TEST(AggregateModel, FixedUnitIsTheEscapeSpeedOfTheFiducialParticle) {
   const auto params = config::Params::parse("[aggregates]\nmodel = \"perrine2011\"\n", "f");
-  const collide::StickingRules rules = collide::StickingRules::from(params.settings());
+  const aggregate::StickingRules rules = aggregate::StickingRules::from(params.settings());
   EXPECT_FALSE(rules.in_escape_speeds);
   EXPECT_TRUE(rules.every_contact);
   EXPECT_TRUE(rules.one_body);
@@ -393,7 +393,7 @@ TEST(AggregateModel, StressFailureRemovesTheFailingMembersAndLeavesOneBodyWithHo
   }
 }
 
-// The listing bound of the event drift (EventDrift::Listing: after an event a body's members are
+// The listing bound of the event drift (DriftBodies::Listing: after an event a body's members are
 // spared a search when one bound shows them inside their listed capsules) carried onto holed
 // bodies: a 6 x 6 x 2 block in the patch frame (spinning at 4 Omega) in a rain of 60 spheres
 // fast enough to liberate, in the middle and across the radial boundary; the exact capsule test,

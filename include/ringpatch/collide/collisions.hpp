@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ringpatch/aggregate/aggregates.hpp"
+#include "ringpatch/collide/body_model.hpp"
 #include "ringpatch/collide/cell_grid.hpp"
 #include "ringpatch/collide/event_drift.hpp"
 #include "ringpatch/collide/overlaps.hpp"
@@ -75,10 +75,9 @@ class Collisions : public DriftModule {
   void inspect(ParticleStore& particles, double time, StepStats& stats) override;
   static constexpr int sort_interval = 8;
 
-  // Rigid aggregates take part in the drift (their members are movers of their bodies).
-  void attach(std::shared_ptr<aggregate::Aggregates> aggregates) {
-    aggregates_ = std::move(aggregates);
-  }
+  // Rigid aggregates take part in the drift (their members are movers of their bodies): their
+  // owner (the aggregate module) hands the drift a BodyModel.
+  void attach(std::shared_ptr<BodyOwner> bodies) { bodies_ = std::move(bodies); }
 
   const std::vector<OverlapContact>& overlap_contacts() const { return contacts_; }
   // The collisions this rank logged since the last call (when the log is enabled).
@@ -90,6 +89,17 @@ class Collisions : public DriftModule {
 
  private:
   bool histories_agree(const KnownSet& known) const;
+  // The steps of drift: every rank's particles in id order (the replicated drift of aggregates);
+  // the event drift on widening envelopes until it verifies; the end-of-drift overlapping pairs
+  // kept for the inspection; this rank's particles written back; the events counted and logged.
+  void gather_everyone(const ParticleStore& particles, ParticleStore& everyone,
+                       std::vector<std::int32_t>& owner_of,
+                       std::vector<std::size_t>& mover_of_local) const;
+  KnownSet run_verified(const ParticleStore& drifting, double time, double dt, bool replicated);
+  void keep_drift_pairs(const KnownSet& known);
+  void write_back(const KnownSet& known, const std::vector<std::size_t>& mover_of_local, double dt,
+                  ParticleStore& particles) const;
+  std::uint64_t count_events(const KnownSet& known, double time);
   // The census (and, for repulsion, the contacts) from overlapping pairs of a known set.
   void take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
                    const ParticleStore& particles, StepStats& stats,
@@ -102,7 +112,7 @@ class Collisions : public DriftModule {
   double search_margin_;
   bool keep_log_;
   EventDrift engine_;
-  std::shared_ptr<aggregate::Aggregates> aggregates_;
+  std::shared_ptr<BodyOwner> bodies_;
   CellGrid overlap_grid_;
   std::vector<OverlapContact> contacts_;
   std::vector<LoggedCollision> log_;
