@@ -491,7 +491,16 @@ std::vector<std::uint32_t> DriftBodies::liberate(std::uint32_t mover, double t,
     }
     drift_->body_changed(target);
   }
-  return {old.movers.begin(), old.movers.end()};
+  // The freed members and each part's first member, in the old body's order: the ledger reaches
+  // every part through one member, and the parts' other members need touching only where they
+  // have partners or lie outside their listing.
+  std::vector<std::size_t> firsts(parts.freed_from.begin(), parts.freed_from.end());
+  for (const std::vector<std::size_t>& from : parts.parts_from) firsts.push_back(from.front());
+  std::sort(firsts.begin(), firsts.end());
+  std::vector<std::uint32_t> some;
+  some.reserve(firsts.size());
+  for (std::size_t k : firsts) some.push_back(old.movers[k]);
+  return some;
 }
 
 }  // namespace ringpatch::aggregate

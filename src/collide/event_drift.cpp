@@ -754,8 +754,17 @@ void EventDrift::react(const Pending& e, Partner* pair, const Assessment& assess
   };
   if (assessed.decision == Decision::liberate) {
     event.kind = Outcome::liberation;
-    if (p.is_member()) add(bodies_->liberate(e.a, t, event.fresh));
-    if (q.is_member()) add(bodies_->liberate(e.b, t, event.fresh));
+    // The freed members and one member of each remaining part come back; each part's other
+    // members are touched through its body (touch_members: its surface when the listing holds).
+    auto free_from_body = [&](std::uint32_t m) {
+      const std::vector<std::uint32_t> some = bodies_->liberate(m, t, event.fresh);
+      add(some);
+      for (std::uint32_t k : some)
+        if ((*movers_)[k].is_member())
+          event.moved_bodies.push_back(static_cast<std::uint32_t>((*movers_)[k].body));
+    };
+    if (p.is_member()) free_from_body(e.a);
+    if (q.is_member()) free_from_body(e.b);
   }
   // A sphere wedged in a body's pocket touches several members at once; bouncing elastically
   // (the guard of the hard-sphere drift, or Borderies below v*) it would rattle there forever

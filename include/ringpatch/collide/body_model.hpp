@@ -139,8 +139,9 @@ class BodyModel {
                             bool settled) const = 0;
   // The pair sticks; returns the body slot of the merged body.
   virtual std::uint32_t merge(std::uint32_t a, std::uint32_t b, int ix, int iy, double t) = 0;
-  // Frees `mover` from its body and splits the rest; returns the movers whose paths changed and
-  // adds to `fresh` those with pairs that were never partners.
+  // Frees `mover` from its body and splits the rest; returns the freed members and one member of
+  // each remaining part (whose bodies' motion changed), and adds to `fresh` those with pairs that
+  // were never partners.
   virtual std::vector<std::uint32_t> liberate(std::uint32_t mover, double t,
                                               std::vector<std::uint32_t>& fresh) = 0;
   // The frictionless non-central impact (at least one side a member); appends the bodies whose
