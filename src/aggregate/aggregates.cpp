@@ -3,6 +3,7 @@
 #include "ringpatch/aggregate/aggregates.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -241,8 +242,8 @@ void Aggregates::drift(ParticleStore& p, double time, double dt) {
 }
 
 collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers,
-                                            const ParticleStore& store, double time, double dt) {
-  index_particles(store);
+                                            const ParticleStore& /*store*/, double time,
+                                            double dt) {
   drifting_ = DriftBodies{};
   DriftBodies& view = drifting_;
   view.frame_rate = frame_rate_;
@@ -253,32 +254,73 @@ collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers,
   view.quartic_prediction = quartic_;
   view.verify_listings = verify_listings_;
   view.rotation = rotation_.get();
-  view.bodies.reserve(bodies_.size());
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+  // The members among the movers (this rank's and ghosts), by id; the bodies they belong to.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> member_movers;
+  std::vector<std::int64_t> present;
+  for (std::uint32_t k = 0; k < movers.size(); ++k)
+    if (movers[k].aggregate >= 0) {
+      member_movers.emplace_back(movers[k].id, k);
+      present.push_back(movers[k].aggregate);
+    }
+  std::sort(member_movers.begin(), member_movers.end());
+  std::sort(present.begin(), present.end());
+  present.erase(std::unique(present.begin(), present.end()), present.end());
+  const std::vector<std::size_t> order = order_by_id();
+  for (std::size_t b : order) {
+    if (!std::binary_search(present.begin(), present.end(), bodies_[b].id)) continue;
     DriftBody d;
     d.body = bodies_[b];
     const Vec3 w = d.body.patch_spin(frame_rate_);
     for (std::size_t k = 0; k < d.body.members.size(); ++k) {
-      const std::size_t i = index_of(d.body.members[k].id);
-      if (i == npos)
-        throw Error(ExitCode::internal, "aggregates: member " +
-                                            std::to_string(d.body.members[k].id) +
-                                            " is not in the drift's particles");
-      collide::Mover& m = movers[i];
+      const Member& member = d.body.members[k];
+      const auto it = std::lower_bound(member_movers.begin(), member_movers.end(),
+                                       std::make_pair(member.id, std::uint32_t{0}));
+      std::uint32_t index;
+      if (it != member_movers.end() && it->first == member.id) {
+        index = it->second;
+      } else {
+        // Another rank's member this rank was not sent (far from its particles): placed from the
+        // body, with no appearance in the search (owner -1: its history is checked through the
+        // members that were sent).
+        index = static_cast<std::uint32_t>(movers.size());
+        collide::Mover phantom;
+        phantom.id = member.id;
+        phantom.mass = member.mass;
+        phantom.radius = member.radius;
+        phantom.spin = d.body.space_spin();
+        phantom.local = false;
+        phantom.owner = -1;
+        movers.push_back(phantom);
+      }
+      collide::Mover& m = movers[index];
       const Vec3 arm = d.body.arm(k);
       const Wrapped placed = wrap_point(d.body.centre + arm, d.body.velocity + w.cross(arm), time);
-      m.body = static_cast<std::int32_t>(b);
+      m.body = static_cast<std::int32_t>(view.bodies.size());
       m.member = static_cast<std::int32_t>(k);
       m.box_x = static_cast<std::int8_t>(placed.box_x);
       m.box_y = static_cast<std::int8_t>(placed.box_y);
       m.aggregate = d.body.id;
       m.position = placed.position;
       m.velocity = placed.velocity;
-      d.movers.push_back(static_cast<std::uint32_t>(i));
+      d.movers.push_back(index);
     }
     view.bodies.push_back(std::move(d));
   }
   return view;
+}
+
+std::vector<std::size_t> Aggregates::order_by_id() const {
+  std::vector<std::size_t> order(bodies_.size());
+  for (std::size_t b = 0; b < order.size(); ++b) order[b] = b;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t x, std::size_t y) { return bodies_[x].id < bodies_[y].id; });
+  return order;
+}
+
+const std::vector<collide::BodyCentre>& Aggregates::body_centres() {
+  centres_.clear();
+  for (std::size_t b : order_by_id()) centres_.push_back({bodies_[b].id, bodies_[b].centre});
+  return centres_;
 }
 
 const std::vector<double>& Aggregates::extra_reach(const ParticleStore& p, double dt) {
@@ -296,23 +338,127 @@ const std::vector<double>& Aggregates::extra_reach(const ParticleStore& p, doubl
   return extra_reach_;
 }
 
-void Aggregates::end_drift(ParticleStore& p) {
+namespace {
+
+// What a rank reports after the drift, as one stream of 64-bit words (one collective): its
+// counters, then its bodies, each a header and its members.
+class Words {
+ public:
+  explicit Words(std::vector<std::uint64_t>* out) : out_(out) {}
+  Words(const std::vector<std::uint64_t>& in, std::size_t at) : in_(&in), at_(at) {}
+  void put(std::uint64_t v) { out_->push_back(v); }
+  void put(double v) { out_->push_back(std::bit_cast<std::uint64_t>(v)); }
+  void put(const Vec3& v) {
+    for (int k = 0; k < 3; ++k) put(v[k]);
+  }
+  std::uint64_t word() { return (*in_)[at_++]; }
+  double real() { return std::bit_cast<double>(word()); }
+  Vec3 vec() {
+    Vec3 v;
+    for (int k = 0; k < 3; ++k) v[k] = real();
+    return v;
+  }
+  bool done() const { return at_ >= in_->size(); }
+
+ private:
+  std::vector<std::uint64_t>* out_ = nullptr;
+  const std::vector<std::uint64_t>* in_ = nullptr;
+  std::size_t at_ = 0;
+};
+
+constexpr std::size_t counter_words = 7;
+
+void put_body(Words& w, const RigidBody& b) {
+  w.put(static_cast<std::uint64_t>(b.id));
+  w.put(static_cast<std::uint64_t>(b.members.size()));
+  w.put(b.mass);
+  w.put(b.momentum_y);
+  w.put(b.enclosing_radius);
+  w.put(b.centre);
+  w.put(b.velocity);
+  w.put(b.moments);
+  w.put(b.spin);
+  for (int c = 0; c < 3; ++c) w.put(Vec3(b.orientation.col(c)));
+  for (const Member& m : b.members) {
+    w.put(m.id);
+    w.put(m.offset);
+    w.put(m.mass);
+    w.put(m.radius);
+  }
+}
+
+RigidBody take_body(Words& w) {
+  RigidBody b;
+  b.id = static_cast<std::int64_t>(w.word());
+  b.members.resize(w.word());
+  b.mass = w.real();
+  b.momentum_y = w.real();
+  b.enclosing_radius = w.real();
+  b.centre = w.vec();
+  b.velocity = w.vec();
+  b.moments = w.vec();
+  b.spin = w.vec();
+  for (int c = 0; c < 3; ++c) b.orientation.col(c) = w.vec();
+  for (Member& m : b.members) {
+    m.id = w.word();
+    m.offset = w.vec();
+    m.mass = w.real();
+    m.radius = w.real();
+  }
+  return b;
+}
+
+}  // namespace
+
+void Aggregates::end_drift(const std::vector<collide::Mover>& movers, ParticleStore& p) {
   DriftBodies& result = drifting_;
-  const collide::BodyCounters& counted = result.counters;
-  const bool changed = counted.merges > 0 || counted.liberations > 0;
-  totals_.merges += counted.merges;
-  totals_.liberations += counted.liberations;
-  totals_.refinements += counted.refinements;
-  totals_.misses += counted.misses;
-  totals_.jammed += counted.jammed;
-  totals_.listings_kept += counted.listings_kept;
-  totals_.listing_violations += counted.listing_violations;
-  next_id_ = result.next_id;
-  bodies_.clear();
-  for (DriftBody& d : result.bodies)
-    if (d.alive) bodies_.push_back(std::move(d.body));
+  // Each event was counted by one rank (the owner of its lower id); every body comes from one
+  // rank, the owner of its lowest-id member, which knew the body whole and every event on it
+  // (verified).
+  std::vector<std::uint64_t> mine;
+  Words out(&mine);
+  const collide::BodyCounters& c = result.counters;
+  for (std::uint64_t v : {c.merges, c.liberations, c.refinements, c.misses, c.jammed,
+                          c.listings_kept, c.listing_violations})
+    out.put(v);
+  std::vector<const RigidBody*> reported;
+  for (const DriftBody& d : result.bodies) {
+    if (!d.alive) continue;
+    std::size_t lowest = 0;
+    for (std::size_t k = 1; k < d.body.members.size(); ++k)
+      if (d.body.members[k].id < d.body.members[lowest].id) lowest = k;
+    if (movers[d.movers[lowest]].owner == comm_.rank()) reported.push_back(&d.body);
+  }
+  out.put(static_cast<std::uint64_t>(reported.size()));
+  for (const RigidBody* b : reported) put_body(out, *b);
+  const std::vector<std::uint64_t> all = comm_.all_gather(mine);
   result = DriftBodies{};
-  if (!changed) return;
+  bodies_.clear();
+  std::uint64_t counted[counter_words] = {};
+  for (Words in(all, 0); !in.done();) {  // rank after rank
+    for (std::uint64_t& v : counted) v += in.word();
+    for (std::uint64_t n = in.word(); n > 0; --n) bodies_.push_back(take_body(in));
+  }
+  totals_.merges += counted[0];
+  totals_.liberations += counted[1];
+  totals_.refinements += counted[2];
+  totals_.misses += counted[3];
+  totals_.jammed += counted[4];
+  totals_.listings_kept += counted[5];
+  totals_.listing_violations += counted[6];
+  // Bodies made in this drift carry provisional ids (each rank numbered its own): their ids are
+  // given here in the order of their lowest member id, the same on every rank count.
+  std::vector<std::pair<std::uint64_t, std::size_t>> made;
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    if (bodies_[b].id >= next_id_) {
+      std::uint64_t lowest = bodies_[b].members.front().id;
+      for (const Member& m : bodies_[b].members) lowest = std::min(lowest, m.id);
+      made.emplace_back(lowest, b);
+    }
+  std::sort(made.begin(), made.end());
+  for (const auto& [lowest, b] : made) bodies_[b].id = next_id_++;
+  std::sort(bodies_.begin(), bodies_.end(),
+            [](const RigidBody& x, const RigidBody& y) { return x.id < y.id; });
   std::fill(p.aggregate_id.begin(), p.aggregate_id.end(), -1);
   index_particles(p);
   for (const RigidBody& b : bodies_)

@@ -387,7 +387,6 @@ std::uint32_t DriftBodies::merge(std::uint32_t a, std::uint32_t b, int ix, int i
     join(g, kx, ky, slot, 1);
     for (std::uint32_t k : {h, g}) joined(k, slot);
     drift_->body_changed(slot);
-    ++counters.merges;
     return slot;
   }
   slot = static_cast<std::uint32_t>(host.body);
@@ -423,7 +422,6 @@ std::uint32_t DriftBodies::merge(std::uint32_t a, std::uint32_t b, int ix, int i
       carried(listing_of(slot), centre_before, orientation_before, merged.body, 0, 0, t);
   merged.since = t;
   drift_->body_changed(slot);
-  ++counters.merges;
   return slot;
 }
 
@@ -438,7 +436,6 @@ std::vector<std::uint32_t> DriftBodies::liberate(std::uint32_t mover, double t,
   bodies[slot].alive = false;
   const Listing previous = listing_of(slot);
   forget_lists(slot);
-  ++counters.liberations;
   Breakup parts =
       break_up(old.body, {static_cast<std::size_t>(movers[mover].member)}, frame_rate, next_id,
                rules.one_body ? config::Remainder::one_body : config::Remainder::connected_pieces);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <tuple>
 
 #include "ringpatch/core/constants.hpp"
@@ -70,7 +71,6 @@ Collisions::Collisions(const Scene& scene, const parallel::Communicator& comm,
                        const CollisionSettings& settings)
     : scene_(scene),
       comm_(comm),
-      self_(parallel::Communicator::self()),
       settings_(settings_from(scene, settings)),
       search_margin_(settings.search_margin),
       keep_log_(settings.keep_log) {}
@@ -80,7 +80,9 @@ bool Collisions::histories_agree(const KnownSet& known) const {
   std::vector<std::vector<HistoryMessage>> outgoing(static_cast<std::size_t>(comm_.size()));
   for (std::size_t m = 0; m < known.movers.size(); ++m) {
     const Mover& ghost = known.movers[m];
-    if (ghost.local || influence[m] == -std::numeric_limits<double>::infinity()) continue;
+    // Members placed from their body (owner -1) are checked through their body's other members.
+    if (ghost.local || ghost.owner < 0 || influence[m] == -std::numeric_limits<double>::infinity())
+      continue;
     outgoing[static_cast<std::size_t>(ghost.owner)].push_back(
         {ghost.id, influence[m],
          engine_.history_hash(static_cast<std::uint32_t>(m), influence[m])});
@@ -103,39 +105,17 @@ bool Collisions::histories_agree(const KnownSet& known) const {
 void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   settings_.dt = dt;
-  // With aggregates on several ranks every rank runs the whole drift on all particles: an event
-  // moves a whole body, wherever its members are, and the bodies are the same on every rank.
-  // (Correct and rank-count independent; the collision work is then not divided.)
-  const bool replicated = bodies_ && comm_.size() > 1;
-  ParticleStore everyone;
-  std::vector<std::int32_t> owner_of;  // in `everyone`
-  std::vector<std::size_t> mover_of_local(p.size());
-  if (replicated) {
-    gather_everyone(p, everyone, owner_of, mover_of_local);
-  } else {
-    for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = i;
-  }
-  KnownSet known = run_verified(replicated ? everyone : p, time, dt, replicated);
-  // A replicated drift is the same on every rank: its ledger is rank 0's alone.
-  if (settings_.energy_ledger && (!replicated || comm_.is_root()))
-    totals_.energy.add(engine_.ledger());
+  KnownSet known = run_verified(p, time, dt);
+  if (settings_.energy_ledger) totals_.energy.add(engine_.ledger());
   drift_pairs_.reset();
-  if (bodies_) keep_drift_pairs(known);
-  if (replicated)  // from here on each rank speaks for its own particles (counts, log, census)
-    for (std::size_t m = 0; m < known.movers.size(); ++m) {
-      known.movers[m].local = owner_of[m] == comm_.rank();
-      known.movers[m].owner = owner_of[m];
-    }
-  write_back(known, mover_of_local, dt, p);
-  if (bodies_) bodies_->end_drift(p);
+  // One rank sees every pair: the census of the next inspection comes from them.
+  if (bodies_ && comm_.size() == 1) keep_drift_pairs(known);
+  write_back(known, dt, p);
+  if (bodies_) bodies_->end_drift(known.movers, p);
   settings_.bodies = nullptr;
-  std::vector<std::int64_t> local_of_mover(known.movers.size(), -1);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    local_of_mover[mover_of_local[i]] = static_cast<std::int64_t>(i);
   stats.collisions = comm_.sum(count_events(known, time));
   StepStats census;
-  const std::vector<OverlapPair> final_pairs = engine_.final_overlaps();
-  take_census(known, final_pairs, p, census, &local_of_mover);
+  take_census(known, engine_.final_overlaps(), p, census);
   drift_census_ = census;
   ++totals_.steps;
   totals_.last_step = stats.collisions;
@@ -145,59 +125,47 @@ void Collisions::drift(ParticleStore& p, double time, double dt, StepStats& stat
   totals_.seconds += seconds_since(start);
 }
 
-void Collisions::gather_everyone(const ParticleStore& p, ParticleStore& everyone,
-                                 std::vector<std::int32_t>& owner_of,
-                                 std::vector<std::size_t>& mover_of_local) const {
-  struct Owned {
-    ParticleRecord particle;
-    std::int32_t owner;
-  };
-  std::vector<Owned> mine(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) mine[i] = {p.record(i), comm_.rank()};
-  std::vector<Owned> all = comm_.all_gather(mine);
-  std::sort(all.begin(), all.end(),
-            [](const Owned& a, const Owned& b) { return a.particle.id < b.particle.id; });
-  everyone.reserve(all.size());
-  std::vector<std::size_t> index_of_id(all.size());  // ids are 0..N-1
-  for (const Owned& o : all) {
-    index_of_id[o.particle.id] = everyone.size();
-    everyone.append(o.particle);
-    owner_of.push_back(o.owner);
-  }
-  for (std::size_t i = 0; i < p.size(); ++i) mover_of_local[i] = index_of_id[p.id[i]];
-}
-
-KnownSet Collisions::run_verified(const ParticleStore& drifting, double time, double dt,
-                                  bool replicated) {
-  const parallel::Communicator& search = replicated ? self_ : comm_;
-  settings_.keep_histories = comm_.size() > 1 && !replicated;  // read by histories_agree only
+KnownSet Collisions::run_verified(const ParticleStore& drifting, double time, double dt) {
+  settings_.keep_histories = comm_.size() > 1;  // read by histories_agree only
   double margin = search_margin_;
   KnownSet known;
   const std::vector<double>* extra_reach = bodies_ ? &bodies_->extra_reach(drifting, dt) : nullptr;
+  const std::vector<BodyCentre>* centres = bodies_ ? &bodies_->body_centres() : nullptr;
   for (int attempt = 0;; ++attempt) {
     if (attempt == max_attempts)
       throw Error(ExitCode::internal, "collisions: the drift did not verify after " +
                                           std::to_string(max_attempts) + " widenings");
     const auto gather_start = std::chrono::steady_clock::now();
     known = gather_known_set(
-        search, drifting, scene_,
-        {time, dt, margin, settings_.overlap == OverlapStrategy::backstep, extra_reach});
+        comm_, drifting, scene_,
+        {time, dt, margin, settings_.overlap == OverlapStrategy::backstep, extra_reach, centres});
     settings_.images = known.images;
     if (bodies_) settings_.bodies = &bodies_->begin_drift(known.movers, drifting, time, dt);
     const auto events_start = std::chrono::steady_clock::now();
     totals_.known_set_seconds += seconds_since(gather_start);
-    engine_.run(known.movers, known.appearances, settings_);
+    // An error only some ranks meet (a body touching its own image is seen where the body is)
+    // must reach every rank before the next collective.
+    std::optional<Error> failure;
+    try {
+      engine_.run(known.movers, known.appearances, settings_);
+    } catch (const Error& e) {
+      failure = e;
+    }
     totals_.events_seconds += seconds_since(events_start);
     bool redo = engine_.envelope_exceeded();
-    if (comm_.size() > 1 && !replicated) redo = !histories_agree(known) || redo;
-    if (!comm_.any(redo)) return known;
+    if (comm_.size() > 1) redo = !histories_agree(known) || redo;
+    if (!comm_.any(redo || failure)) return known;
+    if (comm_.any(failure.has_value()))
+      parallel::collective(comm_, [&] {
+        if (failure) throw *failure;
+      });
     ++totals_.retries;
     margin = 2 * margin + 2;
   }
 }
 
 void Collisions::keep_drift_pairs(const KnownSet& known) {
-  // Every mover is local here: the pairs of all ranks.
+  // One rank: every mover is local.
   std::vector<EndPair> pairs;
   for (const OverlapPair& pair : engine_.final_overlaps()) {
     const Mover &a = known.movers[pair.a], &b = known.movers[pair.b];
@@ -212,10 +180,9 @@ void Collisions::keep_drift_pairs(const KnownSet& known) {
   drift_pairs_ = std::move(pairs);
 }
 
-void Collisions::write_back(const KnownSet& known, const std::vector<std::size_t>& mover_of_local,
-                            double dt, ParticleStore& p) const {
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Mover& m = known.movers[mover_of_local[i]];
+void Collisions::write_back(const KnownSet& known, double dt, ParticleStore& p) const {
+  for (std::size_t i = 0; i < p.size(); ++i) {  // the local movers are the store's particles
+    const Mover& m = known.movers[i];
     const Vec3 end = m.at(dt);
     for (int k = 0; k < 3; ++k) {
       p.position[k][i] = end[k];
@@ -243,12 +210,9 @@ std::uint64_t Collisions::count_events(const KnownSet& known, double time) {
 }
 
 void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
-                             const ParticleStore& p, StepStats& stats,
-                             const std::vector<std::int64_t>* local_of_mover) {
-  // Local movers are the store's particles in order, unless a map says where they are.
-  auto local_index = [&](std::uint32_t m) {
-    return local_of_mover ? static_cast<std::size_t>((*local_of_mover)[m]) : std::size_t{m};
-  };
+                             const ParticleStore& p, StepStats& stats) {
+  // Local movers are the store's particles in order.
+  auto local_index = [](std::uint32_t m) { return std::size_t{m}; };
   OverlapStats local;
   contacts_.clear();
   for (const OverlapPair& pair : pairs) {

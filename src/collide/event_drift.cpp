@@ -262,14 +262,23 @@ void EventDrift::check_own_image(const Mover& p, const Mover& q, int ix, int iy,
 
 void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind) {
   if (!settings_->keep_histories) return;
+  // A member's state is its body's (the same bits whichever way the event reached it).
   const Mover& mover = current(m);
+  record(m, time, partner, kind,
+         mover.is_member() ? bodies_->fingerprint(static_cast<std::uint32_t>(mover.body))
+                           : std::array<Vec3, 3>{mover.velocity, mover.position, Vec3::Zero()});
+}
+
+void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind,
+                        const std::array<Vec3, 3>& state) {
   const std::int64_t previous = last_record_[m];
-  std::uint64_t h = previous >= 0 ? records_[static_cast<std::size_t>(previous)].hash : mover.id;
+  std::uint64_t h =
+      previous >= 0 ? records_[static_cast<std::size_t>(previous)].hash : (*movers_)[m].id;
   h = mix(h, bits(time));
   h = mix(h, partner);
   h = mix(h, static_cast<std::uint64_t>(kind));
-  for (int k = 0; k < 3; ++k) h = mix(h, bits(mover.velocity[k]));
-  for (int k = 0; k < 3; ++k) h = mix(h, bits(mover.position[k]));
+  for (const Vec3& v : state)
+    for (int k = 0; k < 3; ++k) h = mix(h, bits(v[k]));
   last_record_[m] = static_cast<std::int64_t>(records_.size());
   records_.push_back({time, h, previous});
 }
@@ -459,6 +468,9 @@ void EventDrift::start(std::vector<Mover>& movers, const std::vector<Appearance>
   sticking_ = bodies_ && bodies_->sticking();
   last_record_.assign(n, -1);
   records_.clear();
+  start_aggregate_.clear();
+  if (settings.keep_histories)
+    for (const Mover& m : movers) start_aggregate_.push_back(m.aggregate);
   events_.clear();
   event_movers_.clear();
   queue_.clear();
@@ -592,8 +604,15 @@ EventDrift::EnergyShare EventDrift::drift_energy(double t) {
     if (m.local && !m.is_member())
       share.free += random_energy(m.mass, m.at(t), m.velocity, shear_rate());
   if (bodies_)
-    for (std::uint32_t b = 0; b < bodies_->body_count(); ++b)
-      if (bodies_->alive(b)) add_body_energy(b, share);
+    for (std::uint32_t b = 0; b < bodies_->body_count(); ++b) {
+      if (!bodies_->alive(b)) continue;
+      // A body known to several ranks counts on the one holding its lowest-id member.
+      const std::vector<std::uint32_t>& members = bodies_->movers_of(b);
+      std::uint32_t lowest = members.front();
+      for (std::uint32_t k : members)
+        if ((*movers_)[k].id < (*movers_)[lowest].id) lowest = k;
+      if ((*movers_)[lowest].local) add_body_energy(b, share);
+    }
   return share;
 }
 
@@ -660,7 +679,7 @@ bool EventDrift::jam(const Pending& e, Partner* pair) {
   for (Partner& mirror : partners_[e.b])
     if (mirror.mover == e.a && mirror.image_x == -e.image_x && mirror.image_y == -e.image_y)
       mirror.jammed = true;
-  ++bodies_->counters.jammed;
+  if ((*movers_)[e.a].local) ++bodies_->counters.jammed;
   return true;
 }
 
@@ -672,7 +691,7 @@ bool EventDrift::refine_contact(const Pending& e, double& t) {
   const double g = exact_gap(e, t);
   if (g > tolerance && e.revisions < max_revisions) {
     // Not touching yet: predict again from the exact state at t.
-    ++bodies_->counters.refinements;
+    if (movers[e.a].local) ++bodies_->counters.refinements;
     move_to(e.a, t);
     move_to(e.b, t);
     for (const Partner& partner : partners_[e.a])
@@ -685,7 +704,7 @@ bool EventDrift::refine_contact(const Pending& e, double& t) {
   double lo = std::max(current(e.a).since, current(e.b).since), hi = t;
   double g_lo = exact_gap(e, lo), g_hi = g;
   if (!(g_lo > 0)) return true;
-  ++bodies_->counters.refinements;
+  if (movers[e.a].local) ++bodies_->counters.refinements;
   int side = 0;
   for (int k = 0; k < 40 && g_lo > tolerance; ++k) {
     const double mid = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
@@ -722,7 +741,8 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
   const Vec3 n = distance > 0 ? Vec3(r / distance) : Vec3::UnitX();
   const Assessment assessed = bodies_->assess(p, q, n, shift, pair && pair->settled);
   if (!assessed.closing) {
-    ++bodies_->counters.misses;  // the exact paths do not meet here (the expansion's error)
+    if (p.local)
+      ++bodies_->counters.misses;  // the exact paths do not meet here (the expansion's error)
     return;
   }
   BodyEvent event{{e.a, e.b}, {}, {}, e.kind};
@@ -744,9 +764,12 @@ void EventDrift::resolve_with_bodies(const Pending& e) {
 void EventDrift::react(const Pending& e, Partner* pair, const Assessment& assessed, Mover& p,
                        Mover& q, const Vec3& n, const Vec3& shift, double t, BodyEvent& event) {
   if (pair && assessed.decides) pair->settled = true;
+  // Each event is counted once, by the rank owning its first (lower id) mover.
+  const bool counted = p.local;
   if (assessed.decision == Decision::merge) {
     event.kind = Outcome::merge;
     event.moved_bodies.push_back(bodies_->merge(e.a, e.b, e.image_x, e.image_y, t));
+    if (counted) ++bodies_->counters.merges;
     return;
   }
   auto add = [&](const std::vector<std::uint32_t>& more) {
@@ -758,6 +781,7 @@ void EventDrift::react(const Pending& e, Partner* pair, const Assessment& assess
     // members are touched through its body (touch_members: its surface when the listing holds).
     auto free_from_body = [&](std::uint32_t m) {
       const std::vector<std::uint32_t> some = bodies_->liberate(m, t, event.fresh);
+      if (counted) ++bodies_->counters.liberations;
       add(some);
       for (std::uint32_t k : some)
         if ((*movers_)[k].is_member())
@@ -854,7 +878,8 @@ void EventDrift::touch_members(const std::vector<std::uint32_t>& changed_bodies,
   // The members of the bodies that moved. When the listing holds (and no histories are kept), a
   // listed member without partners has no prediction to renew and a path inside its listed
   // capsule and envelope: nothing to do. So only the members with partners and those outside
-  // the listing are touched: O(surface) per event instead of O(members).
+  // the listing are touched: O(surface) per event instead of O(members). With histories (several
+  // ranks) every member takes the event into its history (settle_touched: O(1) each).
   const bool histories = settings_->keep_histories;
   for (std::uint32_t b : changed_bodies) {
     if (body_moved_[b] != touch_epoch_) continue;
@@ -878,7 +903,7 @@ void EventDrift::touch_members(const std::vector<std::uint32_t>& changed_bodies,
 void EventDrift::settle_touched(std::uint32_t k, const Pending& e, double t, Outcome kind) {
   const DriftSettings& s = *settings_;
   const Mover& as_listed = (*movers_)[k];
-  if (as_listed.is_member() && !s.keep_histories) {
+  if (as_listed.is_member()) {
     // Listed with its body, whose listing holds: its path lies in its listed capsule, which
     // lies in its envelope (the listing is within the envelopes); members' P_y is unused (their
     // body's is). Only its predictions are out of date: O(1), without reading its state.
@@ -886,6 +911,11 @@ void EventDrift::settle_touched(std::uint32_t k, const Pending& e, double t, Out
     if (body_kept_[b] == touch_epoch_ &&
         bodies_->listed_with_body(k, static_cast<std::uint32_t>(b))) {
       ++versions_[k];
+      if (s.keep_histories) {  // its body's state stands for its own
+        const std::vector<Mover>& movers = *movers_;
+        record(k, t, k == e.a ? movers[e.b].id : movers[e.a].id, kind,
+               bodies_->fingerprint(static_cast<std::uint32_t>(b)));
+      }
       return;
     }
   }
@@ -971,18 +1001,45 @@ std::vector<OverlapPair> EventDrift::final_overlaps() const {
 }
 
 std::vector<double> EventDrift::influence_times(const std::vector<Mover>& movers) const {
-  std::vector<double> influence(movers.size(), -std::numeric_limits<double>::infinity());
-  for (std::size_t m = 0; m < movers.size(); ++m)
-    if (movers[m].local) influence[m] = settings_->dt;
+  // An event on a rigid body moves every member: the movers that were in one body at any time
+  // of the drift (at its start, or joined by a merge) count as one (union-find; a liberation
+  // does not part them, which only verifies more).
+  std::vector<std::uint32_t> root(movers.size());
+  for (std::uint32_t m = 0; m < root.size(); ++m) root[m] = m;
+  auto find = [&](std::uint32_t m) {
+    while (root[m] != m) m = root[m] = root[root[m]];
+    return m;
+  };
+  auto unite = [&](std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) root[std::max(a, b)] = std::min(a, b);
+  };
+  {
+    std::vector<std::pair<std::int64_t, std::uint32_t>> members;
+    for (std::uint32_t m = 0; m < start_aggregate_.size(); ++m)
+      if (start_aggregate_[m] >= 0) members.emplace_back(start_aggregate_[m], m);
+    std::sort(members.begin(), members.end());
+    for (std::size_t k = 1; k < members.size(); ++k)
+      if (members[k].first == members[k - 1].first) unite(members[k - 1].second, members[k].second);
+    for (std::size_t k = 0; k < events_.size(); ++k)
+      if (events_[k].outcome == Outcome::merge)
+        unite(event_movers_[k].first, event_movers_[k].second);
+  }
+  std::vector<double> node(movers.size(), -std::numeric_limits<double>::infinity());
+  for (std::uint32_t m = 0; m < movers.size(); ++m)
+    if (movers[m].local) node[find(m)] = settings_->dt;
   // Backwards through the events: a state that fed an event on a path that matters matters too.
   for (std::size_t k = events_.size(); k-- > 0;) {
-    const auto [a, b] = event_movers_[k];
+    const std::uint32_t a = find(event_movers_[k].first), b = find(event_movers_[k].second);
     const double t = events_[k].time;
-    if (influence[a] >= t || influence[b] >= t) {
-      influence[a] = std::max(influence[a], t);
-      influence[b] = std::max(influence[b], t);
+    if (node[a] >= t || node[b] >= t) {
+      node[a] = std::max(node[a], t);
+      node[b] = std::max(node[b], t);
     }
   }
+  std::vector<double> influence(movers.size());
+  for (std::uint32_t m = 0; m < movers.size(); ++m) influence[m] = node[find(m)];
   return influence;
 }
 

@@ -29,7 +29,8 @@ namespace {
 std::string energy_ledger_summary(const parallel::Communicator& comm,
                                   const collide::EnergyLedger& l) {
   using collide::EnergyLedger;
-  const double drifts = static_cast<double>(std::max<std::uint64_t>(comm.sum(l.drifts), 1));
+  // Every rank runs every drift (each its share of the particles).
+  const double drifts = std::max(comm.max(static_cast<double>(l.drifts)), 1.0);
   const double start_free = comm.sum(l.start_free), start_members = comm.sum(l.start_members);
   const double mean = (start_free + start_members) / drifts;
   std::ostringstream out;

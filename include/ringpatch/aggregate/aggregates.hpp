@@ -40,11 +40,12 @@
 // Work on an aggregate is proportional to its member count; the per-step passes over all
 // particles are one id -> index table.
 //
-// Several ranks: the bodies are replicated — every rank holds all of them and changes them in the
-// same way — while members are particles like any other, owned by the rank of their position.
-// The members' accelerations are summed into a table every rank holds (one all-reduce), so loads,
-// torques and stress decisions are the same bits everywhere; each rank places its own members.
-// With aggregates the collision drift itself is replicated (collide/collisions.cpp).
+// Several ranks: between drifts the bodies are replicated — every rank holds all of them and
+// changes them in the same way — while members are particles like any other, owned by the rank
+// of their position. The members' accelerations are summed into a table every rank holds (one
+// all-reduce), so loads, torques and stress decisions are the same bits everywhere; each rank
+// places its own members. In the collision drift each rank runs the bodies it meets (whole), and
+// each body's result comes from the rank owning its lowest-id member (end_drift).
 namespace ringpatch::aggregate {
 
 // The /Aggregates rows of a file (docs/file_formats.md), plus what an exact read-back needs: each
@@ -88,15 +89,18 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   void after_opening_kick(ParticleStore& particles, double time) override;
   // The drift when no collision module runs.
   void drift(ParticleStore& particles, double time, double dt) override;
-  // The collision drift's view of the bodies at the start of the drift; attaches members to the
-  // movers (the first movers are the particles of `store`, in order; every member must be there).
+  // The collision drift's view of the bodies with a member among the movers; attaches members
+  // to the movers, and adds movers placed from the body for members this rank was not sent.
   collide::BodyModel& begin_drift(std::vector<collide::Mover>& movers, const ParticleStore& store,
                                   double time, double dt) override;
   // How far each particle of `store` may stray from its straight drift path (members: their arm's
   // turn).
   const std::vector<double>& extra_reach(const ParticleStore& store, double dt) override;
-  // Takes back the bodies after the drift and writes the members' aggregate ids.
-  void end_drift(ParticleStore& particles) override;
+  // Every body's COM, sorted by id.
+  const std::vector<collide::BodyCentre>& body_centres() override;
+  // Collective. Takes back the bodies after the drift, each from the rank owning its lowest-id
+  // member, numbers the bodies made in the drift, and writes the members' aggregate ids.
+  void end_drift(const std::vector<collide::Mover>& movers, ParticleStore& particles) override;
   // After the particles' wrap: the COMs wrap (with `random`, a body whose guiding centre left
   // downstream re-enters with a fresh epicycle first, its members placed on it at once).
   void after_wrap(double time, ParticleStore& particles, RandomWrap* random,
@@ -141,6 +145,8 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   // Half kick of the COMs (opening or closing leapfrog kernel) and of the angular momenta.
   void kick(bool opening);
   void stress_test(ParticleStore& particles, const AccelerationField& accelerations, double time);
+  // Indices of bodies_ in id order.
+  std::vector<std::size_t> order_by_id() const;
 
   Scene scene_;
   const parallel::Communicator& comm_;
@@ -161,6 +167,7 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   std::int64_t next_id_ = 0;
   std::vector<std::size_t> index_of_id_;
   std::vector<double> extra_reach_;
+  std::vector<collide::BodyCentre> centres_;
   DriftBodies drifting_;  // the bodies during a collision drift (begin_drift .. end_drift)
   AggregateTotals totals_;
 };

@@ -3,6 +3,7 @@
 // listings, the reaction to a contact (merge, liberation, rigid bounce) and the bodies' energy.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -107,6 +108,8 @@ class BodyModel {
   // The member's mover at its body's state, and its centripetal acceleration w x (w x arm).
   virtual void place(Mover& member, Vec3& curvature) const = 0;
   virtual Vec3 curvature(std::uint32_t body, std::size_t member) const = 0;
+  // The body's state now (COM, velocity, inertial spin), for the histories across ranks.
+  virtual std::array<Vec3, 3> fingerprint(std::uint32_t body) const = 0;
   // Integrates a body forward to drift time t.
   virtual void advance(std::uint32_t body, double t) = 0;
   // Where a member really is at t (the body integrated on a copy), in its mover's frame.
@@ -162,12 +165,16 @@ class BodyOwner {
  public:
   // How far each particle of `store` may stray from its straight drift path.
   virtual const std::vector<double>& extra_reach(const ParticleStore& store, double dt) = 0;
-  // The bodies at the start of the drift; attaches members to the movers (the first movers are
-  // the particles of `store`, in order).
+  // Every body's COM at the start of the drift, sorted by id (the known set meets bodies whole).
+  virtual const std::vector<BodyCentre>& body_centres() = 0;
+  // The bodies with a member among the movers at the start of the drift, each whole: members
+  // not among the movers are appended as movers placed from their body (owner -1, no
+  // appearance); attaches members to the movers (the first movers are the particles of `store`).
   virtual BodyModel& begin_drift(std::vector<Mover>& movers, const ParticleStore& store,
                                  double time, double dt) = 0;
-  // Takes the bodies back after the drift and writes the members' aggregate ids.
-  virtual void end_drift(ParticleStore& particles) = 0;
+  // Collective. Takes the bodies back after the drift (each body from the rank owning its
+  // lowest-id member) and writes the local members' aggregate ids.
+  virtual void end_drift(const std::vector<Mover>& movers, ParticleStore& particles) = 0;
 
  protected:
   ~BodyOwner() = default;

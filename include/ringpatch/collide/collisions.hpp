@@ -25,9 +25,9 @@
 // envelope. If either fails anywhere, all ranks redo the drift with wider envelopes (a bounded
 // number of times), so the result is the one sequential time-ordered processing gives.
 //
-// With rigid aggregates attached on several ranks the drift is replicated instead: every rank
-// gathers all particles and runs the whole drift (an event moves a whole body, wherever its
-// members are), then keeps its own particles' results; counts, log and census stay per owner.
+// Rigid aggregates take part the same way: a rank knows each body it meets whole (known_set.hpp),
+// a body's members count as one in the verification (an event anywhere on it moves all of
+// them), and the aggregate module takes each body's result from one rank (BodyOwner::end_drift).
 namespace ringpatch::collide {
 
 // An overlapping partner of a local particle, for the repulsion of overlap = "repel".
@@ -89,25 +89,19 @@ class Collisions : public DriftModule {
 
  private:
   bool histories_agree(const KnownSet& known) const;
-  // The steps of drift: every rank's particles in id order (the replicated drift of aggregates);
-  // the event drift on widening envelopes until it verifies; the end-of-drift overlapping pairs
-  // kept for the inspection; this rank's particles written back; the events counted and logged.
-  void gather_everyone(const ParticleStore& particles, ParticleStore& everyone,
-                       std::vector<std::int32_t>& owner_of,
-                       std::vector<std::size_t>& mover_of_local) const;
-  KnownSet run_verified(const ParticleStore& drifting, double time, double dt, bool replicated);
+  // The steps of drift: the event drift on widening envelopes until it verifies; the
+  // end-of-drift overlapping pairs kept for the inspection; this rank's particles written back;
+  // the events counted and logged.
+  KnownSet run_verified(const ParticleStore& drifting, double time, double dt);
   void keep_drift_pairs(const KnownSet& known);
-  void write_back(const KnownSet& known, const std::vector<std::size_t>& mover_of_local, double dt,
-                  ParticleStore& particles) const;
+  void write_back(const KnownSet& known, double dt, ParticleStore& particles) const;
   std::uint64_t count_events(const KnownSet& known, double time);
   // The census (and, for repulsion, the contacts) from overlapping pairs of a known set.
   void take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
-                   const ParticleStore& particles, StepStats& stats,
-                   const std::vector<std::int64_t>* local_of_mover = nullptr);
+                   const ParticleStore& particles, StepStats& stats);
 
   Scene scene_;
   const parallel::Communicator& comm_;
-  parallel::Communicator self_;  // this rank alone: the replicated drift of aggregates
   DriftSettings settings_;
   double search_margin_;
   bool keep_log_;
@@ -121,8 +115,8 @@ class Collisions : public DriftModule {
   // The census of the end of the last drift: what the next inspection would find, unless it is
   // not zero (then the inspection searches again, for the contacts of the repulsion).
   std::optional<StepStats> drift_census_;
-  // With aggregates the drift sees every particle (one rank, or replicated): the pairs that
-  // overlap at its end, of all ranks, sorted by ids. Wrapping and migration move no pair relative
+  // With aggregates on one rank the drift sees every particle: the pairs that overlap at its
+  // end, sorted by ids. Wrapping and migration move no pair relative
   // to its images, so the inspection takes the census and the contacts from them instead of a
   // static search (the same pairs on every rank count).
   struct EndPair {

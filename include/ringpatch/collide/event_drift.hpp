@@ -2,6 +2,7 @@
 // §2.1): every contact during the step found and resolved in time order, on a rank's known set.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -85,7 +86,8 @@ class EventDrift final : private DriftAccess {
   // Whether a local mover left its envelope (the known set may then be incomplete).
   bool envelope_exceeded() const { return envelope_exceeded_; }
   // For each mover, the latest drift time up to which its path influenced a local mover (through
-  // chains of events), or -infinity; the hash of its events up to a given time.
+  // chains of events, a body's members as one), or -infinity; the hash of its events up to a
+  // given time (a member's include every event on its body).
   std::vector<double> influence_times(const std::vector<Mover>& movers) const;
   std::uint64_t history_hash(std::uint32_t mover, double until) const;
 
@@ -284,6 +286,8 @@ class EventDrift final : private DriftAccess {
                       const std::vector<std::uint32_t>& fresh, double t);
   void adjust_overlaps();
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
+  void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind,
+              const std::array<Vec3, 3>& state);
   // The energy ledger: E_rand (free, members) of the movers `set` at drift time t, each free
   // mover and each body once; a body's from its state (valid at t).
   struct EnergyShare {
@@ -336,6 +340,7 @@ class EventDrift final : private DriftAccess {
   std::uint32_t touch_epoch_ = 0;
   std::vector<Record> records_;
   std::vector<std::int64_t> last_record_;
+  std::vector<std::int64_t> start_aggregate_;  // movers' bodies at the start (with histories)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> event_movers_;
   bool envelope_exceeded_ = false;
   std::size_t candidates_ = 0;

@@ -62,6 +62,13 @@ struct KnownSet {
   ImageGeometry images;
 };
 
+// A rigid body's centre of mass at the start of the drift (every rank holds every body's), by
+// AggregateIDs value: the frame in which its members' envelopes are joined into one box.
+struct BodyCentre {
+  std::int64_t id;
+  Vec3 centre;
+};
+
 struct KnownSetRequest {
   double time = 0;        // start of the drift (sets the shear offset of the images)
   double dt = 0;          // length of the drift (0: particles at rest, for overlap searches)
@@ -70,6 +77,10 @@ struct KnownSetRequest {
   // Per particle (store order) or empty: how far beyond its straight swept sphere a particle may
   // stray (members of rotating aggregates move on curved paths).
   const std::vector<double>* extra_reach = nullptr;
+  // Sorted by id, or null: the rigid bodies. A rank then knows each body it meets whole — every
+  // member and every particle that can reach any of them — since an event anywhere on a body
+  // moves all of it.
+  const std::vector<BodyCentre>* bodies = nullptr;
 };
 
 // Collective. This rank's particles as movers (same order), then every other rank's particle one
