@@ -211,8 +211,7 @@ std::uint64_t Collisions::count_events(const KnownSet& known, double time) {
 
 void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPair>& pairs,
                              const ParticleStore& p, StepStats& stats) {
-  // Local movers are the store's particles in order.
-  auto local_index = [](std::uint32_t m) { return std::size_t{m}; };
+  // Local movers are the store's particles in order: a local mover's index is its particle's.
   OverlapStats local;
   contacts_.clear();
   for (const OverlapPair& pair : pairs) {
@@ -221,9 +220,9 @@ void Collisions::take_census(const KnownSet& known, const std::vector<OverlapPai
     if (a.aggregate >= 0 && a.aggregate == b.aggregate) continue;
     if (a.local) {
       local.add(a.radius, b.radius, pair.separation.norm());
-      contacts_.push_back({local_index(pair.a), pair.separation, b.mass, b.radius});
+      contacts_.push_back({pair.a, pair.separation, b.mass, b.radius});
     }
-    if (b.local) contacts_.push_back({local_index(pair.b), -pair.separation, a.mass, a.radius});
+    if (b.local) contacts_.push_back({pair.b, -pair.separation, a.mass, a.radius});
   }
   reduce_census(p, local, comm_, stats);
 }

@@ -64,12 +64,12 @@ class DriftBodies final : public collide::BodyModel {
   collide::MemberReach reach(const collide::Mover& member, double from) const override;
   void place(collide::Mover& member, Vec3& curvature) const override;
   Vec3 curvature(std::uint32_t b, std::size_t member) const override;
-  // Integrates body b forward to drift time t: COM on its straight drift path, rotation by
-  // Euler's equations (torque-free: torques are kicks of the step) with the frame turn.
   std::array<Vec3, 3> fingerprint(std::uint32_t b) const override {
     const RigidBody& body = bodies[b].body;
     return {body.centre, body.velocity, body.spin};
   }
+  // Integrates body b forward to drift time t: COM on its straight drift path, rotation by
+  // Euler's equations (torque-free: torques are kicks of the step) with the frame turn.
   void advance(std::uint32_t b, double t) override;
   Vec3 exact_position(const collide::Mover& member, double t) const override;
   void start_listing(std::uint32_t b, double t) override;

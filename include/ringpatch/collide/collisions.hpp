@@ -116,9 +116,8 @@ class Collisions : public DriftModule {
   // not zero (then the inspection searches again, for the contacts of the repulsion).
   std::optional<StepStats> drift_census_;
   // With aggregates on one rank the drift sees every particle: the pairs that overlap at its
-  // end, sorted by ids. Wrapping and migration move no pair relative
-  // to its images, so the inspection takes the census and the contacts from them instead of a
-  // static search (the same pairs on every rank count).
+  // end, sorted by ids. Wrapping and migration move no pair relative to its images, so the
+  // inspection takes the census and the contacts from them instead of a static search.
   struct EndPair {
     std::uint64_t first, second;  // ids, first < second
     int image_x, image_y;
