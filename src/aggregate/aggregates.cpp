@@ -84,7 +84,7 @@ void Aggregates::adopt(ParticleStore& local, double time, const AggregateTable* 
         }
         m.mass = p.mass[index_of(m.id)];
         m.radius = p.radius[index_of(m.id)];
-        b.enclosing_radius = std::max(b.enclosing_radius, m.offset.norm() + m.radius);
+        b.stored_reach = std::max(b.stored_reach, m.offset.norm() + m.radius);
       }
       if (same) {
         bodies_.push_back(std::move(b));
@@ -159,7 +159,7 @@ ParticleStore Aggregates::centres() const {
     c.id[b] = b;
     c.aggregate_id[b] = body.id;
     c.mass[b] = body.mass;
-    c.radius[b] = body.enclosing_radius;
+    c.radius[b] = body.enclosing_radius();
     for (int k = 0; k < 3; ++k) {
       c.position[k][b] = body.centre[k];
       c.velocity[k][b] = body.velocity[k];
@@ -373,7 +373,7 @@ void put_body(Words& w, const RigidBody& b) {
   w.put(static_cast<std::uint64_t>(b.members.size()));
   w.put(b.mass);
   w.put(b.momentum_y);
-  w.put(b.enclosing_radius);
+  w.put(b.stored_reach);
   w.put(b.centre);
   w.put(b.velocity);
   w.put(b.moments);
@@ -393,7 +393,7 @@ RigidBody take_body(Words& w) {
   b.members.resize(w.word());
   b.mass = w.real();
   b.momentum_y = w.real();
-  b.enclosing_radius = w.real();
+  b.stored_reach = w.real();
   b.centre = w.vec();
   b.velocity = w.vec();
   b.moments = w.vec();
@@ -422,12 +422,14 @@ void Aggregates::end_drift(const std::vector<collide::Mover>& movers, ParticleSt
                           c.listings_kept, c.listing_violations})
     out.put(v);
   std::vector<const RigidBody*> reported;
-  for (const DriftBody& d : result.bodies) {
+  for (DriftBody& d : result.bodies) {
     if (!d.alive) continue;
     std::size_t lowest = 0;
     for (std::size_t k = 1; k < d.body.members.size(); ++k)
       if (d.body.members[k].id < d.body.members[lowest].id) lowest = k;
-    if (movers[d.movers[lowest]].owner == comm_.rank()) reported.push_back(&d.body);
+    if (movers[d.movers[lowest]].owner != comm_.rank()) continue;
+    d.body.settle_offsets();  // bodies are settled between drifts (and so in files)
+    reported.push_back(&d.body);
   }
   out.put(static_cast<std::uint64_t>(reported.size()));
   for (const RigidBody* b : reported) put_body(out, *b);

@@ -32,7 +32,7 @@ void DriftBodies::begin(collide::DriftAccess& drift) {
 std::string DriftBodies::describe(std::uint32_t b) const {
   const DriftBody& d = bodies[b];
   return " (" + std::to_string(d.body.members.size()) + " members, " +
-         std::to_string(2 * d.body.enclosing_radius) + " m across)";
+         std::to_string(2 * d.body.enclosing_radius()) + " m across)";
 }
 
 double DriftBodies::arm_length(const Mover& m) const {
@@ -84,7 +84,7 @@ Vec3 DriftBodies::exact_position(const Mover& m, double t) const {
   attitude.spin = d.body.spin;
   rotation->advance(attitude, t - d.since, Vec3::Zero(), frame_rate);
   return d.body.centre + d.body.velocity * (t - d.since) +
-         attitude.orientation * d.body.members[static_cast<std::size_t>(m.member)].offset -
+         attitude.orientation * d.body.offset(static_cast<std::size_t>(m.member)) -
          image_at(m.box_x, m.box_y, t);
 }
 
@@ -205,8 +205,8 @@ void DriftBodies::start_listing(std::uint32_t b, double t) {
 double DriftBodies::position_round_off(const DriftBody& d) const {
   // Positions are sums of terms up to the patch's size: their round-off, with room to spare.
   const collide::ImageGeometry& g = drift_->settings().images;
-  return 1e-9 *
-         (d.body.centre.norm() + d.body.enclosing_radius + g.lx + g.ly + std::abs(g.shear_offset));
+  return 1e-9 * (d.body.centre.norm() + d.body.enclosing_radius() + g.lx + g.ly +
+                 std::abs(g.shear_offset));
 }
 
 bool DriftBodies::still_listed(std::uint32_t b, double t) const {
@@ -221,7 +221,7 @@ bool DriftBodies::still_listed(std::uint32_t b, double t) const {
   const double excess = std::max(0.0, turn(d, t) + turned - listing.turn);
   const double recentred = (listing.centre - listing.listed_centre).norm() * listing.turn;
   const double round_off = position_round_off(d);
-  return drift + steer + recentred + excess * d.body.enclosing_radius + round_off <=
+  return drift + steer + recentred + excess * d.body.enclosing_radius() + round_off <=
          listing.smallest_pad;
 }
 
@@ -396,7 +396,10 @@ std::uint32_t DriftBodies::merge(std::uint32_t a, std::uint32_t b, int ix, int i
   const Vec3 centre_before = merged.body.centre;
   const Mat3 orientation_before = merged.body.orientation;
   merged.body.id = id;
+  const std::size_t host_count = merged.body.members.size();
   if (!guest.is_member()) {
+    own_inertia_changed(slot, host_count, host_count + 1,
+                        0.4 * guest.mass * guest.radius * guest.radius);
     absorb(merged.body,
            {guest.id, guest.mass, guest.radius, guest.position + offset, guest.velocity + vshift,
             guest.spin},
@@ -406,6 +409,7 @@ std::uint32_t DriftBodies::merge(std::uint32_t a, std::uint32_t b, int ix, int i
   } else {
     DriftBody& other = bodies[static_cast<std::size_t>(guest.body)];
     RigidBody moved = std::move(other.body);
+    own_inertia_changed(slot, host_count, host_count + moved.members.size(), own_inertia(moved));
     moved.centre += offset;
     moved.velocity += vshift;
     absorb(merged.body, moved, omega);
@@ -431,6 +435,11 @@ std::vector<std::uint32_t> DriftBodies::liberate(std::uint32_t mover, double t,
   // falls into its connected groups or stays one body (aggregates.remainder, break_up).
   std::vector<Mover>& movers = drift_->movers();
   const auto slot = static_cast<std::uint32_t>(movers[mover].body);
+  const RigidBody& body = bodies[slot].body;
+  const auto member = static_cast<std::size_t>(movers[mover].member);
+  if (detachable(body, member) && (rules.one_body || stays_connected_without(body, {member})))
+    return detach_member(mover, t, fresh);
+  own_inertia_changed(slot, body.members.size(), 0, 0.0);  // the slot is re-filled below
   // Moved out (no copy of its members): the slot is reused below, and is dead until then.
   const DriftBody old = std::move(bodies[slot]);
   bodies[slot].alive = false;
@@ -498,6 +507,58 @@ std::vector<std::uint32_t> DriftBodies::liberate(std::uint32_t mover, double t,
   some.reserve(firsts.size());
   for (std::size_t k : firsts) some.push_back(old.movers[k]);
   return some;
+}
+
+std::vector<std::uint32_t> DriftBodies::detach_member(std::uint32_t mover, double t,
+                                                      std::vector<std::uint32_t>& fresh) {
+  // The body stays one: it keeps its slot, id and listing; the last member takes the leaving
+  // one's index (aggregate::detach), so the event costs O(1), not O(members).
+  std::vector<Mover>& movers = drift_->movers();
+  Mover& m = movers[mover];
+  const auto slot = static_cast<std::uint32_t>(m.body);
+  DriftBody& d = bodies[slot];
+  const auto k = static_cast<std::size_t>(m.member);
+  // It leaves from its place on the body at t.
+  if (!drift_->is_current(mover)) place(m, d, drift_->curvature(mover));
+  const Vec3 centre_before = d.body.centre;
+  const Mat3 orientation_before = d.body.orientation;
+  const std::size_t count = d.body.members.size();
+  own_inertia_changed(slot, count, count - 1, -0.4 * m.mass * m.radius * m.radius);
+  // What break_up returns: the freed member and the rest's first member, in member order.
+  const std::uint32_t rest_first = d.movers[k == 0 ? 1 : 0];
+  const MemberState freed = detach(d.body, k, frame_rate);
+  listing_of(slot) = carried(listing_of(slot), centre_before, orientation_before, d.body, 0, 0, t);
+  d.movers[k] = d.movers.back();
+  d.movers.pop_back();
+  if (k < d.movers.size()) movers[d.movers[k]].member = static_cast<std::int32_t>(k);
+  d.since = t;
+  std::vector<std::uint32_t>& partnered = partnered_of(slot);
+  partnered.erase(std::remove(partnered.begin(), partnered.end(), mover), partnered.end());
+  if (in_loose_[mover]) {
+    std::vector<std::uint32_t>& loose = loose_of(slot);
+    loose.erase(std::remove(loose.begin(), loose.end(), mover), loose.end());
+    in_loose_[mover] = 0;
+  }
+  m.body = m.member = -1;
+  m.aggregate = -1;
+  m.velocity = freed.velocity - drift_->settings().images.velocity_shift(m.box_x);
+  m.spin = freed.spin;
+  m.box_x = m.box_y = 0;
+  listed_epoch_[mover] = 0;
+  fresh.push_back(mover);
+  drift_->body_changed(slot);
+  return k == 0 ? std::vector<std::uint32_t>{mover, rest_first}
+                : std::vector<std::uint32_t>{rest_first, mover};
+}
+
+void DriftBodies::own_inertia_changed(std::uint32_t b, std::size_t before, std::size_t after,
+                                      double change) {
+  if (b >= own_inertia_.size()) return;
+  std::pair<std::size_t, double>& cached = own_inertia_[b];
+  if (cached.first == before && after > 0)
+    cached = {after, cached.second + change};
+  else
+    cached.first = 0;  // no body has no members: summed afresh when next asked
 }
 
 }  // namespace ringpatch::aggregate

@@ -45,7 +45,7 @@ BondLoad bond_load(const RigidBody& body, std::size_t member, const Vec3& member
 
 bool Strength::fails(const RigidBody& body, std::size_t member, const BondLoad& load) const {
   const Member& m = body.members[member];
-  const double scale = exponent == 0 ? 1.0 : std::pow(body.enclosing_radius, exponent);
+  const double scale = exponent == 0 ? 1.0 : std::pow(body.enclosing_radius(), exponent);
   const double per_mass = constants::pi * m.radius * m.radius / m.mass * scale;
   return load.tensile > tensile * per_mass || load.shear > shear * per_mass;
 }

@@ -30,6 +30,16 @@ void RigidBody::set_angular_momentum(const Vec3& momentum) {
   spin = moments.cwiseInverse().cwiseProduct(orientation.transpose() * momentum);
 }
 
+void RigidBody::settle_offsets() {
+  stored_reach = 0;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    members[k].offset = offset(k);
+    stored_reach = std::max(stored_reach, members[k].offset.norm() + members[k].radius);
+  }
+  stored_axes = Mat3::Identity();
+  stored_shift = Vec3::Zero();
+}
+
 MemberState RigidBody::member_state(std::size_t k, double frame_rate) const {
   const Vec3 d = arm(k);
   return {members[k].id,
@@ -72,7 +82,7 @@ RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, s
   for (const MemberState& m : members) {
     const Vec3 d = m.position - b.centre;
     b.members.push_back({m.id, b.orientation.transpose() * d, m.mass, m.radius});
-    b.enclosing_radius = std::max(b.enclosing_radius, d.norm() + m.radius);
+    b.stored_reach = std::max(b.stored_reach, d.norm() + m.radius);
   }
   return b;
 }
@@ -94,8 +104,8 @@ Mat3 point_inertia(double m, const Vec3& d) {
 }
 
 // `body` becomes the union of itself and `guest`, whose members (`guest_members`) sit at
-// `guest_arms` (patch axes) from its COM; every offset is re-expressed about the new COM in the
-// new principal axes.
+// `guest_arms` (patch axes) from its COM; offsets are then about the new COM in the new principal
+// axes.
 void combine(RigidBody& body, const Part& guest, double frame_rate,
              const std::vector<Vec3>& guest_arms, const std::vector<Member>& guest_members) {
   const Vec3 frame(0, 0, frame_rate);
@@ -122,20 +132,18 @@ void combine(RigidBody& body, const Part& guest, double frame_rate,
   body.orientation = solver.eigenvectors();
   if (body.orientation.determinant() < 0) body.orientation.col(2) *= -1;  // right-handed axes
   body.set_angular_momentum(angular);
-  // New offsets: o' = Lambda'^T (Lambda o + shift), as one matrix and one vector per part.
+  // New offsets: o' = Lambda'^T (Lambda o + shift). The host's stored frame takes this map
+  // (O(1)); a joining member is stored as o = stored_axes^T (o' - stored_shift), stored_axes
+  // being a rotation to round-off.
   const Mat3 back = body.orientation.transpose();
   const Mat3 turn = back * old_orientation;
-  const Vec3 moved = back * host_shift;
-  body.enclosing_radius = 0;
-  for (Member& m : body.members) {
-    m.offset = turn * m.offset + moved;
-    body.enclosing_radius = std::max(body.enclosing_radius, m.offset.norm() + m.radius);
-  }
-  body.members.reserve(body.members.size() + guest_members.size());
+  body.stored_axes = turn * body.stored_axes;
+  body.stored_shift = turn * body.stored_shift + back * host_shift;
+  const Mat3 to_stored = body.stored_axes.transpose();
   for (std::size_t k = 0; k < guest_members.size(); ++k) {
     Member m = guest_members[k];
-    m.offset = back * (guest_arms[k] + guest_shift);
-    body.enclosing_radius = std::max(body.enclosing_radius, m.offset.norm() + m.radius);
+    m.offset = to_stored * (back * (guest_arms[k] + guest_shift) - body.stored_shift);
+    body.stored_reach = std::max(body.stored_reach, m.offset.norm() + m.radius);
     body.members.push_back(m);
   }
 }
@@ -428,65 +436,87 @@ collide::OverlapStats frozen_overlaps(const RigidBody& body, double tolerance) {
 
 namespace {
 
+// `body` without a part of mass `leaving_mass` whose first moment about the COM is
+// `first_moment` and whose inertia about the COM is `leaving_inertia` (patch axes), the rest
+// staying one rigid body (Perrine (2011) §2.2): its mass, COM, the rigid velocity at the new COM,
+// the inertia moved there (Steiner) and re-diagonalised, the same inertial spin, and the stored
+// frame for the new COM and axes (O(1): no offset rewritten). The members are the caller's.
+void take_away(RigidBody& body, double leaving_mass, const Vec3& first_moment,
+               const Mat3& leaving_inertia, double frame_rate) {
+  const double mass = body.mass - leaving_mass;
+  const Vec3 shift = -first_moment / mass;  // new COM - old COM
+  const Vec3 space_spin = body.space_spin();
+  const Mat3 inertia = body.inertia() - leaving_inertia - point_inertia(mass, shift);
+  const Mat3 old_orientation = body.orientation;
+  body.velocity += body.patch_spin(frame_rate).cross(shift);
+  body.mass = mass;
+  body.centre += shift;  // callers set P_y for the new COM
+  const Eigen::SelfAdjointEigenSolver<Mat3> solver(inertia);
+  body.moments = solver.eigenvalues();
+  body.orientation = solver.eigenvectors();
+  if (body.orientation.determinant() < 0) body.orientation.col(2) *= -1;  // right-handed axes
+  const Mat3 back = body.orientation.transpose();
+  body.spin = back * space_spin;
+  // o' = Lambda'^T (Lambda o - shift), folded into the stored frame.
+  const Mat3 turn = back * old_orientation;
+  body.stored_axes = turn * body.stored_axes;
+  body.stored_shift = turn * body.stored_shift - back * shift;
+}
+
+// The mass, first moment and inertia about the COM (patch axes) of member k, for take_away.
+struct Leaving {
+  double mass = 0;
+  Vec3 first_moment = Vec3::Zero();
+  Mat3 inertia = Mat3::Zero();
+  void add(const RigidBody& body, std::size_t k) {
+    const Member& m = body.members[k];
+    const Vec3 d = body.arm(k);
+    const double own = 0.4 * m.mass * m.radius * m.radius;  // (2/5) m R^2 of a uniform sphere
+    mass += m.mass;
+    first_moment += m.mass * d;
+    inertia += own * Mat3::Identity() + point_inertia(m.mass, d);
+  }
+};
+
 // The members `leaves` marks removed from a body that stays one rigid body, holes and all
-// (Perrine (2011) §2.2). The leaving members' mass, first moment and inertia about the old COM are
-// subtracted (O(leaving)), the parallel-axis term moves the inertia to the new COM, and the 3x3
-// tensor is re-diagonalised; only the offsets are rewritten for the new COM and axes (one
-// multiply-add per member). The rest keeps the rigid motion: the same inertial spin and the rigid
-// velocity at its new COM, so the members' momenta are conserved exactly. When most of the mass
-// leaves, the remainder is summed afresh instead (assemble), so the round-off of the subtraction
-// never exceeds twice that of a fresh sum.
-// `rest_states` gives the remaining members' states (only needed for the fresh sum).
+// (take_away). When most of the mass leaves, the remainder is summed afresh instead (assemble),
+// so the round-off of the subtraction never exceeds twice that of a fresh sum. `rest_states`
+// gives the remaining members' states (only needed for the fresh sum).
 RigidBody without_members(const RigidBody& body, const std::vector<bool>& leaves,
                           const std::function<std::vector<MemberState>()>& rest_states,
                           double frame_rate) {
-  double leaving_mass = 0;
-  Vec3 first_moment = Vec3::Zero();
-  Mat3 leaving_inertia = Mat3::Zero();
-  for (std::size_t k = 0; k < body.members.size(); ++k) {
-    if (!leaves[k]) continue;
-    const Member& m = body.members[k];
-    const Vec3 d = body.arm(k);
-    const double own = 0.4 * m.mass * m.radius * m.radius;
-    leaving_mass += m.mass;
-    first_moment += m.mass * d;
-    leaving_inertia +=
-        own * Mat3::Identity() + m.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
-  }
-  const double mass = body.mass - leaving_mass;
-  if (mass < 0.5 * body.mass) {
+  Leaving leaving;
+  for (std::size_t k = 0; k < body.members.size(); ++k)
+    if (leaves[k]) leaving.add(body, k);
+  if (body.mass - leaving.mass < 0.5 * body.mass) {
     RigidBody fresh = assemble(rest_states(), frame_rate, body.id);
     fresh.momentum_y = body.momentum_y;
     return fresh;
   }
-  RigidBody out;
-  out.id = body.id;
-  out.mass = mass;
-  const Vec3 shift = -first_moment / mass;  // new COM - old COM
-  out.centre = body.centre + shift;
-  out.velocity = body.velocity + body.patch_spin(frame_rate).cross(shift);
-  out.momentum_y = body.momentum_y;  // callers set P_y for the new COM
-  const Mat3 inertia = body.inertia() - leaving_inertia -
-                       mass * (shift.squaredNorm() * Mat3::Identity() - shift * shift.transpose());
-  const Eigen::SelfAdjointEigenSolver<Mat3> solver(inertia);
-  out.moments = solver.eigenvalues();
-  out.orientation = solver.eigenvectors();
-  if (out.orientation.determinant() < 0) out.orientation.col(2) *= -1;  // right-handed body axes
-  out.spin = out.orientation.transpose() * body.space_spin();
-  const Mat3 to_new = out.orientation.transpose() * body.orientation;
-  const Vec3 shift_new = out.orientation.transpose() * shift;
-  out.members.reserve(body.members.size());
-  for (std::size_t k = 0; k < body.members.size(); ++k) {
-    if (leaves[k]) continue;
-    Member m = body.members[k];
-    m.offset = to_new * m.offset - shift_new;
-    out.enclosing_radius = std::max(out.enclosing_radius, m.offset.norm() + m.radius);
-    out.members.push_back(m);
-  }
+  RigidBody out = body;
+  take_away(out, leaving.mass, leaving.first_moment, leaving.inertia, frame_rate);
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < body.members.size(); ++k)
+    if (!leaves[k]) out.members[kept++] = body.members[k];
+  out.members.resize(kept);
   return out;
 }
 
 }  // namespace
+
+bool detachable(const RigidBody& body, std::size_t k) {
+  return body.members.size() >= 3 && !(body.mass - body.members[k].mass < 0.5 * body.mass);
+}
+
+MemberState detach(RigidBody& body, std::size_t k, double frame_rate) {
+  const MemberState freed = body.member_state(k, frame_rate);
+  Leaving leaving;
+  leaving.add(body, k);
+  take_away(body, leaving.mass, leaving.first_moment, leaving.inertia, frame_rate);
+  body.members[k] = body.members.back();
+  body.members.pop_back();
+  return freed;
+}
 
 namespace {
 // assemble() of the members `from` of `body` in the states break_up gives them (the body's rigid
@@ -532,7 +562,7 @@ RigidBody assemble_moving(const RigidBody& body, const std::vector<std::size_t>&
     const Member& m = body.members[from[u]];
     const Vec3 d = positions[u] - b.centre;
     b.members.push_back({m.id, b.orientation.transpose() * d, m.mass, m.radius});
-    b.enclosing_radius = std::max(b.enclosing_radius, d.norm() + m.radius);
+    b.stored_reach = std::max(b.stored_reach, d.norm() + m.radius);
   }
   return b;
 }

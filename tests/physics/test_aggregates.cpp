@@ -712,8 +712,8 @@ TEST(Aggregates, MembersOfAFileAreUnwrappedAlongTheirContacts) {
   ASSERT_EQ(run.aggregates->bodies().size(), 1u);
   const RigidBody& b = run.aggregates->bodies()[0];
   std::printf("rod from a file: enclosing radius %.6f m, moments %.4g %.4g %.4g\n",
-              b.enclosing_radius, b.moments[0], b.moments[1], b.moments[2]);
-  EXPECT_NEAR(b.enclosing_radius, 5.0, 1e-12);
+              b.enclosing_radius(), b.moments[0], b.moments[1], b.moments[2]);
+  EXPECT_NEAR(b.enclosing_radius(), 5.0, 1e-12);
   EXPECT_NEAR(std::abs(b.centre[0]), 5.0, 1e-12);  // the COM where it was put, not near 0
 }
 

@@ -142,7 +142,7 @@ TEST(RigidBody, TorqueFreeAggregateKeepsItsInertialOrientationInThePatch) {
   turn << std::cos(angle), -std::sin(angle), 0, std::sin(angle), std::cos(angle), 0, 0, 0, 1;
   const double error = (body.orientation - turn * start).norm();
   // A member offset turns clockwise seen from +z: its polar angle decreases by Omega t.
-  const Vec3 d0 = start * body.members[0].offset, d1 = body.arm(0);
+  const Vec3 d0 = start * body.offset(0), d1 = body.arm(0);
   double turned = std::atan2(d1[1], d1[0]) - std::atan2(d0[1], d0[0]);
   turned = std::remainder(turned, 2 * pi);
   std::printf(
@@ -322,7 +322,7 @@ TEST(RigidBody, SpinningRodLosesItsOuterMembersExactlyAtTheStrengthLimit) {
   rod.set_angular_momentum(rod.inertia() * Vec3(0, 0, critical * std::sqrt(5.0) * 0.999));
   const BodyLoad load = body_load(rod, no_forces, none);
   EXPECT_FALSE(scaled.fails(rod, 0, bond_load(rod, 0, Vec3::Zero(), load, Vec3::Zero(), none)));
-  EXPECT_DOUBLE_EQ(rod.enclosing_radius, 5.0);
+  EXPECT_DOUBLE_EQ(rod.enclosing_radius(), 5.0);
 }
 
 TEST(RigidBody, LiberationSplitsTheRestIntoTouchingGroups) {

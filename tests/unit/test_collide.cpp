@@ -343,7 +343,15 @@ void expect_same_body(const aggregate::RigidBody& merged, const aggregate::Rigid
     EXPECT_EQ(merged.members[k].id, members[k].id);
     EXPECT_LT((merged.centre + merged.arm(k) - members[k].position).norm(), tolerance * size);
   }
-  EXPECT_NEAR(merged.enclosing_radius, scratch.enclosing_radius, tolerance * size);
+  // In place the enclosing radius is a bound (no pass over the members); settled, it is exact,
+  // and the settled offsets (written from the stored frame) place the members where they were.
+  EXPECT_GE(merged.enclosing_radius(), scratch.enclosing_radius() - tolerance * size);
+  aggregate::RigidBody settled = merged;
+  settled.settle_offsets();
+  EXPECT_NEAR(settled.enclosing_radius(), scratch.enclosing_radius(), tolerance * size);
+  EXPECT_TRUE(settled.stored_axes == Mat3::Identity() && settled.stored_shift == Vec3::Zero());
+  for (std::size_t k = 0; k < members.size(); ++k)
+    EXPECT_LT((settled.arm(k) - merged.arm(k)).norm(), tolerance * size);
 }
 
 TEST(Absorb, AParticleJoiningABodyGivesTheAssembledBody) {
@@ -374,6 +382,46 @@ TEST(Absorb, TwoBodiesJoiningGiveTheAssembledBody) {
   aggregate::absorb(body, aggregate::assemble(second, omega, 2), omega);
   first.insert(first.end(), second.begin(), second.end());
   expect_same_body(body, aggregate::assemble(first, omega, 1), first, omega);
+}
+
+TEST(Detach, MembersTakenOutInPlaceLeaveTheAssembledRest) {
+  // Merges, then liberations in place (O(1) each: the stored frame, not the offsets, changes):
+  // the rest must be assemble() of the remaining members in their rigid states, the freed ones
+  // leave with those states, and momenta are the members' (rigid motion has no merger loss).
+  const double omega = 1.9e-4;
+  std::vector<aggregate::MemberState> first =
+      lumpy_members(Vec3(0, 0, 0), Vec3(0.01, 0.0, 0.0), Vec3(0, 0, 2e-3), 0, omega);
+  const std::vector<aggregate::MemberState> second =
+      lumpy_members(Vec3(8.1, 1.0, -0.5), Vec3(-0.03, 0.02, 0.01), Vec3(4e-3, 1e-3, 0), 100, omega);
+  aggregate::RigidBody body = aggregate::assemble(first, omega, 1);
+  aggregate::absorb(body, aggregate::assemble(second, omega, 2), omega);
+  std::vector<aggregate::MemberState> rigid;
+  for (std::size_t k = 0; k < body.members.size(); ++k)
+    rigid.push_back(body.member_state(k, omega));
+  const double size = 10.0, tolerance = 1e-12;
+  for (std::size_t k :
+       {std::size_t{0}, std::size_t{17}, std::size_t{5}, std::size_t{40}, std::size_t{1}}) {
+    ASSERT_TRUE(aggregate::detachable(body, k));
+    const aggregate::MemberState freed = aggregate::detach(body, k, omega);
+    EXPECT_EQ(freed.id, rigid[k].id);
+    EXPECT_LT((freed.position - rigid[k].position).norm(), tolerance * size);
+    EXPECT_LT((freed.velocity - rigid[k].velocity).norm(), tolerance);
+    rigid[k] = rigid.back();  // the last member takes the leaving one's index
+    rigid.pop_back();
+  }
+  EXPECT_FALSE(body.stored_axes.isApprox(Mat3::Identity()));  // the frame did the work
+  expect_same_body(body, aggregate::assemble(rigid, omega, 1), rigid, omega);
+}
+
+TEST(Detach, RefusedWhenTooFewMembersOrMostOfTheMassWouldLeave) {
+  const double omega = 1.9e-4;
+  const aggregate::MemberState a{1, 1.0, 1.0, Vec3(0, 0, 0), Vec3::Zero(), Vec3::Zero()};
+  const aggregate::MemberState b{2, 1.0, 1.0, Vec3(2, 0, 0), Vec3::Zero(), Vec3::Zero()};
+  const aggregate::MemberState c{3, 5.0, 1.0, Vec3(4, 0, 0), Vec3::Zero(), Vec3::Zero()};
+  EXPECT_FALSE(aggregate::detachable(aggregate::assemble({a, b}, omega, 1), 0));
+  const aggregate::RigidBody three = aggregate::assemble({a, b, c}, omega, 1);
+  EXPECT_TRUE(aggregate::detachable(three, 0));
+  EXPECT_FALSE(aggregate::detachable(three, 2));  // 5 of 7 kg would leave
 }
 
 }  // namespace

@@ -136,9 +136,14 @@ class DriftBodies final : public collide::BodyModel {
   // an event on a body whose listing holds touches its surface, not all its members.
   std::vector<std::vector<std::uint32_t>> partnered_, loose_;
   std::vector<std::uint8_t> in_loose_;  // per mover
-  // Per body slot: its member count and their sum of (2/5) m R^2 (a body's members change only
-  // with its count within a drift: merges add, liberations take away).
+  // Per body slot: its member count and their sum of (2/5) m R^2, kept up to date by merges and
+  // liberations (own_inertia_changed: from `before` to `after` members, the sum moved by
+  // `change`; after = 0 drops it) so that the ledger's body energy costs O(1) per event.
   std::vector<std::pair<std::size_t, double>> own_inertia_;
+  void own_inertia_changed(std::uint32_t b, std::size_t before, std::size_t after, double change);
+  // liberate when the rest stays one body: in place, O(1).
+  std::vector<std::uint32_t> detach_member(std::uint32_t mover, double t,
+                                           std::vector<std::uint32_t>& fresh);
 };
 
 }  // namespace ringpatch::aggregate

@@ -24,7 +24,7 @@ namespace ringpatch::aggregate {
 // A member as stored in its aggregate.
 struct Member {
   std::uint64_t id = 0;        // particle id
-  Vec3 offset = Vec3::Zero();  // from the COM, body axes (fixed)
+  Vec3 offset = Vec3::Zero();  // stored: RigidBody::offset gives it from the COM in body axes
   double mass = 0, radius = 0;
 };
 
@@ -46,8 +46,21 @@ struct RigidBody {
   Mat3 orientation = Mat3::Identity();  // Lambda: body -> patch (columns: principal axes)
   Vec3 moments = Vec3::Zero();          // principal moments I1 <= I2 <= I3 (kg m^2)
   Vec3 spin = Vec3::Zero();             // inertial angular velocity, body axes (rad/s)
-  double enclosing_radius = 0;          // max over members of |offset| + radius
   std::vector<Member> members;
+  // The stored offsets' frame: member k sits at stored_axes * members[k].offset + stored_shift
+  // from the COM in body axes. A merge or liberation moves the COM and turns the principal axes;
+  // it updates these two instead of rewriting every member's offset, so an event costs O(1) on
+  // a body of thousands of members. settle_offsets() writes them into the offsets; outside the
+  // collision drift every body is settled (identity and zero), as files and messages hold it.
+  Mat3 stored_axes = Mat3::Identity();
+  Vec3 stored_shift = Vec3::Zero();
+  // max over members of |members[k].offset| + radius (exact when settled; a bound once members
+  // have left in a drift).
+  double stored_reach = 0;
+
+  // The radius of the sphere about the COM holding every member (exact when settled, else a
+  // bound: |stored_axes o + stored_shift| <= |o| + |stored_shift|).
+  double enclosing_radius() const { return stored_reach + stored_shift.norm(); }
 
   // Inertial angular velocity in patch axes, and as seen in the rotating patch (frame_rate =
   // Omega).
@@ -60,7 +73,8 @@ struct RigidBody {
   Vec3 angular_momentum() const;
   // Offset of member k from the COM in patch axes, and its velocity relative to the COM as seen
   // in the patch (rigid motion: patch spin x offset).
-  Vec3 arm(std::size_t k) const { return orientation * members[k].offset; }
+  Vec3 offset(std::size_t k) const { return stored_axes * members[k].offset + stored_shift; }
+  Vec3 arm(std::size_t k) const { return orientation * offset(k); }
   Vec3 relative_velocity(std::size_t k, double frame_rate) const {
     return patch_spin(frame_rate).cross(arm(k));
   }
@@ -68,6 +82,8 @@ struct RigidBody {
   MemberState member_state(std::size_t k, double frame_rate) const;
   // Sets the spin from an inertial angular momentum given in patch axes (spin = I^-1 L).
   void set_angular_momentum(const Vec3& momentum);
+  // Writes the stored frame into the offsets (O(members)) and makes enclosing_radius exact.
+  void settle_offsets();
 };
 
 // The rigid body made of `members` (two or more): COM, COM velocity, inertia of the spheres about
@@ -83,13 +99,16 @@ RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, s
 // by weighted sums, the inertia tensor about the new COM by the parallel-axis theorem (Steiner)
 // from the two parts' own tensors, the inertial angular momentum about it from the parts' own plus
 // their orbital terms, then principal axes again. Members keep their order, the joining ones
-// appended; each offset is re-expressed in the new axes (a 3x3 product per member, no sums over
-// them). `joining` is in `body`'s frame (positions unwrapped near it).
+// appended; the host's offsets are re-expressed through its stored frame (O(1)), the joining
+// ones stored in it (O(joining)). `joining` is in `body`'s frame (positions unwrapped near it).
 void absorb(RigidBody& body, const MemberState& joining, double frame_rate);
 void absorb(RigidBody& body, const RigidBody& joining, double frame_rate);
 
+// The functions below that look for touching members compare distances between stored offsets,
+// which are those of body axes in any stored frame (a rotation and a shift).
+//
 // The groups of members that touch one another (centre distance <= (R_i + R_j)(1 + tolerance)),
-// found by sweep and prune on the body-frame offsets: O(members log members). Each group lists
+// found by sweep and prune on the stored offsets: O(members log members). Each group lists
 // member indices in ascending order; groups are ordered by their first member. Relative tolerance
 // of the touching test (the "no holes" split): members stuck where a predicted contact left a small
 // gap or overlap still count as touching.
@@ -134,5 +153,16 @@ struct Breakup {
 Breakup break_up(const RigidBody& body, const std::vector<std::size_t>& leaving, double frame_rate,
                  std::int64_t& next_id,
                  config::Remainder remainder = config::Remainder::connected_pieces);
+
+// One member taken out of a body that stays one rigid body (holes allowed, or its rest shown
+// connected), in place and in O(1): the member's mass, first moment and inertia about the COM
+// subtracted, the inertia moved to the new COM (Steiner) and re-diagonalised, the stored frame
+// updated; the last member takes the leaving one's index. The rest keeps the rigid motion (the
+// same inertial spin, the rigid velocity at the new COM): momenta are conserved exactly. Returns
+// the member's state as it leaves (break_up's freed state). Only where detachable(): two or more
+// members stay, holding at least half the mass (else the subtraction's round-off could exceed
+// that of a fresh sum, and break_up re-assembles the rest).
+bool detachable(const RigidBody& body, std::size_t k);
+MemberState detach(RigidBody& body, std::size_t k, double frame_rate);
 
 }  // namespace ringpatch::aggregate
