@@ -241,8 +241,7 @@ void Aggregates::drift(ParticleStore& p, double time, double dt) {
   place_members(p, time + dt, true);
 }
 
-collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers,
-                                            const ParticleStore& /*store*/, double time,
+collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers, double time,
                                             double dt) {
   drifting_ = DriftBodies{};
   DriftBodies& view = drifting_;
@@ -265,8 +264,7 @@ collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers,
   std::sort(member_movers.begin(), member_movers.end());
   std::sort(present.begin(), present.end());
   present.erase(std::unique(present.begin(), present.end()), present.end());
-  const std::vector<std::size_t> order = order_by_id();
-  for (std::size_t b : order) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
     if (!std::binary_search(present.begin(), present.end(), bodies_[b].id)) continue;
     DriftBody d;
     d.body = bodies_[b];
@@ -309,17 +307,9 @@ collide::BodyModel& Aggregates::begin_drift(std::vector<collide::Mover>& movers,
   return view;
 }
 
-std::vector<std::size_t> Aggregates::order_by_id() const {
-  std::vector<std::size_t> order(bodies_.size());
-  for (std::size_t b = 0; b < order.size(); ++b) order[b] = b;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t x, std::size_t y) { return bodies_[x].id < bodies_[y].id; });
-  return order;
-}
-
 const std::vector<collide::BodyCentre>& Aggregates::body_centres() {
   centres_.clear();
-  for (std::size_t b : order_by_id()) centres_.push_back({bodies_[b].id, bodies_[b].centre});
+  for (const RigidBody& b : bodies_) centres_.push_back({b.id, b.centre});
   return centres_;
 }
 
@@ -424,10 +414,7 @@ void Aggregates::end_drift(const std::vector<collide::Mover>& movers, ParticleSt
   std::vector<const RigidBody*> reported;
   for (DriftBody& d : result.bodies) {
     if (!d.alive) continue;
-    std::size_t lowest = 0;
-    for (std::size_t k = 1; k < d.body.members.size(); ++k)
-      if (d.body.members[k].id < d.body.members[lowest].id) lowest = k;
-    if (movers[d.movers[lowest]].owner != comm_.rank()) continue;
+    if (movers[d.movers[lowest_member(d.body)]].owner != comm_.rank()) continue;
     d.body.settle_offsets();  // bodies are settled between drifts (and so in files)
     reported.push_back(&d.body);
   }
@@ -452,11 +439,8 @@ void Aggregates::end_drift(const std::vector<collide::Mover>& movers, ParticleSt
   // given here in the order of their lowest member id, the same on every rank count.
   std::vector<std::pair<std::uint64_t, std::size_t>> made;
   for (std::size_t b = 0; b < bodies_.size(); ++b)
-    if (bodies_[b].id >= next_id_) {
-      std::uint64_t lowest = bodies_[b].members.front().id;
-      for (const Member& m : bodies_[b].members) lowest = std::min(lowest, m.id);
-      made.emplace_back(lowest, b);
-    }
+    if (bodies_[b].id >= next_id_)
+      made.emplace_back(bodies_[b].members[lowest_member(bodies_[b])].id, b);
   std::sort(made.begin(), made.end());
   for (const auto& [lowest, b] : made) bodies_[b].id = next_id_++;
   std::sort(bodies_.begin(), bodies_.end(),
@@ -567,6 +551,9 @@ void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, dou
   }
   if (!changed) return;
   bodies_ = std::move(kept);
+  // Bodies are kept in id order (new parts took the next ids): the drift and files rely on it.
+  std::sort(bodies_.begin(), bodies_.end(),
+            [](const RigidBody& x, const RigidBody& y) { return x.id < y.id; });
   wrap_centres(time, nullptr, 0);  // new COMs into the patch
   take_loads(p, acc);
 }

@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "ringpatch/core/constants.hpp"
+#include "ringpatch/core/disjoint_sets.hpp"
 #include "ringpatch/core/error.hpp"
 
 namespace ringpatch::aggregate {
@@ -48,6 +49,13 @@ MemberState RigidBody::member_state(std::size_t k, double frame_rate) const {
           centre + d,
           velocity + patch_spin(frame_rate).cross(d),
           space_spin()};
+}
+
+std::size_t lowest_member(const RigidBody& body) {
+  std::size_t lowest = 0;
+  for (std::size_t k = 1; k < body.members.size(); ++k)
+    if (body.members[k].id < body.members[lowest].id) lowest = k;
+  return lowest;
 }
 
 RigidBody assemble(const std::vector<MemberState>& members, double frame_rate, std::int64_t id) {
@@ -328,13 +336,7 @@ bool similar_radii(const std::vector<Member>& members, double& largest) {
 std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body,
                                                            double tolerance) {
   const std::size_t n = body.members.size();
-  // Union-find over touching pairs.
-  std::vector<std::size_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](std::size_t k) {
-    while (parent[k] != k) k = parent[k] = parent[parent[k]];
-    return k;
-  };
+  DisjointSets<std::size_t> touching(n);  // joined over touching pairs
   // The groups (each in member order, in order of their first member) depend only on which
   // pairs touch, not on the order they are joined in.
   const double reach_factor = 1 + tolerance;
@@ -346,17 +348,17 @@ std::vector<std::vector<std::size_t>> connected_components(const RigidBody& body
     for (std::size_t j = 0; j < n; ++j)
       cells.for_each_near(j, [&](std::size_t k) {
         if (k > j && closer_than(body.members[j], body.members[k], reach_factor))
-          parent[root(k)] = root(j);
+          touching.unite(j, k);
       });
   } else {
     for_each_touching_pair(body.members, reach_factor,
-                           [&](std::size_t j, std::size_t k) { parent[root(k)] = root(j); });
+                           [&](std::size_t j, std::size_t k) { touching.unite(j, k); });
   }
   std::vector<std::vector<std::size_t>> groups;
   constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
   std::vector<std::size_t> group_of_root(n, none);
   for (std::size_t k = 0; k < n; ++k) {
-    std::size_t& group = group_of_root[root(k)];
+    std::size_t& group = group_of_root[touching.find(k)];
     if (group == none) {
       group = groups.size();
       groups.emplace_back();
@@ -499,6 +501,7 @@ RigidBody without_members(const RigidBody& body, const std::vector<bool>& leaves
   for (std::size_t k = 0; k < body.members.size(); ++k)
     if (!leaves[k]) out.members[kept++] = body.members[k];
   out.members.resize(kept);
+  out.settle_offsets();  // break_up's parts are settled bodies
   return out;
 }
 

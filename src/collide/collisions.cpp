@@ -140,7 +140,7 @@ KnownSet Collisions::run_verified(const ParticleStore& drifting, double time, do
         comm_, drifting, scene_,
         {time, dt, margin, settings_.overlap == OverlapStrategy::backstep, extra_reach, centres});
     settings_.images = known.images;
-    if (bodies_) settings_.bodies = &bodies_->begin_drift(known.movers, drifting, time, dt);
+    if (bodies_) settings_.bodies = &bodies_->begin_drift(known.movers, time, dt);
     const auto events_start = std::chrono::steady_clock::now();
     totals_.known_set_seconds += seconds_since(gather_start);
     // An error only some ranks meet (a body touching its own image is seen where the body is)

@@ -11,6 +11,7 @@
 #include <gsl/gsl_poly.h>
 
 #include "ringpatch/collide/hard_sphere.hpp"
+#include "ringpatch/core/disjoint_sets.hpp"
 #include "ringpatch/core/error.hpp"
 #include "ringpatch/integrate/leapfrog.hpp"
 
@@ -607,11 +608,7 @@ EventDrift::EnergyShare EventDrift::drift_energy(double t) {
     for (std::uint32_t b = 0; b < bodies_->body_count(); ++b) {
       if (!bodies_->alive(b)) continue;
       // A body known to several ranks counts on the one holding its lowest-id member.
-      const std::vector<std::uint32_t>& members = bodies_->movers_of(b);
-      std::uint32_t lowest = members.front();
-      for (std::uint32_t k : members)
-        if ((*movers_)[k].id < (*movers_)[lowest].id) lowest = k;
-      if ((*movers_)[lowest].local) add_body_energy(b, share);
+      if ((*movers_)[bodies_->lowest_member(b)].local) add_body_energy(b, share);
     }
   return share;
 }
@@ -1004,34 +1001,26 @@ std::vector<double> EventDrift::influence_times(const std::vector<Mover>& movers
   // An event on a rigid body moves every member: the movers that were in one body at any time
   // of the drift (at its start, or joined by a merge) count as one (union-find; a liberation
   // does not part them, which only verifies more).
-  std::vector<std::uint32_t> root(movers.size());
-  for (std::uint32_t m = 0; m < root.size(); ++m) root[m] = m;
-  auto find = [&](std::uint32_t m) {
-    while (root[m] != m) m = root[m] = root[root[m]];
-    return m;
-  };
-  auto unite = [&](std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) root[std::max(a, b)] = std::min(a, b);
-  };
+  DisjointSets<std::uint32_t> bodies(movers.size());
   {
     std::vector<std::pair<std::int64_t, std::uint32_t>> members;
     for (std::uint32_t m = 0; m < start_aggregate_.size(); ++m)
       if (start_aggregate_[m] >= 0) members.emplace_back(start_aggregate_[m], m);
     std::sort(members.begin(), members.end());
     for (std::size_t k = 1; k < members.size(); ++k)
-      if (members[k].first == members[k - 1].first) unite(members[k - 1].second, members[k].second);
+      if (members[k].first == members[k - 1].first)
+        bodies.unite(members[k - 1].second, members[k].second);
     for (std::size_t k = 0; k < events_.size(); ++k)
       if (events_[k].outcome == Outcome::merge)
-        unite(event_movers_[k].first, event_movers_[k].second);
+        bodies.unite(event_movers_[k].first, event_movers_[k].second);
   }
   std::vector<double> node(movers.size(), -std::numeric_limits<double>::infinity());
   for (std::uint32_t m = 0; m < movers.size(); ++m)
-    if (movers[m].local) node[find(m)] = settings_->dt;
+    if (movers[m].local) node[bodies.find(m)] = settings_->dt;
   // Backwards through the events: a state that fed an event on a path that matters matters too.
   for (std::size_t k = events_.size(); k-- > 0;) {
-    const std::uint32_t a = find(event_movers_[k].first), b = find(event_movers_[k].second);
+    const std::uint32_t a = bodies.find(event_movers_[k].first),
+                        b = bodies.find(event_movers_[k].second);
     const double t = events_[k].time;
     if (node[a] >= t || node[b] >= t) {
       node[a] = std::max(node[a], t);
@@ -1039,7 +1028,7 @@ std::vector<double> EventDrift::influence_times(const std::vector<Mover>& movers
     }
   }
   std::vector<double> influence(movers.size());
-  for (std::uint32_t m = 0; m < movers.size(); ++m) influence[m] = node[find(m)];
+  for (std::uint32_t m = 0; m < movers.size(); ++m) influence[m] = node[bodies.find(m)];
   return influence;
 }
 

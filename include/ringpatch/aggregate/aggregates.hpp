@@ -91,8 +91,8 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   void drift(ParticleStore& particles, double time, double dt) override;
   // The collision drift's view of the bodies with a member among the movers; attaches members
   // to the movers, and adds movers placed from the body for members this rank was not sent.
-  collide::BodyModel& begin_drift(std::vector<collide::Mover>& movers, const ParticleStore& store,
-                                  double time, double dt) override;
+  collide::BodyModel& begin_drift(std::vector<collide::Mover>& movers, double time,
+                                  double dt) override;
   // How far each particle of `store` may stray from its straight drift path (members: their arm's
   // turn).
   const std::vector<double>& extra_reach(const ParticleStore& store, double dt) override;
@@ -145,8 +145,6 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   // Half kick of the COMs (opening or closing leapfrog kernel) and of the angular momenta.
   void kick(bool opening);
   void stress_test(ParticleStore& particles, const AccelerationField& accelerations, double time);
-  // Indices of bodies_ in id order.
-  std::vector<std::size_t> order_by_id() const;
 
   Scene scene_;
   const parallel::Communicator& comm_;
@@ -158,7 +156,7 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   bool refine_, quartic_;
   bool verify_listings_ = false;
   std::unique_ptr<RotationIntegrator> rotation_;
-  std::vector<RigidBody> bodies_;
+  std::vector<RigidBody> bodies_;  // in id order, settled (RigidBody::settle_offsets)
   std::vector<BodyLoad> loads_;
   // The members' accelerations, body after body (all ranks' members, summed over ranks).
   std::vector<Vec3> member_accelerations_;

@@ -54,6 +54,9 @@ class DriftBodies final : public collide::BodyModel {
   const std::vector<std::uint32_t>& movers_of(std::uint32_t b) const override {
     return bodies[b].movers;
   }
+  std::uint32_t lowest_member(std::uint32_t b) const override {
+    return bodies[b].movers[aggregate::lowest_member(bodies[b].body)];
+  }
   std::string describe(std::uint32_t b) const override;
   bool refines() const override { return refine; }
   bool quartic() const override { return quartic_prediction; }

@@ -86,6 +86,11 @@ struct RigidBody {
   void settle_offsets();
 };
 
+// The index of the member with the lowest particle id: a body's representative wherever one rank
+// or one order must be chosen for it whatever the rank count (it counts and reports the body; new
+// bodies are numbered in this member's order).
+std::size_t lowest_member(const RigidBody& body);
+
 // The rigid body made of `members` (two or more): COM, COM velocity, inertia of the spheres about
 // the COM, principal axes (Eigen's self-adjoint eigen-decomposition, right-handed), and the spin
 // that carries the members' total inertial angular momentum about the COM — orbital m d x (v_rel +

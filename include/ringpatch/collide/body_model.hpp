@@ -90,6 +90,9 @@ class BodyModel {
   virtual std::uint32_t body_count() const = 0;
   virtual bool alive(std::uint32_t body) const = 0;
   virtual const std::vector<std::uint32_t>& movers_of(std::uint32_t body) const = 0;
+  // The mover of the body's member with the lowest particle id: the rank holding it counts the
+  // body once (energy) and reports it (aggregate::lowest_member).
+  virtual std::uint32_t lowest_member(std::uint32_t body) const = 0;
   // " (N members, D m across)": for the message of a body touching its own image.
   virtual std::string describe(std::uint32_t body) const = 0;
   // Options: contacts revised on the exact paths; the quartic prediction; sticking rules on.
@@ -169,9 +172,8 @@ class BodyOwner {
   virtual const std::vector<BodyCentre>& body_centres() = 0;
   // The bodies with a member among the movers at the start of the drift, each whole: members
   // not among the movers are appended as movers placed from their body (owner -1, no
-  // appearance); attaches members to the movers (the first movers are the particles of `store`).
-  virtual BodyModel& begin_drift(std::vector<Mover>& movers, const ParticleStore& store,
-                                 double time, double dt) = 0;
+  // appearance); attaches members to the movers (found among them by particle id).
+  virtual BodyModel& begin_drift(std::vector<Mover>& movers, double time, double dt) = 0;
   // Collective. Takes the bodies back after the drift (each body from the rank owning its
   // lowest-id member) and writes the local members' aggregate ids.
   virtual void end_drift(const std::vector<Mover>& movers, ParticleStore& particles) = 0;
