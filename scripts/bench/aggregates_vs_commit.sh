@@ -3,7 +3,8 @@
 # machinery of this tree against another build (BASE_BIN_DIR/ringpatch), side by side: the A ring
 # with aggregates continued STEPS steps (20) from STATE without self-gravity, on one core and one
 # rank, the two binaries alternately for ROUNDS rounds (3; which goes first alternates); one row per
-# run, the medians, the ratio.
+# run, the medians, the ratio. MODEL=perrine2011 runs the dissertation's aggregate model
+# (aggregates.model; default: the parameter file's).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 base_dir=${1:?usage: scripts/bench/aggregates_vs_commit.sh BASE_BIN_DIR [STATE.h5] [STEPS]}
@@ -11,6 +12,8 @@ state=${2:-$(bash "$root/scripts/bench/late_state.sh")}
 steps=${3:-20}
 rounds=${ROUNDS:-3}
 new_exe=${NEW_EXE:-$root/build/release/bin/ringpatch}
+model_set=()
+[ -n "${MODEL:-}" ] && model_set=(--set "aggregates.model=$MODEL")
 base_exe=$base_dir/ringpatch
 source "$root/scripts/bench/side_by_side.sh"
 side_by_side_require aggregates_vs_commit "$state" "$base_exe" "$new_exe"
@@ -26,7 +29,7 @@ run_one() {
   "$exe" run "$root/params/a_ring_aggregates.toml" --set initial.source=file \
     --set "initial.file=$state" --set "run.t_end=$t_end" --set gravity.enabled=false \
     --set output.snapshot_every=0 --set output.checkpoint_every=0 --set output.log_every=1 \
-    --output "$work/run" > "$work/log" 2>&1 || { cat "$work/log" >&2; exit 1; }
+    "${model_set[@]}" --output "$work/run" > "$work/log" 2>&1 || { cat "$work/log" >&2; exit 1; }
   awk -v label="$label" -v steps="$steps" '
     /^step/ {for (i = 1; i <= NF; i++) if ($i == "overlaps") {o += $(i+1); n++}}
     /^done:/ {for (i = 1; i <= NF; i++) if ($i == "wall:") wall = $(i-2)}
@@ -46,7 +49,7 @@ run_one() {
   rm -rf "$work/run"
 }
 
-echo "state $state (t0 $t0 s), $steps steps of dt $dt s, gravity off, 1 rank, OMP_NUM_THREADS=1"
+echo "state $state (t0 $t0 s), $steps steps of dt $dt s, gravity off, 1 rank, OMP_NUM_THREADS=1${MODEL:+, aggregates.model=$MODEL}"
 echo "base $base_exe"
 echo "new  $new_exe"
 printf '%-6s %5s %12s %12s %10s %7s %7s %7s %6s %6s %8s\n' binary round "coll ms/st" "agg ms/st" \
