@@ -463,12 +463,7 @@ std::vector<std::uint32_t> DriftBodies::liberate(std::uint32_t mover, double t,
     Mover& m = movers[index];
     // The freed leave from the old body's places (the slot's state is still the old body's).
     if (!drift_->is_current(index)) place(m, old, drift_->curvature(index));
-    m.body = m.member = -1;
-    m.aggregate = -1;
-    m.velocity = freed.velocity - drift_->settings().images.velocity_shift(m.box_x);
-    m.spin = freed.spin;
-    m.box_x = m.box_y = 0;
-    listed_epoch_[index] = 0;
+    set_free(index, freed);
   }
   for (std::size_t p = 0; p < parts.parts.size(); ++p) {
     std::uint32_t target = slot;
@@ -539,16 +534,21 @@ std::vector<std::uint32_t> DriftBodies::detach_member(std::uint32_t mover, doubl
     loose.erase(std::remove(loose.begin(), loose.end(), mover), loose.end());
     in_loose_[mover] = 0;
   }
+  set_free(mover, freed);
+  fresh.push_back(mover);
+  drift_->body_changed(slot);
+  return k == 0 ? std::vector<std::uint32_t>{mover, rest_first}
+                : std::vector<std::uint32_t>{rest_first, mover};
+}
+
+void DriftBodies::set_free(std::uint32_t mover, const MemberState& freed) {
+  Mover& m = drift_->movers()[mover];
   m.body = m.member = -1;
   m.aggregate = -1;
   m.velocity = freed.velocity - drift_->settings().images.velocity_shift(m.box_x);
   m.spin = freed.spin;
   m.box_x = m.box_y = 0;
   listed_epoch_[mover] = 0;
-  fresh.push_back(mover);
-  drift_->body_changed(slot);
-  return k == 0 ? std::vector<std::uint32_t>{mover, rest_first}
-                : std::vector<std::uint32_t>{rest_first, mover};
 }
 
 void DriftBodies::own_inertia_changed(std::uint32_t b, std::size_t before, std::size_t after,

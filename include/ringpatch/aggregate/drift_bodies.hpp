@@ -144,6 +144,9 @@ class DriftBodies final : public collide::BodyModel {
   // `change`; after = 0 drops it) so that the ledger's body energy costs O(1) per event.
   std::vector<std::pair<std::size_t, double>> own_inertia_;
   void own_inertia_changed(std::uint32_t b, std::size_t before, std::size_t after, double change);
+  // A liberated member's mover made free with the state it leaves with (placed at the event time,
+  // its velocity out of its member box's frame).
+  void set_free(std::uint32_t mover, const MemberState& freed);
   // liberate when the rest stays one body: in place, O(1).
   std::vector<std::uint32_t> detach_member(std::uint32_t mover, double t,
                                            std::vector<std::uint32_t>& fresh);
