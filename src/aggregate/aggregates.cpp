@@ -356,7 +356,7 @@ class Words {
   std::size_t at_ = 0;
 };
 
-constexpr std::size_t counter_words = 7;
+constexpr std::size_t counter_words = 9;
 
 void put_body(Words& w, const RigidBody& b) {
   w.put(static_cast<std::uint64_t>(b.id));
@@ -408,8 +408,9 @@ void Aggregates::end_drift(const std::vector<collide::Mover>& movers, ParticleSt
   std::vector<std::uint64_t> mine;
   Words out(&mine);
   const collide::BodyCounters& c = result.counters;
-  for (std::uint64_t v : {c.merges, c.liberations, c.refinements, c.misses, c.jammed,
-                          c.listings_kept, c.listing_violations})
+  for (std::uint64_t v :
+       {c.merges, c.liberations, c.refinements, c.misses, c.jammed, c.listings_kept,
+        c.listing_violations, c.predictions_kept, c.prediction_violations})
     out.put(v);
   std::vector<const RigidBody*> reported;
   for (DriftBody& d : result.bodies) {
@@ -435,6 +436,8 @@ void Aggregates::end_drift(const std::vector<collide::Mover>& movers, ParticleSt
   totals_.jammed += counted[4];
   totals_.listings_kept += counted[5];
   totals_.listing_violations += counted[6];
+  totals_.predictions_kept += counted[7];
+  totals_.prediction_violations += counted[8];
   // Bodies made in this drift carry provisional ids (each rank numbered its own): their ids are
   // given here in the order of their lowest member id, the same on every rank count.
   std::vector<std::pair<std::uint64_t, std::size_t>> made;

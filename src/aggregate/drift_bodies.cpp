@@ -168,9 +168,12 @@ bool DriftBodies::listed_with_body(std::uint32_t mover, std::uint32_t b) const {
   return listings_[b].within_envelopes && listed_epoch_[mover] == listings_[b].epoch;
 }
 
-void DriftBodies::members_to_touch(std::uint32_t b, std::vector<std::uint32_t>& out) {
-  const std::vector<std::uint32_t>& partnered = partnered_of(b);
-  out.insert(out.end(), partnered.begin(), partnered.end());
+void DriftBodies::members_to_touch(std::uint32_t b, bool with_partners,
+                                   std::vector<std::uint32_t>& out) {
+  if (with_partners) {
+    const std::vector<std::uint32_t>& partnered = partnered_of(b);
+    out.insert(out.end(), partnered.begin(), partnered.end());
+  }
   for (std::uint32_t k : loose_of(b))
     if (listed_epoch_[k] != listings_[b].epoch) out.push_back(k);
 }

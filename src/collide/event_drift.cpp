@@ -129,9 +129,16 @@ void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
     if (m.is_member() && partners_.empty(k))
       bodies_->partnered(k, static_cast<std::uint32_t>(m.body));
   }
-  partners_.push(a, {b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0, false});
-  partners_.push(b, {a, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0, false});
+  const auto pair = static_cast<std::uint32_t>(pair_bounds_.size());
+  pair_bounds_.emplace_back();
+  partners_.push(a,
+                 {b, pair, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0, false});
+  partners_.push(b,
+                 {a, pair, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0, false});
   ++candidates_;
+  if (bodies_)  // a new pair is due at once
+    for (std::uint32_t k : {a, b})
+      if ((*movers_)[k].is_member()) falls_due(k, -std::numeric_limits<double>::infinity());
 }
 
 void EventDrift::search(std::uint32_t m, double from, bool renew) {
@@ -183,6 +190,17 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
     check_own_image(p, q, ix, iy, t0);
     return;
   }
+  PairBound& bound = pair_bounds_[partner.pair];
+  bound.clearance = -std::numeric_limits<double>::infinity();
+  // Every way out below leaves the pair due in its bodies' queues.
+  struct Tally {
+    EventDrift* drift;
+    std::uint32_t a, b;
+    const PairBound* bound;
+    ~Tally() {
+      if (drift->bodies_) drift->tally_pair(a, b, *bound, false);
+    }
+  } tally{this, a, b, &bound};
   const Motion mp = motion_at(p, t0), mq = motion_at(q, t0);
   const Vec3 r = (mq.position - mp.position) + g.offset(ix, iy) + shift * t0;
   const Vec3 v = (mq.velocity - mp.velocity) + shift;
@@ -196,9 +214,10 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
     // Members of rotating bodies: |r + v t + q t^2 / 2| = reach (Perrine (2011) §2.2, §2.3.5),
     // the quadratic by default, the full quartic on request (docs/physics.md, "Collisions").
     const double a2 = v2 + r.dot(curvature), horizon = settings_->dt - t0;
-    if (!closing && a2 >= 0) return;  // receding and not curving back
     double tau = std::numeric_limits<double>::infinity();
-    if (quartic_) {
+    if (!closing && a2 >= 0) {
+      // receding and not curving back: no contact
+    } else if (quartic_) {
       const double c[5] = {gap, 2 * rv, a2, v.dot(curvature), 0.25 * curvature.squaredNorm()};
       double z[8];
       gsl_poly_complex_workspace* w = gsl_poly_complex_workspace_alloc(5);
@@ -212,12 +231,17 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
       if (rv < 0) tau = gap / (-2 * rv);
     } else {
       const double disc = 4 * rv * rv - 4 * a2 * gap;
-      if (disc < 0) return;
-      const double qq = -0.5 * (2 * rv + std::copysign(std::sqrt(disc), rv));
-      for (double root : {qq / a2, qq != 0 ? gap / qq : -1.0})
-        if (root >= 0) tau = std::min(tau, root);  // 0: touching and closing now
+      const double qq = -0.5 * (2 * rv + std::copysign(std::sqrt(std::max(disc, 0.0)), rv));
+      if (disc >= 0)
+        for (double root : {qq / a2, qq != 0 ? gap / qq : -1.0})
+          if (root >= 0) tau = std::min(tau, root);  // 0: touching and closing now
     }
-    if (!(tau <= horizon)) return;
+    if (!(tau <= horizon)) {  // no contact in this drift: how far the pair stays from one
+      const double round_off = 1e-9 * (mp.position.norm() + mq.position.norm() +
+                                       g.offset(ix, iy).norm() + shift.norm() * settings_->dt);
+      keep_clearance(bound, a, b, expansion_clearance(r, v, curvature, reach, horizon) - round_off);
+      return;
+    }
     t = t0 + tau;
   } else if (!closing) {
     return;              // receding, or sliding past at a contact left by a bounce
@@ -463,10 +487,17 @@ void EventDrift::start(std::vector<Mover>& movers, const std::vector<Appearance>
   next_state_ = 0;
   body_stamp_.clear();
   body_kept_.clear();
+  pair_bounds_.clear();
+  body_tracks_.assign(body_count, BodyTrack{});
+  dues_.resize(body_count);
+  for (std::vector<Due>& heap : dues_) heap.clear();
+  tallied_.assign(body_count, 1);  // the first predictions queue every pair
+  restarted_.assign(body_count, 0);
   if (bodies_) bodies_->begin(*this);
   quartic_ = bodies_ && bodies_->quartic();
   refines_ = bodies_ && bodies_->refines();
   sticking_ = bodies_ && bodies_->sticking();
+  verifies_ = bodies_ && bodies_->verifies();
   last_record_.assign(n, -1);
   records_.clear();
   start_aggregate_.clear();
@@ -503,6 +534,7 @@ void EventDrift::start_bodies() {
   for (std::uint32_t b = 0; b < body_count; ++b) {
     if (!bodies_->alive(b)) continue;
     bodies_->start_listing(b, 0.0);
+    track_body(b);
     const std::vector<std::uint32_t>& members = bodies_->movers_of(b);
     for (std::size_t k = 0; k < members.size(); ++k)
       member_curvature_[members[k]] = bodies_->curvature(b, k);
@@ -836,7 +868,169 @@ void EventDrift::finish_event(const Pending& e, double t, double normal_speed, B
   // (predict computes it from the lower id's side either way): ~10% fewer predictions.
   for (std::uint32_t k : touched)
     for (const Partner& partner : partners_[k])
-      if (partner.mover > k || touch_stamp_[partner.mover] != touch_epoch_) predict(k, partner);
+      if (partner.mover > k || touch_stamp_[partner.mover] != touch_epoch_)
+        predict_touched(k, partner);
+}
+
+void EventDrift::keep_clearance(PairBound& bound, std::uint32_t a, std::uint32_t b,
+                                double clearance) const {
+  const std::vector<Mover>& movers = *movers_;
+  const std::uint32_t side[2] = {a, b};
+  for (int k = 0; k < 2; ++k) {
+    const Mover& m = movers[side[k]];
+    bound.body[k] = m.body;
+    bound.spent[k] = 0;
+    if (!m.is_member()) continue;
+    const auto body = static_cast<std::size_t>(m.body);
+    // Read from a state its track did not see (a contact revised on the exact paths moved the
+    // body): the changes are counted from another motion, so nothing is spared.
+    if (body >= body_tracks_.size() || body_tracks_[body].state != body_state_[body]) return;
+    bound.spent[k] = body_tracks_[body].changed;
+  }
+  bound.first = a;
+  bound.clearance = clearance;
+}
+
+bool EventDrift::prediction_stands(std::uint32_t k, const Partner& partner) const {
+  const PairBound& bound = pair_bounds_[partner.pair];
+  if (!(bound.clearance > 0)) return false;
+  const std::vector<Mover>& movers = *movers_;
+  const std::uint32_t side[2] = {bound.first, bound.first == k ? partner.mover : k};
+  double spent = 0;
+  for (int s = 0; s < 2; ++s) {
+    const Mover& m = movers[side[s]];
+    if (m.body != bound.body[s]) return false;  // merged, freed or split since
+    if (!m.is_member()) {
+      // A free mover changes its path only in its own events, which predict all its pairs.
+      if (touch_stamp_[side[s]] == touch_epoch_) return false;
+      continue;
+    }
+    const auto body = static_cast<std::size_t>(m.body);
+    if (body_tracks_[body].state != body_state_[body]) return false;
+    spent += body_tracks_[body].changed - bound.spent[s];
+  }
+  return spent < bound.clearance;
+}
+
+void EventDrift::predict_touched(std::uint32_t k, const Partner& partner) {
+  if (!prediction_stands(k, partner)) {
+    predict(k, partner);
+    return;
+  }
+  tally_pair(k, partner.mover, pair_bounds_[partner.pair], true);
+  if ((*movers_)[k].local) ++bodies_->counters.predictions_kept;
+  if (!verifies_) return;
+  // Tests: predict anyway; a queued contact is one the bound spared wrongly. The pair keeps the
+  // bound it had, so that the test sees the changes add up as they do without it.
+  const PairBound kept = pair_bounds_[partner.pair];
+  const std::size_t queued = queue_.size();
+  predict(k, partner);
+  if (queue_.size() != queued) ++bodies_->counters.prediction_violations;
+  pair_bounds_[partner.pair] = kept;
+}
+
+void EventDrift::tally_pair(std::uint32_t a, std::uint32_t b, const PairBound& bound,
+                            bool standing) {
+  const std::vector<Mover>& movers = *movers_;
+  const std::uint32_t side[2] = {a, b};
+  // The clearance left: what the bound had less what its bodies' paths changed since.
+  double left = bound.clearance > 0 ? bound.clearance : -1.0;
+  int members = 0;
+  for (std::uint32_t k : side) {
+    const Mover& m = movers[k];
+    if (!m.is_member()) continue;
+    ++members;
+    const auto body = static_cast<std::size_t>(m.body);
+    const int mine = bound.first == k ? 0 : 1;
+    if (m.body != bound.body[mine] || body >= body_tracks_.size() ||
+        body_tracks_[body].state != body_state_[body])
+      left = -1.0;
+    else
+      left -= body_tracks_[body].changed - bound.spent[mine];
+  }
+  // A standing pair with a free partner is queued already (at the same change), unless its
+  // body's queue restarted; one between two bodies shares what is left afresh.
+  if (standing && members == 1) {
+    const Mover& m = movers[a].is_member() ? movers[a] : movers[b];
+    const auto body = static_cast<std::size_t>(m.body);
+    if (body >= restarted_.size() || restarted_[body] != touch_epoch_) return;
+  }
+  for (std::uint32_t k : side) {
+    const Mover& m = movers[k];
+    if (!m.is_member()) continue;
+    falls_due(k, left > 0 ? body_tracks_[static_cast<std::size_t>(m.body)].changed + left / members
+                          : -std::numeric_limits<double>::infinity());
+  }
+}
+
+void EventDrift::falls_due(std::uint32_t mover, double at) {
+  const auto b = static_cast<std::size_t>((*movers_)[mover].body);
+  if (b >= tallied_.size()) {  // a slot new in this drift: touched whole at its first event
+    tallied_.resize(b + 1, 0);
+    restarted_.resize(b + 1, 0);
+    dues_.resize(b + 1);
+  }
+  if (!tallied_[b]) return;
+  dues_[b].push_back({at, mover});
+  std::push_heap(dues_[b].begin(), dues_[b].end());
+}
+
+void EventDrift::restart_dues(std::uint32_t b) {
+  if (tallied_.size() <= b) {
+    tallied_.resize(b + 1, 0);
+    restarted_.resize(b + 1, 0);
+    dues_.resize(b + 1);
+  }
+  dues_[b].clear();
+  tallied_[b] = 1;
+  restarted_[b] = touch_epoch_;
+}
+
+void EventDrift::members_due(std::uint32_t b, bool all, std::vector<std::uint32_t>& out) {
+  if (all) {  // every pair is visited below and queued again
+    restart_dues(b);
+    bodies_->members_to_touch(b, true, out);
+    return;
+  }
+  std::vector<Due>& heap = dues_[b];
+  bodies_->members_to_touch(b, false, out);
+  const double changed = body_tracks_[b].changed;
+  const std::vector<Mover>& movers = *movers_;
+  while (!heap.empty() && heap.front().at <= changed) {
+    std::pop_heap(heap.begin(), heap.end());
+    const std::uint32_t k = heap.back().mover;
+    heap.pop_back();
+    if (movers[k].body == static_cast<std::int32_t>(b)) out.push_back(k);
+  }
+}
+
+void EventDrift::verify_untouched(std::uint32_t b) {
+  member_scratch_.clear();
+  bodies_->members_to_touch(b, true, member_scratch_);
+  const std::vector<Mover>& movers = *movers_;
+  for (std::uint32_t k : member_scratch_) {
+    if (touch_stamp_[k] == touch_epoch_ || movers[k].body != static_cast<std::int32_t>(b)) continue;
+    for (const Partner& partner : partners_[k]) {
+      if (partner.jammed || touch_stamp_[partner.mover] == touch_epoch_) continue;
+      if (same_image_of_body(movers[k], movers[partner.mover], partner.image_x, partner.image_y))
+        continue;
+      if (prediction_stands(k, partner))
+        ++bodies_->counters.predictions_kept;
+      else
+        ++bodies_->counters.prediction_violations;
+    }
+  }
+}
+
+void EventDrift::track_body(std::uint32_t b) {
+  if (body_tracks_.size() <= b) body_tracks_.resize(b + 1);
+  BodyTrack& track = body_tracks_[b];
+  const BodyMotion now = bodies_->motion(b);
+  // A slot new in this drift starts its count here (no pair was bounded with it).
+  if (track.state != ~std::uint64_t{0})
+    track.changed += path_change(track.motion, now, settings_->dt);
+  track.motion = now;
+  track.state = body_state_[b];
 }
 
 std::vector<std::uint32_t> EventDrift::bodies_changed_by(const BodyEvent& event, double t) {
@@ -864,6 +1058,7 @@ std::vector<std::uint32_t> EventDrift::bodies_changed_by(const BodyEvent& event,
   body_kept_.resize(count, 0);
   for (std::uint32_t b : changed) {
     bodies_->motion_changed(b, t);
+    track_body(b);
     body_turn_[b] = bodies_->turn(b, t);
     if (bodies_->still_listed(b, t)) body_kept_[b] = touch_epoch_;
   }
@@ -877,7 +1072,11 @@ void EventDrift::touch_members(const std::vector<std::uint32_t>& changed_bodies,
   // capsule and envelope: nothing to do. So only the members with partners and those outside
   // the listing are touched: O(surface) per event instead of O(members). With histories (several
   // ranks) every member takes the event into its history (settle_touched: O(1) each).
+  //
+  // Of the members with partners only those with a pair due are touched (members_due): the
+  // others keep their predictions (prediction_bound.hpp) and have no contact queued.
   const bool histories = settings_->keep_histories;
+  spared_bodies_.clear();
   for (std::uint32_t b : changed_bodies) {
     if (body_moved_[b] != touch_epoch_) continue;
     const bool listed =
@@ -887,14 +1086,20 @@ void EventDrift::touch_members(const std::vector<std::uint32_t>& changed_bodies,
       touch_stamp_[k] = touch_epoch_;
       touched.push_back(k);
     };
+    member_scratch_.clear();
     if (!listed) {
+      restart_dues(b);
       for (std::uint32_t k : bodies_->movers_of(b)) take(k);
       continue;
     }
-    member_scratch_.clear();
-    bodies_->members_to_touch(b, member_scratch_);
+    const bool all =
+        b >= tallied_.size() || !tallied_[b] || body_tracks_[b].state != body_state_[b];
+    members_due(b, all, member_scratch_);
     for (std::uint32_t k : member_scratch_) take(k);
+    if (!all) spared_bodies_.push_back(b);
   }
+  if (verifies_)
+    for (std::uint32_t b : spared_bodies_) verify_untouched(b);
 }
 
 void EventDrift::settle_touched(std::uint32_t k, const Pending& e, double t, Outcome kind) {

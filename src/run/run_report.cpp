@@ -128,14 +128,16 @@ std::string aggregate_summary(const aggregate::Aggregates& a, std::int64_t steps
       buffer, sizeof buffer,
       "aggregates: %zu holding %llu particles; %llu merges, %llu liberations by impact, "
       "%llu by stress; %llu contact revisions, %llu predicted contacts missed, %llu jammed "
-      "contacts left to overlap; frozen overlaps %llu (deepest %.2g R); %.3f ms/step in the "
-      "aggregate hooks",
+      "contacts left to overlap; %llu predictions kept by the path bound; frozen overlaps %llu "
+      "(deepest %.2g R); %.3f ms/step in the aggregate hooks",
       a.bodies().size(), static_cast<unsigned long long>(a.member_count()),
       static_cast<unsigned long long>(t.merges), static_cast<unsigned long long>(t.liberations),
       static_cast<unsigned long long>(t.stress_liberations),
       static_cast<unsigned long long>(t.refinements), static_cast<unsigned long long>(t.misses),
-      static_cast<unsigned long long>(t.jammed), static_cast<unsigned long long>(frozen.count),
-      frozen.deepest, 1e3 * t.seconds / static_cast<double>(std::max<std::int64_t>(steps, 1)));
+      static_cast<unsigned long long>(t.jammed),
+      static_cast<unsigned long long>(t.predictions_kept),
+      static_cast<unsigned long long>(frozen.count), frozen.deepest,
+      1e3 * t.seconds / static_cast<double>(std::max<std::int64_t>(steps, 1)));
   return buffer;
 }
 

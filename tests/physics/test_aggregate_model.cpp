@@ -442,6 +442,11 @@ TEST(AggregateModel, HoledBodiesKeepTheEventDriftsListingsRight) {
         static_cast<unsigned long long>(sum(t.listing_violations)));
     EXPECT_EQ(sum(t.listing_violations), 0u) << x;
     EXPECT_GT(sum(t.listings_kept), 10u) << x;
+    std::printf("holed block at x = %g m: %llu predictions spared, %llu of them wrongly\n", x,
+                static_cast<unsigned long long>(sum(t.predictions_kept)),
+                static_cast<unsigned long long>(sum(t.prediction_violations)));
+    EXPECT_EQ(sum(t.prediction_violations), 0u) << x;
+    EXPECT_GT(sum(t.predictions_kept), 10u) << x;
     EXPECT_GT(sum(t.liberations), 10u) << x;
     EXPECT_EQ(most_bodies, 1u) << x;  // merge_limit 0: no new bodies, and one_body never splits
   }

@@ -569,6 +569,8 @@ ParticleStore block_in_rain(double omega, double x) {
 }
 
 TEST(Aggregates, SearchesSparedByABodysListingAreNeverNeeded) {
+  // The same for the predictions an event on a body keeps (prediction_bound.hpp): predicted
+  // anyway under verify_listings, none may queue a contact.
   // After an event on a body the drift searches none of the members listed with the body when
   // one bound shows their new capsules inside the listed ones (DriftBodies::Listing:
   // the cost of an event not proportional to the members). The exact test, member by
@@ -592,15 +594,20 @@ TEST(Aggregates, SearchesSparedByABodysListingAreNeverNeeded) {
       const AggregateTotals& t = run.aggregates->totals();
       const auto sum = [](std::uint64_t n) { return world().sum(n); };
       const std::uint64_t kept = sum(t.listings_kept), wrong = sum(t.listing_violations);
+      const std::uint64_t standing = sum(t.predictions_kept), queued = sum(t.prediction_violations);
       std::printf(
           "%s, block at x = %g m: %llu collisions, %llu merges, %llu liberations; %llu "
-          "events spared the body's searches, %llu members wrongly spared\n",
+          "events spared the body's searches, %llu members wrongly spared; %llu predictions "
+          "spared, %llu of them wrongly\n",
           c.name, x, static_cast<unsigned long long>(collisions),
           static_cast<unsigned long long>(sum(t.merges)),
           static_cast<unsigned long long>(sum(t.liberations)),
-          static_cast<unsigned long long>(kept), static_cast<unsigned long long>(wrong));
+          static_cast<unsigned long long>(kept), static_cast<unsigned long long>(wrong),
+          static_cast<unsigned long long>(standing), static_cast<unsigned long long>(queued));
       EXPECT_EQ(wrong, 0u) << c.name << " at x = " << x;
       EXPECT_GT(kept, 10u) << c.name << " at x = " << x;  // the bound was put to the test
+      EXPECT_EQ(queued, 0u) << c.name << " at x = " << x;
+      EXPECT_GT(standing, 5u) << c.name << " at x = " << x;
       if (std::string(c.name) == "merges") {
         EXPECT_GT(sum(t.merges), 10u);
       }

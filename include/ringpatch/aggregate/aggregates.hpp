@@ -63,6 +63,9 @@ struct AggregateTotals {
   // Events after which a body's listed members needed no search (DriftBodies), and the
   // members wrongly spared so, counted only with verify_listings (tests).
   std::uint64_t listings_kept = 0, listing_violations = 0;
+  // Pair predictions the path bound spared after events on bodies, and those that would have
+  // queued a contact, counted only with verify_listings (tests).
+  std::uint64_t predictions_kept = 0, prediction_violations = 0;
   double seconds = 0;
 };
 

@@ -36,7 +36,8 @@ class DriftBodies final : public collide::BodyModel {
   bool quartic_prediction = false;  // full quartic prediction instead of the quadratic
   RotationIntegrator* rotation = nullptr;
   // Tests: check every member spared a search by its body's listing against the exact capsule
-  // test, counting the members the bound wrongly spared (none, if the bound is right).
+  // test, and every prediction spared by the path bound against predicting it, counting what
+  // the bounds wrongly spared (none, if they are right).
   bool verify_listings = false;
 
   // How far member k of body b may stray, between drift time `from` (its body's time) and the end
@@ -61,12 +62,19 @@ class DriftBodies final : public collide::BodyModel {
   bool refines() const override { return refine; }
   bool quartic() const override { return quartic_prediction; }
   bool sticking() const override { return rules.enabled; }
+  bool verifies() const override { return verify_listings; }
   Vec3 velocity(std::uint32_t b) const override { return bodies[b].body.velocity; }
   double arm_length(const collide::Mover& member) const override;
   double turn(std::uint32_t b, double from) const override { return turn(bodies[b], from); }
   collide::MemberReach reach(const collide::Mover& member, double from) const override;
   void place(collide::Mover& member, Vec3& curvature) const override;
   Vec3 curvature(std::uint32_t b, std::size_t member) const override;
+  collide::BodyMotion motion(std::uint32_t b) const override {
+    const DriftBody& d = bodies[b];
+    return {
+        d.body.centre, d.body.velocity,          d.body.space_spin(), d.body.patch_spin(frame_rate),
+        d.since,       d.body.enclosing_radius()};
+  }
   std::array<Vec3, 3> fingerprint(std::uint32_t b) const override {
     const RigidBody& body = bodies[b].body;
     return {body.centre, body.velocity, body.spin};
@@ -81,7 +89,7 @@ class DriftBodies final : public collide::BodyModel {
   bool listed_with_body(std::uint32_t mover, std::uint32_t b) const override;
   void listed_alone(std::uint32_t mover, std::uint32_t b) override;
   void partnered(std::uint32_t mover, std::uint32_t b) override;
-  void members_to_touch(std::uint32_t b, std::vector<std::uint32_t>& out) override;
+  void members_to_touch(std::uint32_t b, bool partnered, std::vector<std::uint32_t>& out) override;
   void search_after_event(std::uint32_t b, bool kept, const std::vector<std::uint32_t>& fresh,
                           double t) override;
   collide::Assessment assess(const collide::Mover& a, const collide::Mover& b, const Vec3& n,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ringpatch/collide/known_set.hpp"
+#include "ringpatch/collide/prediction_bound.hpp"
 #include "ringpatch/core/particle_store.hpp"
 #include "ringpatch/core/vector.hpp"
 
@@ -50,8 +51,13 @@ class DriftAccess {
 struct BodyCounters {
   // listings_kept: events after which a body needed no search of its listed members;
   // listing_violations: members the listing bound spared wrongly (only with verify_listings).
+  // predictions_kept: pair predictions of touched members the path bound spared after events on
+  // bodies (with verify_listings also those of the members left untouched);
+  // prediction_violations: those that would have queued a contact, and pairs of untouched
+  // members that did not stand (only with verify_listings).
   std::uint64_t merges = 0, liberations = 0, refinements = 0, misses = 0, jammed = 0,
-                listings_kept = 0, listing_violations = 0;
+                listings_kept = 0, listing_violations = 0, predictions_kept = 0,
+                prediction_violations = 0;
 };
 
 // What an impact does by the sticking rules (Perrine (2011) §2.2).
@@ -99,6 +105,8 @@ class BodyModel {
   virtual bool refines() const = 0;
   virtual bool quartic() const = 0;
   virtual bool sticking() const = 0;
+  // Tests: every bound that spares work (listings, predictions) checked against the work.
+  virtual bool verifies() const = 0;
 
   // ---- Motion ----
   // The COM's velocity (frame of box (0, 0)), a member's arm length, and the stray per metre of
@@ -111,6 +119,8 @@ class BodyModel {
   // The member's mover at its body's state, and its centripetal acceleration w x (w x arm).
   virtual void place(Mover& member, Vec3& curvature) const = 0;
   virtual Vec3 curvature(std::uint32_t body, std::size_t member) const = 0;
+  // The body's motion now, for the bound on how far its members' predictions moved.
+  virtual BodyMotion motion(std::uint32_t body) const = 0;
   // The body's state now (COM, velocity, inertial spin), for the histories across ranks.
   virtual std::array<Vec3, 3> fingerprint(std::uint32_t body) const = 0;
   // Integrates a body forward to drift time t.
@@ -129,9 +139,10 @@ class BodyModel {
   // A member of `body` was searched on its own; got its first partner.
   virtual void listed_alone(std::uint32_t mover, std::uint32_t body) = 0;
   virtual void partnered(std::uint32_t mover, std::uint32_t body) = 0;
-  // The members of a body whose listing holds that an event touches: those with partners and
-  // those outside the listing (O(surface)); appended to `out`.
-  virtual void members_to_touch(std::uint32_t body, std::vector<std::uint32_t>& out) = 0;
+  // The members of a body whose listing holds that an event may touch: those outside the listing
+  // and, with `partnered`, those with partners (O(surface)); appended to `out`.
+  virtual void members_to_touch(std::uint32_t body, bool partnered,
+                                std::vector<std::uint32_t>& out) = 0;
   // The searches of a body after an event: its loose members, or the whole body listed again
   // when its listing failed (`kept` false) or too many are loose. `fresh`: sorted movers whose
   // pairs were never partners.
