@@ -30,6 +30,7 @@ add_library(ringpatch
   collide/known_set.cpp
   collide/overlap_repulsion.cpp
   collide/overlaps.cpp
+  collide/kept_predictions.cpp
   collide/prediction_bound.cpp
   collide/restitution.cpp
   config/aggregate_model.cpp

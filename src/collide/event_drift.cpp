@@ -129,16 +129,12 @@ void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
     if (m.is_member() && partners_.empty(k))
       bodies_->partnered(k, static_cast<std::uint32_t>(m.body));
   }
-  const auto pair = static_cast<std::uint32_t>(pair_bounds_.size());
-  pair_bounds_.emplace_back();
+  const std::uint32_t pair = kept_.add_pair(side_of(a), side_of(b));  // due at once
   partners_.push(a,
                  {b, pair, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0, false});
   partners_.push(b,
                  {a, pair, static_cast<std::int8_t>(-ix), static_cast<std::int8_t>(-iy), 0, false});
   ++candidates_;
-  if (bodies_)  // a new pair is due at once
-    for (std::uint32_t k : {a, b})
-      if ((*movers_)[k].is_member()) falls_due(k, -std::numeric_limits<double>::infinity());
 }
 
 void EventDrift::search(std::uint32_t m, double from, bool renew) {
@@ -190,17 +186,16 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
     check_own_image(p, q, ix, iy, t0);
     return;
   }
-  PairBound& bound = pair_bounds_[partner.pair];
-  bound.clearance = -std::numeric_limits<double>::infinity();
+  kept_.forget(partner.pair);
   // Every way out below leaves the pair due in its bodies' queues.
   struct Tally {
     EventDrift* drift;
-    std::uint32_t a, b;
-    const PairBound* bound;
+    std::uint32_t a, b, pair;
     ~Tally() {
-      if (drift->bodies_) drift->tally_pair(a, b, *bound, false);
+      if (drift->bodies_)
+        drift->kept_.tally(pair, drift->side_of(a), drift->side_of(b), false, drift->touch_epoch_);
     }
-  } tally{this, a, b, &bound};
+  } tally{this, a, b, partner.pair};
   const Motion mp = motion_at(p, t0), mq = motion_at(q, t0);
   const Vec3 r = (mq.position - mp.position) + g.offset(ix, iy) + shift * t0;
   const Vec3 v = (mq.velocity - mp.velocity) + shift;
@@ -213,33 +208,13 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
   if (curved && gap >= 0) {
     // Members of rotating bodies: |r + v t + q t^2 / 2| = reach (Perrine (2011) §2.2, §2.3.5),
     // the quadratic by default, the full quartic on request (docs/physics.md, "Collisions").
-    const double a2 = v2 + r.dot(curvature), horizon = settings_->dt - t0;
-    double tau = std::numeric_limits<double>::infinity();
-    if (!closing && a2 >= 0) {
-      // receding and not curving back: no contact
-    } else if (quartic_) {
-      const double c[5] = {gap, 2 * rv, a2, v.dot(curvature), 0.25 * curvature.squaredNorm()};
-      double z[8];
-      gsl_poly_complex_workspace* w = gsl_poly_complex_workspace_alloc(5);
-      const int status = gsl_poly_complex_solve(c, 5, w, z);
-      gsl_poly_complex_workspace_free(w);
-      if (status == 0)
-        for (int k = 0; k < 4; ++k)
-          if (std::abs(z[2 * k + 1]) <= 1e-9 * std::abs(z[2 * k]) && z[2 * k] >= 0)
-            tau = std::min(tau, z[2 * k]);
-    } else if (std::abs(a2) * horizon < 1e-12 * std::abs(rv)) {
-      if (rv < 0) tau = gap / (-2 * rv);
-    } else {
-      const double disc = 4 * rv * rv - 4 * a2 * gap;
-      const double qq = -0.5 * (2 * rv + std::copysign(std::sqrt(std::max(disc, 0.0)), rv));
-      if (disc >= 0)
-        for (double root : {qq / a2, qq != 0 ? gap / qq : -1.0})
-          if (root >= 0) tau = std::min(tau, root);  // 0: touching and closing now
-    }
+    const double horizon = settings_->dt - t0;
+    const double tau = curved_contact(r, v, curvature, gap, closing, horizon);
     if (!(tau <= horizon)) {  // no contact in this drift: how far the pair stays from one
       const double round_off = 1e-9 * (mp.position.norm() + mq.position.norm() +
                                        g.offset(ix, iy).norm() + shift.norm() * settings_->dt);
-      keep_clearance(bound, a, b, expansion_clearance(r, v, curvature, reach, horizon) - round_off);
+      kept_.keep(partner.pair, side_of(a), side_of(b),
+                 expansion_clearance(r, v, curvature, reach, horizon) - round_off);
       return;
     }
     t = t0 + tau;
@@ -267,6 +242,35 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
   queue_.push_back({t, p.id, q.id, a, b, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy),
                     versions_[a], versions_[b], kind, revisions});
   std::push_heap(queue_.begin(), queue_.end(), Later{});
+}
+
+double EventDrift::curved_contact(const Vec3& r, const Vec3& v, const Vec3& curvature, double gap,
+                                  bool closing, double horizon) const {
+  // Members of rotating bodies: |r + v t + q t^2 / 2| = reach (Perrine (2011) §2.2, §2.3.5),
+  // the quadratic by default, the full quartic on request (docs/physics.md, "Collisions").
+  const double rv = r.dot(v), a2 = v.squaredNorm() + r.dot(curvature);
+  double tau = std::numeric_limits<double>::infinity();
+  if (!closing && a2 >= 0) return tau;  // receding and not curving back
+  if (quartic_) {
+    const double c[5] = {gap, 2 * rv, a2, v.dot(curvature), 0.25 * curvature.squaredNorm()};
+    double z[8];
+    gsl_poly_complex_workspace* w = gsl_poly_complex_workspace_alloc(5);
+    const int status = gsl_poly_complex_solve(c, 5, w, z);
+    gsl_poly_complex_workspace_free(w);
+    if (status == 0)
+      for (int k = 0; k < 4; ++k)
+        if (std::abs(z[2 * k + 1]) <= 1e-9 * std::abs(z[2 * k]) && z[2 * k] >= 0)
+          tau = std::min(tau, z[2 * k]);
+  } else if (std::abs(a2) * horizon < 1e-12 * std::abs(rv)) {
+    if (rv < 0) tau = gap / (-2 * rv);
+  } else {
+    const double disc = 4 * rv * rv - 4 * a2 * gap;
+    if (disc < 0) return tau;
+    const double qq = -0.5 * (2 * rv + std::copysign(std::sqrt(disc), rv));
+    for (double root : {qq / a2, qq != 0 ? gap / qq : -1.0})
+      if (root >= 0) tau = std::min(tau, root);  // 0: touching and closing now
+  }
+  return tau;
 }
 
 void EventDrift::check_own_image(const Mover& p, const Mover& q, int ix, int iy, double t0) const {
@@ -487,12 +491,7 @@ void EventDrift::start(std::vector<Mover>& movers, const std::vector<Appearance>
   next_state_ = 0;
   body_stamp_.clear();
   body_kept_.clear();
-  pair_bounds_.clear();
-  body_tracks_.assign(body_count, BodyTrack{});
-  dues_.resize(body_count);
-  for (std::vector<Due>& heap : dues_) heap.clear();
-  tallied_.assign(body_count, 1);  // the first predictions queue every pair
-  restarted_.assign(body_count, 0);
+  kept_.start(body_count);
   if (bodies_) bodies_->begin(*this);
   quartic_ = bodies_ && bodies_->quartic();
   refines_ = bodies_ && bodies_->refines();
@@ -534,7 +533,7 @@ void EventDrift::start_bodies() {
   for (std::uint32_t b = 0; b < body_count; ++b) {
     if (!bodies_->alive(b)) continue;
     bodies_->start_listing(b, 0.0);
-    track_body(b);
+    kept_.track(b, bodies_->motion(b), body_state_[b], settings_->dt);
     const std::vector<std::uint32_t>& members = bodies_->movers_of(b);
     for (std::size_t k = 0; k < members.size(); ++k)
       member_curvature_[members[k]] = bodies_->curvature(b, k);
@@ -872,136 +871,47 @@ void EventDrift::finish_event(const Pending& e, double t, double normal_speed, B
         predict_touched(k, partner);
 }
 
-void EventDrift::keep_clearance(PairBound& bound, std::uint32_t a, std::uint32_t b,
-                                double clearance) const {
-  const std::vector<Mover>& movers = *movers_;
-  const std::uint32_t side[2] = {a, b};
-  for (int k = 0; k < 2; ++k) {
-    const Mover& m = movers[side[k]];
-    bound.body[k] = m.body;
-    bound.spent[k] = 0;
-    if (!m.is_member()) continue;
-    const auto body = static_cast<std::size_t>(m.body);
-    // Read from a state its track did not see (a contact revised on the exact paths moved the
-    // body): the changes are counted from another motion, so nothing is spared.
-    if (body >= body_tracks_.size() || body_tracks_[body].state != body_state_[body]) return;
-    bound.spent[k] = body_tracks_[body].changed;
-  }
-  bound.first = a;
-  bound.clearance = clearance;
-}
-
-bool EventDrift::prediction_stands(std::uint32_t k, const Partner& partner) const {
-  const PairBound& bound = pair_bounds_[partner.pair];
-  if (!(bound.clearance > 0)) return false;
-  const std::vector<Mover>& movers = *movers_;
-  const std::uint32_t side[2] = {bound.first, bound.first == k ? partner.mover : k};
-  double spent = 0;
-  for (int s = 0; s < 2; ++s) {
-    const Mover& m = movers[side[s]];
-    if (m.body != bound.body[s]) return false;  // merged, freed or split since
-    if (!m.is_member()) {
-      // A free mover changes its path only in its own events, which predict all its pairs.
-      if (touch_stamp_[side[s]] == touch_epoch_) return false;
-      continue;
-    }
-    const auto body = static_cast<std::size_t>(m.body);
-    if (body_tracks_[body].state != body_state_[body]) return false;
-    spent += body_tracks_[body].changed - bound.spent[s];
-  }
-  return spent < bound.clearance;
+PairSide EventDrift::side_of(std::uint32_t k) const {
+  const Mover& m = (*movers_)[k];
+  const auto body = static_cast<std::size_t>(m.body);
+  const std::uint64_t state =
+      m.is_member() && body < body_state_.size() ? body_state_[body] : ~std::uint64_t{0};
+  return {k, m.body, state, touch_stamp_[k] == touch_epoch_};
 }
 
 void EventDrift::predict_touched(std::uint32_t k, const Partner& partner) {
-  if (!prediction_stands(k, partner)) {
+  const PairSide mine = side_of(k), theirs = side_of(partner.mover);
+  if (!kept_.stands(partner.pair, mine, theirs)) {
     predict(k, partner);
     return;
   }
-  tally_pair(k, partner.mover, pair_bounds_[partner.pair], true);
+  kept_.tally(partner.pair, mine, theirs, true, touch_epoch_);
   if ((*movers_)[k].local) ++bodies_->counters.predictions_kept;
   if (!verifies_) return;
   // Tests: predict anyway; a queued contact is one the bound spared wrongly. The pair keeps the
   // bound it had, so that the test sees the changes add up as they do without it.
-  const PairBound kept = pair_bounds_[partner.pair];
+  const KeptPredictions::PairBound kept = kept_.bound(partner.pair);
   const std::size_t queued = queue_.size();
   predict(k, partner);
   if (queue_.size() != queued) ++bodies_->counters.prediction_violations;
-  pair_bounds_[partner.pair] = kept;
-}
-
-void EventDrift::tally_pair(std::uint32_t a, std::uint32_t b, const PairBound& bound,
-                            bool standing) {
-  const std::vector<Mover>& movers = *movers_;
-  const std::uint32_t side[2] = {a, b};
-  // The clearance left: what the bound had less what its bodies' paths changed since.
-  double left = bound.clearance > 0 ? bound.clearance : -1.0;
-  int members = 0;
-  for (std::uint32_t k : side) {
-    const Mover& m = movers[k];
-    if (!m.is_member()) continue;
-    ++members;
-    const auto body = static_cast<std::size_t>(m.body);
-    const int mine = bound.first == k ? 0 : 1;
-    if (m.body != bound.body[mine] || body >= body_tracks_.size() ||
-        body_tracks_[body].state != body_state_[body])
-      left = -1.0;
-    else
-      left -= body_tracks_[body].changed - bound.spent[mine];
-  }
-  // A standing pair with a free partner is queued already (at the same change), unless its
-  // body's queue restarted; one between two bodies shares what is left afresh.
-  if (standing && members == 1) {
-    const Mover& m = movers[a].is_member() ? movers[a] : movers[b];
-    const auto body = static_cast<std::size_t>(m.body);
-    if (body >= restarted_.size() || restarted_[body] != touch_epoch_) return;
-  }
-  for (std::uint32_t k : side) {
-    const Mover& m = movers[k];
-    if (!m.is_member()) continue;
-    falls_due(k, left > 0 ? body_tracks_[static_cast<std::size_t>(m.body)].changed + left / members
-                          : -std::numeric_limits<double>::infinity());
-  }
-}
-
-void EventDrift::falls_due(std::uint32_t mover, double at) {
-  const auto b = static_cast<std::size_t>((*movers_)[mover].body);
-  if (b >= tallied_.size()) {  // a slot new in this drift: touched whole at its first event
-    tallied_.resize(b + 1, 0);
-    restarted_.resize(b + 1, 0);
-    dues_.resize(b + 1);
-  }
-  if (!tallied_[b]) return;
-  dues_[b].push_back({at, mover});
-  std::push_heap(dues_[b].begin(), dues_[b].end());
-}
-
-void EventDrift::restart_dues(std::uint32_t b) {
-  if (tallied_.size() <= b) {
-    tallied_.resize(b + 1, 0);
-    restarted_.resize(b + 1, 0);
-    dues_.resize(b + 1);
-  }
-  dues_[b].clear();
-  tallied_[b] = 1;
-  restarted_[b] = touch_epoch_;
+  kept_.bound(partner.pair) = kept;
 }
 
 void EventDrift::members_due(std::uint32_t b, bool all, std::vector<std::uint32_t>& out) {
   if (all) {  // every pair is visited below and queued again
-    restart_dues(b);
+    kept_.restart(b, touch_epoch_);
     bodies_->members_to_touch(b, true, out);
     return;
   }
-  std::vector<Due>& heap = dues_[b];
   bodies_->members_to_touch(b, false, out);
-  const double changed = body_tracks_[b].changed;
+  const std::size_t from = out.size();
+  kept_.take_due(b, out);
+  // Members that left the body since they were queued are its no longer.
   const std::vector<Mover>& movers = *movers_;
-  while (!heap.empty() && heap.front().at <= changed) {
-    std::pop_heap(heap.begin(), heap.end());
-    const std::uint32_t k = heap.back().mover;
-    heap.pop_back();
-    if (movers[k].body == static_cast<std::int32_t>(b)) out.push_back(k);
-  }
+  out.erase(std::remove_if(
+                out.begin() + static_cast<std::ptrdiff_t>(from), out.end(),
+                [&](std::uint32_t k) { return movers[k].body != static_cast<std::int32_t>(b); }),
+            out.end());
 }
 
 void EventDrift::verify_untouched(std::uint32_t b) {
@@ -1014,23 +924,12 @@ void EventDrift::verify_untouched(std::uint32_t b) {
       if (partner.jammed || touch_stamp_[partner.mover] == touch_epoch_) continue;
       if (same_image_of_body(movers[k], movers[partner.mover], partner.image_x, partner.image_y))
         continue;
-      if (prediction_stands(k, partner))
+      if (kept_.stands(partner.pair, side_of(k), side_of(partner.mover)))
         ++bodies_->counters.predictions_kept;
       else
         ++bodies_->counters.prediction_violations;
     }
   }
-}
-
-void EventDrift::track_body(std::uint32_t b) {
-  if (body_tracks_.size() <= b) body_tracks_.resize(b + 1);
-  BodyTrack& track = body_tracks_[b];
-  const BodyMotion now = bodies_->motion(b);
-  // A slot new in this drift starts its count here (no pair was bounded with it).
-  if (track.state != ~std::uint64_t{0})
-    track.changed += path_change(track.motion, now, settings_->dt);
-  track.motion = now;
-  track.state = body_state_[b];
 }
 
 std::vector<std::uint32_t> EventDrift::bodies_changed_by(const BodyEvent& event, double t) {
@@ -1058,7 +957,7 @@ std::vector<std::uint32_t> EventDrift::bodies_changed_by(const BodyEvent& event,
   body_kept_.resize(count, 0);
   for (std::uint32_t b : changed) {
     bodies_->motion_changed(b, t);
-    track_body(b);
+    kept_.track(b, bodies_->motion(b), body_state_[b], settings_->dt);
     body_turn_[b] = bodies_->turn(b, t);
     if (bodies_->still_listed(b, t)) body_kept_[b] = touch_epoch_;
   }
@@ -1088,12 +987,11 @@ void EventDrift::touch_members(const std::vector<std::uint32_t>& changed_bodies,
     };
     member_scratch_.clear();
     if (!listed) {
-      restart_dues(b);
+      kept_.restart(b, touch_epoch_);
       for (std::uint32_t k : bodies_->movers_of(b)) take(k);
       continue;
     }
-    const bool all =
-        b >= tallied_.size() || !tallied_[b] || body_tracks_[b].state != body_state_[b];
+    const bool all = !kept_.spares(b, body_state_[b]);
     members_due(b, all, member_scratch_);
     for (std::uint32_t k : member_scratch_) take(k);
     if (!all) spared_bodies_.push_back(b);

@@ -11,6 +11,7 @@
 #include "ringpatch/collide/body_model.hpp"
 #include "ringpatch/collide/cell_grid.hpp"
 #include "ringpatch/collide/energy_ledger.hpp"
+#include "ringpatch/collide/kept_predictions.hpp"
 #include "ringpatch/collide/known_set.hpp"
 #include "ringpatch/collide/overlaps.hpp"
 #include "ringpatch/collide/restitution.hpp"
@@ -121,7 +122,7 @@ class EventDrift final : private DriftAccess {
  private:
   struct Partner {
     std::uint32_t mover;
-    std::uint32_t pair;            // the pair's entry in pair_bounds_ (both sides share it)
+    std::uint32_t pair;            // the pair's index in kept_ (both sides share it)
     std::int8_t image_x, image_y;  // of the partner relative to this mover
     std::uint32_t collisions;      // of the pair in this step (counted on one side)
     bool settled = false;          // the pair stuck or broke at an impact of this step
@@ -192,46 +193,22 @@ class EventDrift final : private DriftAccess {
   };
 
   void add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy);
-  // What a pair's last prediction left for sparing the next (prediction_bound.hpp): the
-  // clearance of the expansion it found no contact on (-inf: a contact queued, or no bound), and
-  // its movers' bodies (-1: free) with the path changes those had summed then.
-  struct PairBound {
-    double clearance = -std::numeric_limits<double>::infinity();
-    double spent[2] = {0, 0};
-    std::int32_t body[2] = {-1, -1};
-    std::uint32_t first = 0;  // the mover of side 0
-  };
-  // Per body slot: the motion its path changes are counted from, the body state that motion was
-  // read at (another state: not tracked, nothing is spared), the changes summed in this drift.
-  struct BodyTrack {
-    BodyMotion motion;
-    std::uint64_t state = ~std::uint64_t{0};
-    double changed = 0;
-  };
-  // The bound of a pair predicted from mover a (lower id) with b to have no contact.
-  void keep_clearance(PairBound& bound, std::uint32_t a, std::uint32_t b, double clearance) const;
-  // Whether the pair of touched mover k and `partner` has its prediction still standing: its
-  // bodies are the same slots, tracked, and have not changed their paths by its clearance since.
-  bool prediction_stands(std::uint32_t k, const Partner& partner) const;
-  // The body's path change since its track's motion is added; the track restarts from now.
-  void track_body(std::uint32_t body);
+  // The pair's side of mover k now (kept_predictions.hpp).
+  PairSide side_of(std::uint32_t mover) const;
   // Predicts a touched member's pair again unless its prediction stands (verified on request).
   void predict_touched(std::uint32_t k, const Partner& partner);
-  // When each member's pairs fall due (dues_): a pair enters its members' bodies' queues when it
-  // is predicted or found standing, at the path change (body_tracks_' sum) that may end its
-  // clearance (shared between two bodies), or at once (-inf: a contact queued, no bound, new).
-  void tally_pair(std::uint32_t a, std::uint32_t b, const PairBound& bound, bool standing);
-  void falls_due(std::uint32_t mover, double at);
   // The members a listed body's event must touch: those outside its listing and those with a
   // pair due; `all` (the queue restarted): every member with partners.
   void members_due(std::uint32_t body, bool all, std::vector<std::uint32_t>& out);
-  // Empties a body's queue: every pair of its members is about to be visited and queued again.
-  void restart_dues(std::uint32_t body);
   // Tests: that the members an event left untouched have every pair standing.
   void verify_untouched(std::uint32_t body);
   // `renew`: list the capsule even if the old one holds it (the mover's body changed).
   void search(std::uint32_t mover, double from) { search(mover, from, false); }
   void predict(std::uint32_t a, const Partner& p, std::uint32_t revisions = 0);
+  // The first drift time from now (infinity: none) at which the expansion of a pair with a
+  // member, r + v t + curvature t^2 / 2 (gap = |r|^2 - reach^2), touches: predict's solve.
+  double curved_contact(const Vec3& r, const Vec3& v, const Vec3& curvature, double gap,
+                        bool closing, double horizon) const;
   void resolve(const Pending& e);
   // The steps of run: the per-drift state, every appearance's capsule listed (their bounding
   // boxes returned, `region` grown to hold them), the bodies' listings and curvatures, the
@@ -367,19 +344,8 @@ class EventDrift final : private DriftAccess {
   // was placed, for the curved prediction (motion_at) without the body's matrices.
   mutable std::vector<Vec3> member_curvature_;
   std::vector<std::uint64_t> body_state_;  // per body slot
-  std::vector<PairBound> pair_bounds_;     // per candidate pair
-  std::vector<BodyTrack> body_tracks_;     // per body slot
-  // Per body slot: a min-heap of when its members' pairs fall due, and whether it holds every
-  // pair of its members (0: a slot new in this drift; its first event touches the body whole).
-  struct Due {
-    double at;
-    std::uint32_t mover;
-    bool operator<(const Due& o) const { return at > o.at; }  // std heaps: the least on top
-  };
-  std::vector<std::vector<Due>> dues_;
-  std::vector<std::uint8_t> tallied_;
-  std::vector<std::uint32_t> restarted_;  // stamp: the slot's queue restarted in this event
-  bool verifies_ = false;                 // the bodies' option, per run
+  KeptPredictions kept_;                   // the pairs' clearances, the bodies' queues
+  bool verifies_ = false;                  // the bodies' option, per run
   std::uint64_t next_state_ = 0;
   std::vector<std::uint32_t> body_stamp_;      // resolve_with_bodies' once-per-event mark of bodies
   std::vector<double> body_turn_;              // and their BodyModel::turn at the event
