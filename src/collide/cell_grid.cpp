@@ -9,7 +9,8 @@
 
 namespace ringpatch::collide {
 
-void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& boxes) {
+void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& boxes,
+                     const std::vector<std::uint64_t>& groups) {
   double width[3];
   for (int k = 0; k < 3; ++k) width[k] = std::max(region.hi[k] - region.lo[k], 0.0);
   // No more than ~64 cells per box: finer cells only cost memory and list traffic.
@@ -63,6 +64,12 @@ void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& b
         }
   }
   entry_start_[boxes.size()] = entries;
+  item_groups_ = groups;
+  entry_groups_.resize(groups.empty() ? 0 : items_.size());
+  if (!groups.empty())
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+      for (std::uint32_t n = entry_start_[k]; n < entry_start_[k + 1]; ++n)
+        entry_groups_[entry_of_[n]] = groups[k];
   inserted_.assign(boxes.size(), 0);
   overflow_of_.assign(cells, 0);
   overflow_.clear();

@@ -129,7 +129,8 @@ void EventDrift::add_partner(std::uint32_t a, std::uint32_t b, int ix, int iy) {
     if (m.is_member() && partners_.empty(k))
       bodies_->partnered(k, static_cast<std::uint32_t>(m.body));
   }
-  const std::uint32_t pair = kept_.add_pair(side_of(a), side_of(b));  // due at once
+  // Due at once; without bodies no prediction is ever kept, and the pair needs no bound.
+  const std::uint32_t pair = bodies_ ? kept_.add_pair(side_of(a), side_of(b)) : 0;
   partners_.push(a,
                  {b, pair, static_cast<std::int8_t>(ix), static_cast<std::int8_t>(iy), 0, false});
   partners_.push(b,
@@ -186,16 +187,18 @@ void EventDrift::predict(std::uint32_t a, const Partner& partner, std::uint32_t 
     check_own_image(p, q, ix, iy, t0);
     return;
   }
-  kept_.forget(partner.pair);
-  // Every way out below leaves the pair due in its bodies' queues.
+  if (bodies_) kept_.forget(partner.pair);
+  // Every way out below leaves the pair due in its bodies' queues (a pair of free movers is in
+  // none).
   struct Tally {
     EventDrift* drift;
     std::uint32_t a, b, pair;
+    bool queued;
     ~Tally() {
-      if (drift->bodies_)
+      if (queued)
         drift->kept_.tally(pair, drift->side_of(a), drift->side_of(b), false, drift->touch_epoch_);
     }
-  } tally{this, a, b, partner.pair};
+  } tally{this, a, b, partner.pair, bodies_ != nullptr && curved};
   const Motion mp = motion_at(p, t0), mq = motion_at(q, t0);
   const Vec3 r = (mq.position - mp.position) + g.offset(ix, iy) + shift * t0;
   const Vec3 v = (mq.velocity - mp.velocity) + shift;
@@ -442,8 +445,7 @@ void EventDrift::run(std::vector<Mover>& movers, const std::vector<Appearance>& 
   Box3 region;
   const std::vector<Box3> boxes = list_capsules(region);
   start_bodies();
-  grid_.build(region, typical_extent(boxes), boxes);
-  find_pairs(boxes);
+  find_pairs(region, boxes);
   if (settings.energy_ledger) {
     const EnergyShare start_share = drift_energy(0.0);
     ledger_.start_free = start_share.free;
@@ -540,29 +542,24 @@ void EventDrift::start_bodies() {
   }
 }
 
-void EventDrift::find_pairs(const std::vector<Box3>& boxes) {
-  // Each pair of boxes from the lower id's side; ids and each appearance's place in its body
-  // copied so the loop stays in cache. Members of one body in its own image are most of a
-  // member's neighbours: they are passed over before the capsule test.
-  struct Candidate {
-    std::uint64_t id;
-    BodyPlace place;
-  };
-  std::vector<Candidate> candidates(boxes.size());
+void EventDrift::find_pairs(const Box3& region, const std::vector<Box3>& boxes) {
+  // Members of one body in its own image are most of a member's neighbours: the grid passes
+  // over them by their places, read beside its entries. Ids are copied so the loop stays in
+  // cache.
+  std::vector<std::uint64_t> places(boxes.size()), ids(boxes.size());
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     const Appearance& a = appearances_[k];
     const Mover& m = (*movers_)[a.mover];
-    candidates[k] = {m.id, BodyPlace::of(m, a.image_x, a.image_y)};
+    places[k] = BodyPlace::of(m, a.image_x, a.image_y).group();
+    ids[k] = m.id;
   }
+  grid_.build(region, typical_extent(boxes), boxes, places);
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     const Box3 box = boxes[k];
-    const Candidate self_candidate = candidates[k];
-    grid_.for_each_near(box, [&](std::uint32_t f) {
-      const Candidate& other_candidate = candidates[f];
-      if (other_candidate.id <= self_candidate.id ||
-          self_candidate.place.same_body_image(other_candidate.place) || !box.overlaps(boxes[f]) ||
-          !meet(listed_[k], listed_[f]))
-        return;
+    const std::uint64_t id = ids[k];
+    grid_.for_each_later(box, static_cast<std::uint32_t>(k), [&](std::uint32_t f) {
+      // A mover never pairs with its own image.
+      if (ids[f] == id || !box.overlaps(boxes[f]) || !meet(listed_[k], listed_[f])) return;
       const Appearance &self = appearances_[k], &other = appearances_[f];
       const int ix = other.image_x - self.image_x, iy = other.image_y - self.image_y;
       add_partner(self.mover, other.mover, ix, iy);

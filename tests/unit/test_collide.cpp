@@ -275,6 +275,40 @@ TEST(CellGrid, ReportsInTheSameOrderWhateverWasInsertedAgainInPlace) {
   }
 }
 
+TEST(CellGrid, ReportsEachOverlappingPairOfDifferentGroupsOnce) {
+  // for_each_later from every item: each pair of overlapping boxes exactly once, from its earlier
+  // item, and never a pair of one group (members of one rigid body in its own image).
+  const std::vector<Box3> boxes = scattered_boxes(2500, 17);
+  std::vector<std::uint64_t> groups(boxes.size(), CellGrid::lone);
+  for (std::size_t k = 0; k < boxes.size(); ++k)
+    if (k % 3 != 0) groups[k] = k % 11;  // a third free, the rest in 11 groups
+  Box3 region;
+  for (const Box3& b : boxes) region.include(b);
+  CellGrid grid;
+  grid.build(region, 2.0, boxes, groups);
+  std::size_t expected = 0, found = 0;
+  std::vector<std::uint8_t> seen(boxes.size());
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    std::fill(seen.begin(), seen.end(), 0);
+    grid.for_each_later(boxes[k], static_cast<std::uint32_t>(k), [&](std::uint32_t f) {
+      ASSERT_GT(f, k);
+      ASSERT_EQ(seen[f], 0) << "pair " << k << ", " << f << " reported twice";
+      seen[f] = 1;
+      EXPECT_FALSE(groups[k] != CellGrid::lone && groups[k] == groups[f]) << k << ", " << f;
+      if (boxes[k].overlaps(boxes[f])) ++found;
+    });
+    for (std::size_t f = k + 1; f < boxes.size(); ++f) {
+      const bool apart = groups[k] == CellGrid::lone || groups[k] != groups[f];
+      if (apart && boxes[k].overlaps(boxes[f])) {
+        ++expected;
+        EXPECT_EQ(seen[f], 1) << "pair " << k << ", " << f << " missed";
+      }
+    }
+  }
+  EXPECT_EQ(found, expected);
+  EXPECT_GT(expected, 2000u);  // the slab is crowded enough for the test to mean something
+}
+
 // ---- aggregate::absorb against aggregate::assemble ----
 
 // Members of a lumpy body: a 4 x 3 x 3 lattice of touching 1 m spheres with fixed jitter, moving

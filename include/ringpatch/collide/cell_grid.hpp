@@ -50,7 +50,11 @@ class CellGrid {
  public:
   // A grid over `region` with cells of about `cell` metres (at most ~64 cells per box), holding
   // item k in every cell boxes[k] overlaps.
-  void build(const Box3& region, double cell, const std::vector<Box3>& boxes);
+  // Items may come in groups (`groups`, empty or one per box; `lone` for an item of none) whose
+  // members never pair: for_each_later passes over them without calling f.
+  static constexpr std::uint64_t lone = ~std::uint64_t{0};
+  void build(const Box3& region, double cell, const std::vector<Box3>& boxes,
+             const std::vector<std::uint64_t>& groups = {});
   // Lists `item` in every cell `box` overlaps (items may be listed again; queries report once).
   void insert(std::uint32_t item, const Box3& box);
   // Calls f(item) once for every item listed in a cell that `box` overlaps. The caller tests the
@@ -88,6 +92,34 @@ class CellGrid {
       }
   }
 
+  // As for_each_near, on the grid as built (no insertions yet), for the items after `item` not
+  // of its group: each pair of bulk items once. A cell lists its items in increasing order (the
+  // build's counting sort): it is read from its end down to `item`; the groups are read beside
+  // the entries, so an item of the same group costs no look-up by the caller.
+  template <class F>
+  void for_each_later(const Box3& box, std::uint32_t item, F&& f) const {
+    const std::uint64_t group = entry_groups_.empty() ? lone : item_groups_[item];
+    const std::uint64_t* groups = group == lone ? nullptr : entry_groups_.data();
+    int lo[3], hi[3];
+    cell_range(box, lo, hi);
+    const std::uint32_t* start = start_.data();
+    const std::uint32_t* items = items_.data();
+    for (int l = lo[2]; l <= hi[2]; ++l)
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        const std::uint32_t row = (l != lo[2] ? first_z : 0u) | (j != lo[1] ? first_y : 0u);
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const std::uint32_t need = row | (i != lo[0] ? first_x : 0u);
+          const std::size_t c = index(i, j, l);
+          const std::uint32_t* first = items + start[c];
+          for (const std::uint32_t* k = items + start[c + 1]; k-- > first;) {
+            if ((*k & item_bits) <= item) break;
+            if ((*k & need) != need || (groups && groups[k - items] == group)) continue;
+            f(*k & item_bits);
+          }
+        }
+      }
+  }
+
  private:
   // A bulk entry: the item in the low bits; flags saying the cell is the item's first along x, y
   // or z; `stamped` once the item was inserted again (its cells are then no longer a box, and
@@ -114,6 +146,7 @@ class CellGrid {
   int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::uint32_t> start_{0, 0};  // entries of cell c: items_[start_[c], start_[c + 1])
   std::vector<std::uint32_t> items_;
+  std::vector<std::uint64_t> item_groups_, entry_groups_;  // by item; beside items_ (or none)
   std::vector<std::array<int, 6>> ranges_;  // bulk item k's cells: lo x, y, z, hi x, y, z
   // Where bulk item k's entries are: items_[entry_of_[n]] for n in [entry_start_[k], [k + 1]).
   std::vector<std::uint32_t> entry_start_, entry_of_;

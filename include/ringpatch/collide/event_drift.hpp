@@ -217,7 +217,8 @@ class EventDrift final : private DriftAccess {
              const DriftSettings& settings);
   std::vector<Box3> list_capsules(Box3& region);
   void start_bodies();
-  void find_pairs(const std::vector<Box3>& boxes);
+  // Bins the listed capsules in the grid, and makes partners of those that meet.
+  void find_pairs(const Box3& region, const std::vector<Box3>& boxes);
   void process_events();
   // Rigid aggregates (body_model.hpp). A mover's place in its body seen through an image (its
   // member box less the image): two members of one body at one place are the body's own image
@@ -231,6 +232,14 @@ class EventDrift final : private DriftAccess {
     }
     bool same_body_image(const BodyPlace& o) const {
       return body >= 0 && body == o.body && box_x == o.box_x && box_y == o.box_y;
+    }
+    // The place as one number, equal for two places exactly when same_body_image holds (boxes
+    // are a few images from the body's, far inside 16 bits); CellGrid::lone for a free mover.
+    std::uint64_t group() const {
+      if (body < 0) return CellGrid::lone;
+      return std::uint64_t{static_cast<std::uint32_t>(body)} << 32 |
+             std::uint64_t{static_cast<std::uint16_t>(box_x)} << 16 |
+             std::uint64_t{static_cast<std::uint16_t>(box_y)};
     }
   };
   // Whether b's appearance in image (ix, iy) relative to a is b's place in a's own body.
