@@ -68,8 +68,8 @@ void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& b
   entry_groups_.resize(groups.empty() ? 0 : items_.size());
   if (!groups.empty())
     for (std::size_t k = 0; k < boxes.size(); ++k)
-      for (std::uint32_t n = entry_start_[k]; n < entry_start_[k + 1]; ++n)
-        entry_groups_[entry_of_[n]] = groups[k];
+      for (std::uint32_t e = entry_start_[k]; e < entry_start_[k + 1]; ++e)
+        entry_groups_[entry_of_[e]] = groups[k];
   inserted_.assign(boxes.size(), 0);
   overflow_of_.assign(cells, 0);
   overflow_.clear();
