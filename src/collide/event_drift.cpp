@@ -297,8 +297,13 @@ void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Out
   // A member's state is its body's (the same bits whichever way the event reached it).
   const Mover& mover = current(m);
   record(m, time, partner, kind,
-         mover.is_member() ? bodies_->fingerprint(static_cast<std::uint32_t>(mover.body))
+         mover.is_member() ? body_record(static_cast<std::uint32_t>(mover.body))
                            : std::array<Vec3, 3>{mover.velocity, mover.position, Vec3::Zero()});
+}
+
+std::array<Vec3, 3> EventDrift::body_record(std::uint32_t b) const {
+  const BodyMotion now = bodies_->motion(b);
+  return {now.centre, now.velocity, now.space_spin};
 }
 
 void EventDrift::record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind,
@@ -1011,7 +1016,7 @@ void EventDrift::settle_touched(std::uint32_t k, const Pending& e, double t, Out
       if (s.keep_histories) {  // its body's state stands for its own
         const std::vector<Mover>& movers = *movers_;
         record(k, t, k == e.a ? movers[e.b].id : movers[e.a].id, kind,
-               bodies_->fingerprint(static_cast<std::uint32_t>(b)));
+               body_record(static_cast<std::uint32_t>(b)));
       }
       return;
     }

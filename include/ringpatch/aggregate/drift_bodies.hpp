@@ -75,10 +75,6 @@ class DriftBodies final : public collide::BodyModel {
         d.body.centre, d.body.velocity,          d.body.space_spin(), d.body.patch_spin(frame_rate),
         d.since,       d.body.enclosing_radius()};
   }
-  std::array<Vec3, 3> fingerprint(std::uint32_t b) const override {
-    const RigidBody& body = bodies[b].body;
-    return {body.centre, body.velocity, body.spin};
-  }
   // Integrates body b forward to drift time t: COM on its straight drift path, rotation by
   // Euler's equations (torque-free: torques are kicks of the step) with the frame turn.
   void advance(std::uint32_t b, double t) override;

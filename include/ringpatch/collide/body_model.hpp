@@ -119,10 +119,9 @@ class BodyModel {
   // The member's mover at its body's state, and its centripetal acceleration w x (w x arm).
   virtual void place(Mover& member, Vec3& curvature) const = 0;
   virtual Vec3 curvature(std::uint32_t body, std::size_t member) const = 0;
-  // The body's motion now, for the bound on how far its members' predictions moved.
+  // The body's motion now: for the bound on how far its members' predictions moved, and (COM,
+  // velocity, spin) as its state in the histories compared across ranks.
   virtual BodyMotion motion(std::uint32_t body) const = 0;
-  // The body's state now (COM, velocity, inertial spin), for the histories across ranks.
-  virtual std::array<Vec3, 3> fingerprint(std::uint32_t body) const = 0;
   // Integrates a body forward to drift time t.
   virtual void advance(std::uint32_t body, double t) = 0;
   // Where a member really is at t (the body integrated on a copy), in its mover's frame.

@@ -311,6 +311,8 @@ class EventDrift final : private DriftAccess {
                       const std::vector<std::uint32_t>& fresh, double t);
   void adjust_overlaps();
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind);
+  // A body's state in the histories: its COM, velocity and spin (space axes).
+  std::array<Vec3, 3> body_record(std::uint32_t b) const;
   void record(std::uint32_t m, double time, std::uint64_t partner, Outcome kind,
               const std::array<Vec3, 3>& state);
   // The energy ledger: E_rand (free, members) of the movers `set` at drift time t, each free
