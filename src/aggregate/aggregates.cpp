@@ -479,51 +479,92 @@ void Aggregates::after_wrap(double time, ParticleStore& p, RandomWrap* random, s
 void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc) {
   const auto start = std::chrono::steady_clock::now();
   index_particles(p);
-  first_member_.assign(bodies_.size() + 1, 0);
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
-    first_member_[b + 1] = first_member_[b] + bodies_[b].members.size();
-  // Each member's acceleration from the rank that holds it; the others add zeros, so the sum is
-  // that value exactly on every rank.
-  std::vector<double> table(3 * first_member_.back(), 0.0);
+  // Each member's acceleration goes from the rank that holds it to its body's load owner only;
+  // the owner sums the body's loads in member order (the same bits for any rank count) and every
+  // rank receives them, one small record per body.
+  struct MemberAcceleration {
+    std::uint32_t body, member;
+    double a[3];
+  };
+  std::vector<std::vector<MemberAcceleration>> outgoing(static_cast<std::size_t>(comm_.size()));
   if (!acc.empty())
-    for (std::size_t b = 0; b < bodies_.size(); ++b)
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      std::vector<MemberAcceleration>& to_owner = outgoing[load_owner(b)];
       for (std::size_t k = 0; k < bodies_[b].members.size(); ++k) {
         const std::size_t i = index_of(bodies_[b].members[k].id);
         if (i == npos) continue;
-        for (int c = 0; c < 3; ++c) table[3 * (first_member_[b] + k) + c] = acc.a[c][i];
+        to_owner.push_back({static_cast<std::uint32_t>(b),
+                            static_cast<std::uint32_t>(k),
+                            {acc.a[0][i], acc.a[1][i], acc.a[2][i]}});
       }
+    }
   // Collective on every rank: a rank without particles has an empty field even when forces act
   // (deciding on acc.empty() here once left the ranks in different collectives).
-  if (comm_.size() > 1) comm_.sum_in_place(table);
-  member_accelerations_.resize(first_member_.back());
-  for (std::size_t m = 0; m < member_accelerations_.size(); ++m)
-    member_accelerations_[m] = Vec3(table[3 * m], table[3 * m + 1], table[3 * m + 2]);
-  loads_.assign(bodies_.size(), BodyLoad{});
-  com_accelerations_.zero(bodies_.size());
+  const std::vector<MemberAcceleration> received =
+      comm_.size() > 1 ? comm_.exchange(outgoing) : std::move(outgoing[0]);
+  first_member_.assign(bodies_.size() + 1, 0);
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    first_member_[b + 1] = first_member_[b] + (owns_loads(b) ? bodies_[b].members.size() : 0);
+  member_accelerations_.assign(first_member_.back(), Vec3::Zero());
+  for (const MemberAcceleration& m : received)
+    member_accelerations_[first_member_[m.body] + m.member] = Vec3(m.a[0], m.a[1], m.a[2]);
+  struct OwnedLoad {
+    std::uint32_t body;
+    double acceleration[3], torque[3];
+  };
+  std::vector<OwnedLoad> owned;
   std::vector<Vec3> member_acc;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (!owns_loads(b)) continue;
     member_acc.assign(
         member_accelerations_.begin() + static_cast<std::ptrdiff_t>(first_member_[b]),
         member_accelerations_.begin() + static_cast<std::ptrdiff_t>(first_member_[b + 1]));
-    loads_[b] = body_load(bodies_[b], member_acc, tides_);
-    for (int c = 0; c < 3; ++c) com_accelerations_.a[c][b] = loads_[b].acceleration[c];
+    const BodyLoad load = body_load(bodies_[b], member_acc, tides_);
+    owned.push_back({static_cast<std::uint32_t>(b),
+                     {load.acceleration[0], load.acceleration[1], load.acceleration[2]},
+                     {load.torque[0], load.torque[1], load.torque[2]}});
+  }
+  const std::vector<OwnedLoad> all = comm_.size() > 1 ? comm_.all_gather(owned) : owned;
+  loads_.assign(bodies_.size(), BodyLoad{});
+  com_accelerations_.zero(bodies_.size());
+  for (const OwnedLoad& o : all) {
+    BodyLoad& load = loads_[o.body];
+    load.acceleration = Vec3(o.acceleration[0], o.acceleration[1], o.acceleration[2]);
+    load.torque = Vec3(o.torque[0], o.torque[1], o.torque[2]);
+    for (int c = 0; c < 3; ++c) com_accelerations_.a[c][o.body] = load.acceleration[c];
   }
   totals_.seconds += seconds_since(start);
 }
 
+std::vector<std::vector<std::size_t>> Aggregates::stress_failures() const {
+  struct Failure {
+    std::uint32_t body, member;
+  };
+  std::vector<Failure> mine;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (!owns_loads(b)) continue;
+    const RigidBody& body = bodies_[b];
+    const Vec3 alpha = angular_acceleration(body, loads_[b].torque);
+    for (std::size_t k = 0; k < body.members.size(); ++k) {
+      const Vec3& a = member_accelerations_[first_member_[b] + k];
+      if (strength_.fails(body, k, bond_load(body, k, a, loads_[b], alpha, tides_)))
+        mine.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(k)});
+    }
+  }
+  const std::vector<Failure> all = comm_.size() > 1 ? comm_.all_gather(mine) : mine;
+  std::vector<std::vector<std::size_t>> out(bodies_.size());
+  for (const Failure& f : all) out[f.body].push_back(f.member);  // one owner each: in order
+  return out;
+}
+
 void Aggregates::stress_test(ParticleStore& p, const AccelerationField& acc, double time) {
   if (std::isinf(strength_.tensile) && std::isinf(strength_.shear)) return;
+  const std::vector<std::vector<std::size_t>> failures = stress_failures();
   std::vector<RigidBody> kept;
   bool changed = false;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     const RigidBody& body = bodies_[b];
-    const Vec3 alpha = angular_acceleration(body, loads_[b].torque);
-    std::vector<std::size_t> leaving;
-    for (std::size_t k = 0; k < body.members.size(); ++k) {
-      const Vec3& a = member_accelerations_[first_member_[b] + k];
-      if (strength_.fails(body, k, bond_load(body, k, a, loads_[b], alpha, tides_)))
-        leaving.push_back(k);
-    }
+    const std::vector<std::size_t>& leaving = failures[b];
     if (leaving.empty()) {
       kept.push_back(body);
       continue;

@@ -148,6 +148,16 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   // Half kick of the COMs (opening or closing leapfrog kernel) and of the angular momenta.
   void kick(bool opening);
   void stress_test(ParticleStore& particles, const AccelerationField& accelerations, double time);
+  // The rank that sums body b's loads and decides its stress failures (its id modulo the ranks:
+  // known to every rank without asking, and kept while the body keeps its id).
+  std::size_t load_owner(std::size_t b) const {
+    return static_cast<std::uint64_t>(bodies_[b].id) % static_cast<std::uint64_t>(comm_.size());
+  }
+  bool owns_loads(std::size_t b) const {
+    return load_owner(b) == static_cast<std::size_t>(comm_.rank());
+  }
+  // Every body's members that fail under their loads (in member order), decided by its owner.
+  std::vector<std::vector<std::size_t>> stress_failures() const;
 
   Scene scene_;
   const parallel::Communicator& comm_;
@@ -161,9 +171,9 @@ class Aggregates final : public BodyModule, public collide::BodyOwner {
   std::unique_ptr<RotationIntegrator> rotation_;
   std::vector<RigidBody> bodies_;  // in id order, settled (RigidBody::settle_offsets)
   std::vector<BodyLoad> loads_;
-  // The members' accelerations, body after body (all ranks' members, summed over ranks).
+  // The members' accelerations of the bodies whose loads this rank owns, body after body.
   std::vector<Vec3> member_accelerations_;
-  std::vector<std::size_t> first_member_;  // of body b in member_accelerations_
+  std::vector<std::size_t> first_member_;  // of body b in member_accelerations_ (if owned)
   AccelerationField com_accelerations_;
   std::int64_t next_id_ = 0;
   std::vector<std::size_t> index_of_id_;
