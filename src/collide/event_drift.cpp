@@ -857,6 +857,7 @@ void EventDrift::finish_event(const Pending& e, double t, double normal_speed, B
   const std::vector<std::uint32_t> changed_bodies = bodies_changed_by(event, t);
   touch_members(changed_bodies, touched);
   for (std::uint32_t k : touched) settle_touched(k, e, t, event.kind);
+  if (settings_->keep_histories) record_untouched(changed_bodies, e, t, event.kind);
   const std::vector<Mover>& movers = *movers_;
   events_.push_back(
       {t, movers[e.a].id, movers[e.b].id, normal_speed, event.kind, e.image_x, e.image_y});
@@ -968,20 +969,18 @@ std::vector<std::uint32_t> EventDrift::bodies_changed_by(const BodyEvent& event,
 
 void EventDrift::touch_members(const std::vector<std::uint32_t>& changed_bodies,
                                std::vector<std::uint32_t>& touched) {
-  // The members of the bodies that moved. When the listing holds (and no histories are kept), a
-  // listed member without partners has no prediction to renew and a path inside its listed
-  // capsule and envelope: nothing to do. So only the members with partners and those outside
-  // the listing are touched: O(surface) per event instead of O(members). With histories (several
-  // ranks) every member takes the event into its history (settle_touched: O(1) each).
+  // The members of the bodies that moved. When the listing holds, a listed member without
+  // partners has no prediction to renew and a path inside its listed capsule and envelope:
+  // nothing to do. So only the members with partners and those outside the listing are touched:
+  // O(surface) per event instead of O(members). With histories (several ranks) the others still
+  // take the event into their histories (record_untouched: O(1) each, no prediction).
   //
   // Of the members with partners only those with a pair due are touched (members_due): the
   // others keep their predictions (prediction_bound.hpp) and have no contact queued.
-  const bool histories = settings_->keep_histories;
   spared_bodies_.clear();
   for (std::uint32_t b : changed_bodies) {
     if (body_moved_[b] != touch_epoch_) continue;
-    const bool listed =
-        !histories && body_kept_[b] == touch_epoch_ && bodies_->listing_within_envelopes(b);
+    const bool listed = body_kept_[b] == touch_epoch_ && bodies_->listing_within_envelopes(b);
     auto take = [&](std::uint32_t k) {
       if (touch_stamp_[k] == touch_epoch_) return;
       touch_stamp_[k] = touch_epoch_;
@@ -1039,6 +1038,18 @@ void EventDrift::settle_touched(std::uint32_t k, const Pending& e, double t, Out
   ++versions_[k];
   const std::vector<Mover>& movers = *movers_;
   record(k, t, k == e.a ? movers[e.b].id : movers[e.a].id, kind);
+}
+
+void EventDrift::record_untouched(const std::vector<std::uint32_t>& changed_bodies,
+                                  const Pending& e, double t, Outcome kind) {
+  // The members an event on their body spared: its state stands for theirs, as in settle_touched.
+  const std::uint64_t partner = (*movers_)[e.a].id;  // neither of them is e.a or e.b (touched)
+  for (std::uint32_t b : changed_bodies) {
+    if (body_moved_[b] != touch_epoch_) continue;
+    const std::array<Vec3, 3> state = body_record(b);
+    for (std::uint32_t k : bodies_->movers_of(b))
+      if (touch_stamp_[k] != touch_epoch_) record(k, t, partner, kind, state);
+  }
 }
 
 void EventDrift::finish_bodies() {

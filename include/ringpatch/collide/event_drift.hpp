@@ -289,6 +289,9 @@ class EventDrift final : private DriftAccess {
   // The bodies an event changed (each once), their P_y, turn and whether their listing holds.
   std::vector<std::uint32_t> bodies_changed_by(const BodyEvent& event, double t);
   // Appends to `touched` the members of the moved bodies the event touches (each once).
+  // With histories: the event into the histories of the members of changed bodies not touched.
+  void record_untouched(const std::vector<std::uint32_t>& changed_bodies, const Pending& e,
+                        double t, Outcome kind);
   void touch_members(const std::vector<std::uint32_t>& changed_bodies,
                      std::vector<std::uint32_t>& touched);
   // A touched mover's P_y, envelope test, version and history.
