@@ -500,8 +500,7 @@ void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc
     }
   // Collective on every rank: a rank without particles has an empty field even when forces act
   // (deciding on acc.empty() here once left the ranks in different collectives).
-  const std::vector<MemberAcceleration> received =
-      comm_.size() > 1 ? comm_.exchange(outgoing) : std::move(outgoing[0]);
+  const std::vector<MemberAcceleration> received = comm_.exchange(outgoing);
   first_member_.assign(bodies_.size() + 1, 0);
   for (std::size_t b = 0; b < bodies_.size(); ++b)
     first_member_[b + 1] = first_member_[b] + (owns_loads(b) ? bodies_[b].members.size() : 0);
@@ -524,7 +523,7 @@ void Aggregates::take_loads(const ParticleStore& p, const AccelerationField& acc
                      {load.acceleration[0], load.acceleration[1], load.acceleration[2]},
                      {load.torque[0], load.torque[1], load.torque[2]}});
   }
-  const std::vector<OwnedLoad> all = comm_.size() > 1 ? comm_.all_gather(owned) : owned;
+  const std::vector<OwnedLoad> all = comm_.all_gather(owned);
   loads_.assign(bodies_.size(), BodyLoad{});
   com_accelerations_.zero(bodies_.size());
   for (const OwnedLoad& o : all) {
@@ -551,7 +550,7 @@ std::vector<std::vector<std::size_t>> Aggregates::stress_failures() const {
         mine.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(k)});
     }
   }
-  const std::vector<Failure> all = comm_.size() > 1 ? comm_.all_gather(mine) : mine;
+  const std::vector<Failure> all = comm_.all_gather(mine);
   std::vector<std::vector<std::size_t>> out(bodies_.size());
   for (const Failure& f : all) out[f.body].push_back(f.member);  // one owner each: in order
   return out;

@@ -64,7 +64,6 @@ void CellGrid::build(const Box3& region, double cell, const std::vector<Box3>& b
         }
   }
   entry_start_[boxes.size()] = entries;
-  item_groups_ = groups;
   entry_groups_.resize(groups.empty() ? 0 : items_.size());
   if (!groups.empty())
     for (std::size_t k = 0; k < boxes.size(); ++k)

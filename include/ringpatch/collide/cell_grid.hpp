@@ -62,34 +62,22 @@ class CellGrid {
   template <class F>
   void for_each_near(const Box3& box, F&& f) {
     ++stamp_;
-    int lo[3], hi[3];
-    cell_range(box, lo, hi);
     const std::uint32_t* start = start_.data();
     const std::uint32_t* items = items_.data();
     const bool any_overflow = !overflow_.empty();
-    for (int l = lo[2]; l <= hi[2]; ++l)
-      for (int j = lo[1]; j <= hi[1]; ++j) {
-        const std::uint32_t row = (l != lo[2] ? first_z : 0u) | (j != lo[1] ? first_y : 0u);
-        for (int i = lo[0]; i <= hi[0]; ++i) {
-          // A bulk item is met first (cells in z, y, x order) in the lowest cell it shares with
-          // the box: along each axis the box's first cell or the item's own. So a cell past the
-          // box's first along an axis reports only items that begin there along it — the same
-          // calls, in the same order, as stamping every item, without reading the stamps.
-          const std::uint32_t need = row | (i != lo[0] ? first_x : 0u);
-          const std::size_t c = index(i, j, l);
-          for (std::uint32_t k = start[c], end = start[c + 1]; k < end; ++k) {
-            const std::uint32_t entry = items[k];
-            if (entry & stamped)
-              visit(entry & item_bits, f);
-            else if ((entry & need) == need)
-              f(entry & item_bits);
-          }
-          if (!any_overflow) continue;
-          const std::uint32_t more = overflow_of_[c];
-          if (more != 0)
-            for (std::uint32_t item : overflow_[more - 1]) visit(item, f);
-        }
+    for_each_cell(box, [&](std::size_t c, std::uint32_t need) {
+      for (std::uint32_t k = start[c], end = start[c + 1]; k < end; ++k) {
+        const std::uint32_t entry = items[k];
+        if (entry & stamped)
+          visit(entry & item_bits, f);
+        else if ((entry & need) == need)
+          f(entry & item_bits);
       }
+      if (!any_overflow) return;
+      const std::uint32_t more = overflow_of_[c];
+      if (more != 0)
+        for (std::uint32_t item : overflow_[more - 1]) visit(item, f);
+    });
   }
 
   // As for_each_near, on the grid as built (no insertions yet), for the items after `item` not
@@ -98,29 +86,37 @@ class CellGrid {
   // the entries, so an item of the same group costs no look-up by the caller.
   template <class F>
   void for_each_later(const Box3& box, std::uint32_t item, F&& f) const {
-    const std::uint64_t group = entry_groups_.empty() ? lone : item_groups_[item];
+    // The item's group: that of its first entry (every bulk item has one).
+    const std::uint64_t group =
+        entry_groups_.empty() ? lone : entry_groups_[entry_of_[entry_start_[item]]];
     const std::uint64_t* groups = group == lone ? nullptr : entry_groups_.data();
-    int lo[3], hi[3];
-    cell_range(box, lo, hi);
     const std::uint32_t* start = start_.data();
     const std::uint32_t* items = items_.data();
-    for (int l = lo[2]; l <= hi[2]; ++l)
-      for (int j = lo[1]; j <= hi[1]; ++j) {
-        const std::uint32_t row = (l != lo[2] ? first_z : 0u) | (j != lo[1] ? first_y : 0u);
-        for (int i = lo[0]; i <= hi[0]; ++i) {
-          const std::uint32_t need = row | (i != lo[0] ? first_x : 0u);
-          const std::size_t c = index(i, j, l);
-          const std::uint32_t* first = items + start[c];
-          for (const std::uint32_t* k = items + start[c + 1]; k-- > first;) {
-            if ((*k & item_bits) <= item) break;
-            if ((*k & need) != need || (groups && groups[k - items] == group)) continue;
-            f(*k & item_bits);
-          }
-        }
+    for_each_cell(box, [&](std::size_t c, std::uint32_t need) {
+      for (const std::uint32_t* k = items + start[c + 1]; k-- > items + start[c];) {
+        if ((*k & item_bits) <= item) break;
+        if ((*k & need) != need || (groups && groups[k - items] == group)) continue;
+        f(*k & item_bits);
       }
+    });
   }
 
  private:
+  // Calls g(cell, need) for every cell `box` overlaps, in z, y, x order. A bulk item is met first
+  // in the lowest cell it shares with the box: along each axis the box's first cell or the
+  // item's own. So a cell past the box's first along an axis reports only items that begin there
+  // along it (`need`: the first-cell flags an entry must carry) — the same calls, in the same
+  // order, as stamping every item, without reading the stamps.
+  template <class G>
+  void for_each_cell(const Box3& box, G&& g) const {
+    int lo[3], hi[3];
+    cell_range(box, lo, hi);
+    for (int l = lo[2]; l <= hi[2]; ++l)
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        const std::uint32_t row = (l != lo[2] ? first_z : 0u) | (j != lo[1] ? first_y : 0u);
+        for (int i = lo[0]; i <= hi[0]; ++i) g(index(i, j, l), row | (i != lo[0] ? first_x : 0u));
+      }
+  }
   // A bulk entry: the item in the low bits; flags saying the cell is the item's first along x, y
   // or z; `stamped` once the item was inserted again (its cells are then no longer a box, and
   // its visits are told apart by stamps, like those of the overflow lists).
@@ -146,8 +142,8 @@ class CellGrid {
   int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::uint32_t> start_{0, 0};  // entries of cell c: items_[start_[c], start_[c + 1])
   std::vector<std::uint32_t> items_;
-  std::vector<std::uint64_t> item_groups_, entry_groups_;  // by item; beside items_ (or none)
-  std::vector<std::array<int, 6>> ranges_;  // bulk item k's cells: lo x, y, z, hi x, y, z
+  std::vector<std::uint64_t> entry_groups_;  // the group of each entry of items_ (or none)
+  std::vector<std::array<int, 6>> ranges_;   // bulk item k's cells: lo x, y, z, hi x, y, z
   // Where bulk item k's entries are: items_[entry_of_[n]] for n in [entry_start_[k], [k + 1]).
   std::vector<std::uint32_t> entry_start_, entry_of_;
   std::vector<std::uint8_t> inserted_;  // by item: listed again since the build
